@@ -47,6 +47,10 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
         if (!particles_.hasField(f))
             throw InvalidArgument(std::string("simulation: the initial particles must set '") + f + "'");
     particles_.addField(field::velocity, FieldKind::Vector);
+    // An elastic body starts unstressed unless the particles say otherwise.
+    for (const auto& pass : setup_.passes)
+        if (std::holds_alternative<ElasticStress>(pass))
+            particles_.addField(field::deviatoric_stress, FieldKind::Tensor);
     if (setup_.boundaryCount > particles_.size())
         throw InvalidArgument("simulation: boundaryCount = " + std::to_string(setup_.boundaryCount) + " exceeds the " +
                               std::to_string(particles_.size()) + " particles");
@@ -80,6 +84,7 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
                             (name == "pressure" || name == "sound_speed" ? "; add an equation_of_state pass before it"
                              : name == "density"     ? "; add a density pass before it or set an initial density"
                              : name == "strain_rate" ? "; add a strain_rate pass before it"
+                             : name == "gradient_correction" ? "; add a gradient_correction pass before it"
                              : name == "density_rate"
                                  ? "; smoothing_length mode 'rate' needs a continuity_density pass before it"
                                  : ""));
@@ -172,21 +177,27 @@ Integrand<Real> Simulation<Dim, Real>::integrand() {
     Integrand<Real> y;
     y.n = particles_.size() - setup_.boundaryCount; // boundary particles sit at the end and are never advanced
     auto& p = particles_;
+    const bool xsph = p.hasField(field::xsph_correction);
     for (int d = 0; d < Dim; ++d)
-        y.positions.push_back({p.data(field::position, d), p.data(field::velocity, d)});
+        y.positions.push_back({p.data(field::position, d), p.data(field::velocity, d),
+                               xsph ? p.data(field::xsph_correction, d) : nullptr});
     if (p.hasField(field::acceleration))
         for (int d = 0; d < Dim; ++d)
             y.others.push_back({p.data(field::velocity, d), p.data(field::acceleration, d)});
     bool densityWritten = false;
     for (const auto& pass : setup_.passes)
         densityWritten = densityWritten || std::holds_alternative<SummationDensity>(pass) ||
-                         std::holds_alternative<NormalisedDensity>(pass);
+                         std::holds_alternative<NormalisedDensity>(pass) ||
+                         std::holds_alternative<ReconstructedDensity>(pass);
     if (p.hasField(field::internal_energy_rate))
         y.others.push_back({p.data(field::internal_energy), p.data(field::internal_energy_rate)});
     if (p.hasField(field::density_rate) && !densityWritten)
         y.others.push_back({p.data(field::density), p.data(field::density_rate)});
     if (p.hasField(field::smoothing_length_rate))
         y.others.push_back({p.data(field::smoothing_length), p.data(field::smoothing_length_rate)});
+    if (p.hasField(field::deviatoric_stress_rate))
+        for (int k = 0; k < Dim * Dim; ++k)
+            y.others.push_back({p.data(field::deviatoric_stress, k), p.data(field::deviatoric_stress_rate, k)});
     return y;
 }
 

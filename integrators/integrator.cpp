@@ -76,6 +76,20 @@ void copy(std::size_t n, Real* __restrict dst, const Real* __restrict src) {
         dst[i] = src[i];
 }
 
+/// value += a (rate + extra): the drift of a position component with its XSPH correction, when there is one.
+template <class Real>
+void advance(std::size_t n, const IntegratedArray<Real>& y, Real a) {
+    axpy(n, y.value, y.rate, a);
+    if (y.extra) axpy(n, y.value, y.extra, a);
+}
+
+/// dst = rate + extra.
+template <class Real>
+void copyRate(std::size_t n, Real* __restrict dst, const IntegratedArray<Real>& y) {
+    copy(n, dst, y.rate);
+    if (y.extra) axpy(n, dst, y.extra, Real(1));
+}
+
 } // namespace
 
 template <class Real>
@@ -100,7 +114,7 @@ double Integrator<Real>::step(const Integrand<Real>& y, double dtIn, bool ratesC
             copy(n, scratch_[0][k].data(), y.others[k].value);
         }
         for (const auto& a : y.positions)
-            axpy(n, a.value, a.rate, dt); // drift with v(n+1/2)
+            advance(n, a, dt); // drift with v(n+1/2)
         wrap();
         for (const auto& a : y.others)
             axpy(n, a.value, a.rate, half); // predict u*(n+1)
@@ -133,7 +147,7 @@ double Integrator<Real>::step(const Integrand<Real>& y, double dtIn, bool ratesC
             }
         }
         for (const auto& a : y.positions)
-            axpy(n, a.value, a.rate, dt);
+            advance(n, a, dt);
         wrap();
         suggested_ = dtIn;
         return dtIn;
@@ -197,7 +211,7 @@ double Integrator<Real>::explicitRungeKutta(const Integrand<Real>& y, double dtI
             }
             // The rate of a position component is the velocity of this stage: copy before values change again.
             for (std::size_t a = 0; a < na; ++a)
-                copy(n, scratch_[1 + s][a].data(), arrays[a].rate);
+                copyRate(n, scratch_[1 + s][a].data(), arrays[a]);
         }
         for (std::size_t a = 0; a < na; ++a) {
             copy(n, arrays[a].value, scratch_[0][a].data());

@@ -43,6 +43,8 @@ template <class Real>
 struct IntegratedArray {
     Real* value;
     const Real* rate;
+    /// Added to the rate when set: the XSPH drift correction of a position component (value' = rate + extra).
+    const Real* extra = nullptr;
 };
 
 /// @brief What a step advances: the position components (rates = velocity components) and the other arrays.

@@ -4,16 +4,22 @@
 #include <variant>
 
 #include "physics/density.hpp"
+#include "physics/elastic_stress.hpp"
 #include "physics/energy.hpp"
 #include "physics/equation_of_state.hpp"
+#include "physics/gradient_correction.hpp"
 #include "physics/momentum.hpp"
+#include "physics/reconstructed_density.hpp"
 #include "physics/smoothing_length.hpp"
 #include "physics/strain_rate.hpp"
+#include "physics/stress_momentum.hpp"
+#include "physics/xsph.hpp"
 
 namespace sph {
 
-using Pass = std::variant<SummationDensity, NormalisedDensity, ContinuityDensity, EquationOfState, StrainRate, Momentum,
-                          Energy, SmoothingLengthUpdate>;
+using Pass = std::variant<SummationDensity, NormalisedDensity, ContinuityDensity, ReconstructedDensity,
+                          EquationOfState, GradientCorrection, StrainRate, Momentum, Energy, SmoothingLengthUpdate,
+                          ElasticStress, StressMomentum, Xsph>;
 
 inline std::string_view passName(const Pass& pass) {
     return std::visit([](const auto& p) { return std::decay_t<decltype(p)>::name; }, pass);

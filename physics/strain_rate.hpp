@@ -5,6 +5,8 @@
 ///                - (2/3) delta^{ab} sum_j (m_j/rho_j) v_ji . grad_i W_ij,
 /// written with v_ji = v_j - v_i (instead of v_j) so a uniform flow has no strain even where the kernel is
 /// truncated at a free surface. Stored row-major in the tensor field `strain_rate`.
+/// With `corrected_gradient` the velocity gradient is first corrected by the gradient_correction pass's L_i
+/// (exact for a linear velocity field, also at a free surface).
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -13,6 +15,7 @@ namespace sph {
 
 struct StrainRate {
     static constexpr std::string_view name = "strain_rate";
+    bool correctedGradient = false; ///< apply the gradient_correction field (needs that pass first)
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;

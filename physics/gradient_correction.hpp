@@ -1,0 +1,50 @@
+#pragma once
+/// @file
+/// @brief The kernel-gradient correction: a per-particle matrix L_i that makes SPH gradients exact for linear
+/// fields, also where the support is truncated (free surfaces, walls, disordered particles).
+///
+/// The difference-form gradient of a field f, sum_j V_j (f_j - f_i) grad_i W_ij with V_j = m_j / rho_j, equals
+/// B_i grad f for a linear f, with the matrix
+///   B_i^{ab} = sum_j V_j (x_j - x_i)^b d W_ij / d x_i^a.
+/// - form "kernel" (Randles & Libersky 1996; Bonet & Lok 1999): L_i = B_i^{-1}; the corrected gradient
+///   L_i grad_i W_ij reproduces every linear field exactly.
+/// - form "cspm" (Chen, Beraun & Carney 1999, the corrective smoothed particle method's first derivative):
+///   L_i = diag(1 / B_i^{aa}); each derivative normalised by its own denominator, exact for a linear field along an
+///   axis, cheaper and never singular where a particle has neighbours on both sides of an axis.
+/// The pass writes L_i to the tensor field `gradient_correction` (row-major); passes with `corrected_gradient` read
+/// it. A particle whose B_i is singular (too few or collinear neighbours) is an InvalidState naming it.
+#include <vector>
+
+#include "physics/pass_context.hpp"
+
+namespace sph {
+
+enum class GradientCorrectionForm { Kernel, Cspm };
+
+struct GradientCorrection {
+    static constexpr std::string_view name = "gradient_correction";
+    GradientCorrectionForm form = GradientCorrectionForm::Kernel;
+    std::vector<FieldUse> fields() const;
+    template <int Dim, class Real>
+    void run(const PassContext<Dim, Real>& ctx) const;
+};
+
+/// @brief The corrected kernel gradient L grad W (L row-major, Dim x Dim).
+template <int Dim, class Real>
+inline void applyCorrection(const Real* L, const Real* gradW, Real* out) {
+    for (int a = 0; a < Dim; ++a) {
+        Real s = 0;
+        for (int b = 0; b < Dim; ++b)
+            s += L[a * Dim + b] * gradW[b];
+        out[a] = s;
+    }
+}
+
+/// @brief Gathers particle i's correction matrix from the tensor field's component arrays.
+template <int Dim, class Real>
+inline void loadCorrection(const std::array<const Real*, Dim * Dim>& field, std::size_t i, Real* L) {
+    for (int k = 0; k < Dim * Dim; ++k)
+        L[k] = field[static_cast<std::size_t>(k)][i];
+}
+
+} // namespace sph

@@ -1,0 +1,23 @@
+#pragma once
+/// @file
+/// @brief XSPH (Monaghan 1989; Liu & Liu 2003 eq. 4.105): particles drift with a locally averaged velocity,
+///   dx_i/dt = v_i + eps sum_j (m_j / rhobar_ij) (v_j - v_i) W_ij,   rhobar_ij = (rho_i + rho_j) / 2,
+/// which keeps them orderly (less interpenetration, less noise) without changing the momentum equation. The pass
+/// writes the correction (the sum times eps) to the vector field `xsph_correction`; the integrator adds it to the
+/// velocity when it moves the particles. The correction is antisymmetric pair by pair, so sum_i m_i dx_i/dt is
+/// unchanged (the centre of mass moves with the total momentum).
+#include <vector>
+
+#include "physics/pass_context.hpp"
+
+namespace sph {
+
+struct Xsph {
+    static constexpr std::string_view name = "xsph";
+    double epsilon = 0.5; ///< 0 <= eps <= 1; Monaghan suggests 0.5
+    std::vector<FieldUse> fields() const;
+    template <int Dim, class Real>
+    void run(const PassContext<Dim, Real>& ctx) const;
+};
+
+} // namespace sph
