@@ -197,3 +197,62 @@ TEST(Xsph, TheDriftCorrectionConservesTheCentreOfMassMotionAndVanishesForAUnifor
 }
 
 } // namespace
+
+namespace {
+
+// XSPH in a run: the integrators drift with v + the correction. The correction's pairwise antisymmetry keeps the
+// centre of mass moving with the total momentum, x_cm(t) = x_cm(0) + P t / M, to round-off, for every integrator.
+TEST(Xsph, TheCentreOfMassMovesWithTheTotalMomentumInARun) {
+    auto run = [](IntegratorType integrator, double eps) {
+        SimulationSetup<2> s;
+        s.particles = test::lattice2d(12, 12, 1.0 / 12, 1.0, 1.3, 0.1);
+        auto& p = s.particles;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            p.data("velocity", 0)[i] = 0.1 + 0.05 * std::sin(12.0 * p.data("position", 1)[i]);
+            p.data("velocity", 1)[i] = 0.05 * std::cos(9.0 * p.data("position", 0)[i]);
+        }
+        s.box = Box<2>::make({0.0, 0.0}, {1.0, 1.0}, {false, false}); // bounded, not periodic: no wrapping
+        Momentum mom;
+        s.passes = {SummationDensity{}, EquationOfState{EosType::Isothermal, 1.0, 1.0, 1.0}, mom, Xsph{eps}};
+        s.integrator = integrator;
+        s.timestep.dt = 2e-3;
+        s.box = Box<2>::unbounded();
+        return Simulation<2>(std::move(s));
+    };
+    for (auto integrator : {IntegratorType::LeapFrog, IntegratorType::VelocityVerlet, IntegratorType::RK4}) {
+        Simulation<2> sim = run(integrator, 0.5), plain = run(integrator, 0.0);
+        auto centre = [&] {
+            const auto& q = sim.particles();
+            std::array<double, 2> c{0, 0};
+            double m = 0;
+            for (std::size_t i = 0; i < q.size(); ++i) {
+                m += q.data("mass")[i];
+                for (int d = 0; d < 2; ++d)
+                    c[static_cast<std::size_t>(d)] += q.data("mass")[i] * q.data("position", d)[i];
+            }
+            return std::array<double, 2>{c[0] / m, c[1] / m};
+        };
+        const auto c0 = centre();
+        const auto t0 = sim.totals();
+        double xsphSize = 0;
+        for (int k = 0; k < 25; ++k) {
+            sim.step();
+            plain.step();
+        }
+        double moved = 0; // how far XSPH moved the particles away from the plain drift
+        for (std::size_t i = 0; i < sim.particles().size(); ++i)
+            moved = std::max(moved, std::abs(sim.particles().data("position", 1)[i] - plain.particles().data("position", 1)[i]));
+        for (std::size_t i = 0; i < sim.particles().size(); ++i)
+            xsphSize = std::max(xsphSize, std::abs(sim.particles().data("xsph_correction", 1)[i]));
+        const auto c1 = centre();
+        EXPECT_GT(xsphSize, 1e-3) << integratorName(integrator); // the correction is there ...
+        EXPECT_GT(moved, 0.2 * xsphSize * sim.time()) << integratorName(integrator); // ... and the drift uses it
+        for (int d = 0; d < 2; ++d)
+            EXPECT_NEAR(c1[static_cast<std::size_t>(d)],
+                        c0[static_cast<std::size_t>(d)] + t0.momentum[static_cast<std::size_t>(d)] / t0.mass * sim.time(),
+                        1e-14)
+                << integratorName(integrator) << " axis " << d;
+    }
+}
+
+} // namespace
