@@ -92,6 +92,7 @@ void StressMomentum::run(const PassContext<Dim, Real>& ctx) const {
             ArtificialViscosity pi;
             Real g[Dim];
             Real n;
+            int intN; // n when it is a whole number in 1..8, else 0
             Real dp;
             bool av, as, corrected;
             Acc begin(std::size_t) const { return Acc{}; }
@@ -116,7 +117,16 @@ void StressMomentum::run(const PassContext<Dim, Real>& ctx) const {
                     Pi = pi(vdotx, geo.r2, geo.h, c[i], c[j], rho[i], rho[j]);
                 }
                 Real fn = 0;
-                if (as) fn = std::pow(geo.w / K::W(dp, geo.h), n);
+                if (as) {
+                    const Real f = geo.w / K::W(dp, geo.h);
+                    if (intN > 0) { // f^n by multiplication for a whole n (n = 4: two squarings, no pow)
+                        fn = f;
+                        for (int k = 1; k < intN; ++k)
+                            fn *= f;
+                    } else {
+                        fn = std::pow(f, n);
+                    }
+                }
                 for (int a = 0; a < Dim; ++a) {
                     Real sum = -Pi * grad[a];
                     for (int b = 0; b < Dim; ++b) {
@@ -144,6 +154,8 @@ void StressMomentum::run(const PassContext<Dim, Real>& ctx) const {
         body.as = artificialStress.has_value();
         if (body.as) {
             body.n = Real(artificialStress->exponent);
+            const double e = artificialStress->exponent;
+            body.intN = (e == std::floor(e) && e >= 1 && e <= 8) ? int(e) : 0;
             body.dp = Real(artificialStress->spacing);
         }
         body.corrected = correctedGradient;
