@@ -17,6 +17,7 @@ std::vector<FieldUse> Energy::fields() const {
     if (artificialViscosity || artificialHeat) f.push_back({field::sound_speed, FieldKind::Scalar, false});
     if (viscosity != 0 && viscousForm == ViscousForm::StrainRate)
         f.push_back({field::strain_rate, FieldKind::Tensor, false});
+    if (correctedGradient) f.push_back({field::gradient_correction, FieldKind::Tensor, false});
     return f;
 }
 

@@ -14,6 +14,21 @@
 
 namespace sph {
 
+/// @brief The pair geometry with grad W replaced by the corrected (L_i + L_j)/2 grad_i W_ij (the average keeps the
+/// gradient antisymmetric, so momentum and energy stay conserved).
+template <int Dim, class Real>
+inline PairGeometry<Dim, Real> correctedGeometry(const std::array<const Real*, Dim * Dim>& L, std::size_t i,
+                                                 std::size_t j, const PairGeometry<Dim, Real>& g) {
+    PairGeometry<Dim, Real> c = g;
+    for (int a = 0; a < Dim; ++a) {
+        Real s = 0;
+        for (int b = 0; b < Dim; ++b)
+            s += Real(0.5) * (L[a * Dim + b][i] + L[a * Dim + b][j]) * g.gradW[b];
+        c.gradW[a] = s;
+    }
+    return c;
+}
+
 template <int Dim, class Real>
 struct MomentumBody {
     struct Acc {
@@ -27,12 +42,19 @@ struct MomentumBody {
     std::array<const Real*, Dim> v;
     std::array<const Real*, Dim * Dim> eps;
     std::array<Real*, Dim> acc;
+    std::array<const Real*, Dim * Dim> L; // gradient_correction, when corrected
     ArtificialViscosity pi;
     Real mu;
     Real g[Dim];
-    bool symmetric, av, viscous, morris;
+    bool symmetric, av, viscous, morris, corrected;
     Acc begin(std::size_t) const { return Acc{}; }
     void pair(std::size_t i, std::size_t j, const PairGeometry<Dim, Real>& geo, Acc& a) const {
+        if (corrected)
+            pairWith(i, j, correctedGeometry(L, i, j, geo), a);
+        else
+            pairWith(i, j, geo, a);
+    }
+    void pairWith(std::size_t i, std::size_t j, const PairGeometry<Dim, Real>& geo, Acc& a) const {
         const Real wij = w[i] * w[j];
         const Real wi = symmetric ? w[i] : wij;
         const Real wj = symmetric ? w[j] : wij;
@@ -94,6 +116,10 @@ MomentumBody<Dim, Real> makeMomentumBody(const Momentum& mom, Particles<Dim, Rea
         for (int k = 0; k < Dim * Dim; ++k)
             b.eps[k] = p.data(field::strain_rate, k);
     b.acc = pm.vector(field::acceleration);
+    b.corrected = mom.correctedGradient;
+    if (b.corrected)
+        for (int k = 0; k < Dim * Dim; ++k)
+            b.L[k] = p.data(field::gradient_correction, k);
     b.mu = Real(mom.viscosity);
     for (int d = 0; d < Dim; ++d)
         b.g[d] = Real(mom.bodyForce[static_cast<std::size_t>(d)]);
@@ -112,12 +138,19 @@ struct EnergyBody {
     std::array<const Real*, Dim> v;
     std::array<const Real*, Dim * Dim> eps;
     Real* de;
+    std::array<const Real*, Dim * Dim> L; // gradient_correction, when corrected
     ArtificialViscosity pi;
     ArtificialHeat heat;
     Real mu;
-    bool symmetric, av, viscous, conduct, morris;
+    bool symmetric, av, viscous, conduct, morris, corrected;
     Real begin(std::size_t) const { return Real(0); }
     void pair(std::size_t i, std::size_t j, const PairGeometry<Dim, Real>& g, Real& acc) const {
+        if (corrected)
+            pairWith(i, j, correctedGeometry(L, i, j, g), acc);
+        else
+            pairWith(i, j, g, acc);
+    }
+    void pairWith(std::size_t i, std::size_t j, const PairGeometry<Dim, Real>& g, Real& acc) const {
         const Real P = symmetric ? q[i] + q[j] : (q[i] + q[j]) * w[i] * w[j];
         Real vdotg = 0, vdotx = 0, xdotg = 0;
         for (int d = 0; d < Dim; ++d) {
@@ -182,6 +215,10 @@ EnergyBody<Dim, Real> makeEnergyBody(const Energy& en, Particles<Dim, Real>& pm,
         for (int k = 0; k < Dim * Dim; ++k)
             b.eps[k] = p.data(field::strain_rate, k);
     b.mu = Real(en.viscosity);
+    b.corrected = en.correctedGradient;
+    if (b.corrected)
+        for (int k = 0; k < Dim * Dim; ++k)
+            b.L[k] = p.data(field::gradient_correction, k);
     b.symmetric = en.form == PressureForm::Symmetric;
     return b;
 }

@@ -18,6 +18,7 @@ std::vector<FieldUse> Momentum::fields() const {
         f.push_back({field::strain_rate, FieldKind::Tensor, false});
     if (viscosity != 0 && viscousForm == ViscousForm::Morris && !artificialViscosity)
         f.push_back({field::velocity, FieldKind::Vector, false});
+    if (correctedGradient) f.push_back({field::gradient_correction, FieldKind::Tensor, false});
     return f;
 }
 

@@ -34,6 +34,8 @@ struct Momentum {
     double viscosity = 0.0;                                 ///< dynamic viscosity mu (needs the strain_rate pass)
     std::array<double, 3> bodyForce{0, 0, 0};               ///< acceleration g (first Dim components used)
     ViscousForm viscousForm = ViscousForm::StrainRate;      ///< how the viscous term is discretised
+    /// Use (L_i + L_j)/2 grad_i W_ij, L from the gradient_correction pass (still antisymmetric: momentum conserved).
+    bool correctedGradient = false;
 
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>

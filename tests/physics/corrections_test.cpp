@@ -256,3 +256,49 @@ TEST(Xsph, TheCentreOfMassMovesWithTheTotalMomentumInARun) {
 }
 
 } // namespace
+
+namespace {
+
+// The corrected gradient in the fluid momentum and energy passes: (L_i + L_j)/2 grad_i W_ij is antisymmetric in
+// (i, j), so total momentum is conserved to round-off, and with the same gradient in the energy equation the
+// total energy changes only by the integrator's error: second order in dt for velocity Verlet.
+TEST(GradientCorrection, CorrectedFluidPassesConserveMomentumAndEnergy) {
+    auto run = [](double dt, Totals& before) {
+        SimulationSetup<2> s;
+        s.particles = test::lattice2d(16, 16, 1.0 / 16, 1.0, 1.3, 0.15);
+        auto& p = s.particles;
+        p.addField("internal_energy", FieldKind::Scalar);
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            p.data("internal_energy")[i] = 1.0 + 0.1 * std::sin(2 * M_PI * p.data("position", 1)[i]);
+            p.data("velocity", 0)[i] = 0.1 * std::sin(2 * M_PI * p.data("position", 1)[i]);
+        }
+        s.box = Box<2>::make({0.0, 0.0}, {1.0, 1.0}, {true, true});
+        Momentum mom;
+        mom.artificialViscosity = ArtificialViscosity{};
+        mom.correctedGradient = true;
+        Energy en;
+        en.artificialViscosity = ArtificialViscosity{};
+        en.correctedGradient = true;
+        s.passes = {SummationDensity{}, EquationOfState{EosType::IdealGas, 1.4}, GradientCorrection{}, mom, en};
+        s.integrator = IntegratorType::VelocityVerlet;
+        s.timestep.dt = dt;
+        Simulation<2> sim(std::move(s));
+        before = sim.totals();
+        while (sim.time() < 0.1 - 1e-12)
+            sim.step(0.1 - sim.time());
+        return sim.totals();
+    };
+    Totals t0, t0b;
+    const Totals coarse = run(2e-3, t0), fine = run(1e-3, t0b);
+    const double pScale = t0.mass * 0.1; // m |v|
+    for (int d = 0; d < 2; ++d)
+        EXPECT_LT(std::abs(coarse.momentum[static_cast<std::size_t>(d)] - t0.momentum[static_cast<std::size_t>(d)]),
+                  1e-13 * pScale);
+    const double drift = std::abs(coarse.energy() - t0.energy()), driftFine = std::abs(fine.energy() - t0b.energy());
+    // Measured: |dE| / E = 4.6e-7 (dt = 2e-3) and 1.2e-7 (dt = 1e-3), ratio 3.89.
+    EXPECT_LT(drift, 1e-5 * t0.energy());
+    EXPECT_GT(drift / driftFine, 3.0); // second order: 4
+    EXPECT_LT(drift / driftFine, 5.0);
+}
+
+} // namespace
