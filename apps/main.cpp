@@ -7,7 +7,10 @@
 ///   sph --version
 ///
 /// Exit codes: 0 success; 1 the run failed (a step threw: the last state is written, flagged `failed = 1`);
-/// 2 bad input (command line, scene file, setup, output location).
+/// 2 bad input (command line, scene file, setup, output location); 3 the run became unstable (a health check of the
+/// engine failed: a non-finite value, a particle leaving the domain, an energy jump or a collapsing time step; the
+/// snapshots written before stay as they were, the state reached is appended flagged `failed = 1` when it is finite);
+/// 130 interrupted.
 #include <CLI/CLI.hpp>
 #include <omp.h>
 #include <unistd.h>
@@ -44,6 +47,7 @@ namespace {
 
 constexpr int kExitFailed = 1;
 constexpr int kExitBadInput = 2;
+constexpr int kExitUnstable = 3;
 constexpr int kExitInterrupted = 130; // 128 + SIGINT, the shell convention
 
 volatile std::sig_atomic_t g_stop = 0;
@@ -154,7 +158,7 @@ std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
 }
 
 const char* hsymName(HSymmetrisation h) {
-    constexpr const char* names[] = {"arithmetic_mean", "harmonic_mean", "min", "max", "averaged_kernel"};
+    constexpr const char* names[] = {"arithmetic_mean", "harmonic_mean", "min", "max", "averaged_kernel", "none"};
     return names[static_cast<int>(h)];
 }
 
@@ -252,6 +256,7 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     const auto& riemann = scene.verification.riemann;
 
     std::int64_t lastSnapshotStep = -1;
+    double lastSnapshotTime = 0;
     double ioSeconds = 0;
     auto snapshot = [&](bool failed) {
         const auto t0 = std::chrono::steady_clock::now();
@@ -265,6 +270,7 @@ int runScene(const Scene& scene, const RunOptions& opt) {
         }
         if (failed) writer->writeSnapshotAttribute("failed", 1);
         lastSnapshotStep = sim->stepCount();
+        lastSnapshotTime = sim->time();
         ioSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         progress.line(fmt("snapshot %zu: step %lld t=%.6g%s", writer->snapshotCount() - 1,
                           static_cast<long long>(sim->stepCount()), sim->time(), failed ? " (failed state)" : ""));
@@ -320,6 +326,27 @@ int runScene(const Scene& scene, const RunOptions& opt) {
         maxDt = std::min(maxDt, nextOutput() - t);
         try {
             dt = sim->step(maxDt);
+        } catch (const HealthCheckFailed& e) {
+            // The snapshots already written are good states; append the state reached only when it is finite, so
+            // that every grid of the XDMF holds readable data.
+            progress.clear();
+            const std::size_t good = writer->snapshotCount() - 1;
+            const long long goodStep = static_cast<long long>(lastSnapshotStep);
+            const double goodTime = lastSnapshotTime;
+            std::string reached = "; the state reached holds non-finite values and is not written";
+            if (e.stateFinite()) {
+                try {
+                    snapshot(true);
+                    reached =
+                        fmt("; the state reached is snapshot %zu (attribute failed = 1)", writer->snapshotCount() - 1);
+                } catch (const std::exception& w) {
+                    reached = std::string("; the state reached could not be written: ") + w.what();
+                }
+            }
+            std::fprintf(stderr, "sph: error: %s became unstable: %s\n", scene.name.c_str(), e.what());
+            std::fprintf(stderr, "sph: the last good state is snapshot %zu (step %lld, t = %.9g) of %s%s\n", good,
+                         goodStep, goodTime, h5.string().c_str(), reached.c_str());
+            return kExitUnstable;
         } catch (const std::exception& e) {
             progress.clear();
             std::string saved;

@@ -6,8 +6,12 @@
 
 #include "physics/force_bodies.hpp"
 #include <cmath>
+#include <cstdio>
+#include <omp.h>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace sph {
 
@@ -30,6 +34,15 @@ std::string join(const std::set<std::string>& names) {
     return s;
 }
 
+// The health checks' O(N) loops run in parallel from this many particles on (below it a team costs more than the loop).
+constexpr std::int64_t kParallelChecks = 4096;
+
+std::string formatValue(double v, int digits = 6) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    return buf;
+}
+
 template <class P>
 double passViscosity(const P& p) {
     if constexpr (requires { p.viscosity; }) return p.viscosity;
@@ -43,6 +56,7 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
     : setup_(std::move(setup)), particles_(std::move(setup_.particles)) {
     setup_.particles = Particles<Dim, Real>(0);
     setup_.timestep.validate();
+    setup_.health.validate();
     for (const char* f : {"mass", "smoothing_length"})
         if (!particles_.hasField(f))
             throw InvalidArgument(std::string("simulation: the initial particles must set '") + f + "'");
@@ -64,7 +78,7 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
         std::visit(
             [&](const auto& pass) {
                 using P = std::decay_t<decltype(pass)>;
-                if constexpr (std::is_same_v<P, EquationOfState>) pass.validate();
+                if constexpr (std::is_same_v<P, EquationOfState> || std::is_same_v<P, ParticleShifting>) pass.validate();
                 mu = std::max(mu, passViscosity(pass));
                 const auto uses = pass.fields();
                 for (const auto& u : uses) {
@@ -96,6 +110,8 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
             },
             setup_.passes[k]);
     }
+    if (available.count(std::string(field::xsph_correction)) && available.count(std::string(field::shifting_velocity)))
+        throw InvalidArgument("the passes 'xsph' and 'particle_shifting' both correct the drift velocity; use one");
 
     const double kappa = visitKernel<Dim>(setup_.kernel, [](auto k) { return decltype(k)::kappa; });
     double skin = setup_.verletSkin;
@@ -148,8 +164,16 @@ void Simulation<Dim, Real>::evaluate() {
     ++evaluations_;
 }
 
+void HealthChecks::validate() const {
+    if (!(energyJump >= 0))
+        throw InvalidArgument("health.energy_jump = " + formatValue(energyJump) + ": must be >= 0 (0 = off)");
+    if (!(dtCollapse >= 0 && dtCollapse < 1))
+        throw InvalidArgument("health.dt_collapse = " + formatValue(dtCollapse) + ": must be in [0, 1) (0 = off)");
+}
+
 template <int Dim, class Real>
 void Simulation<Dim, Real>::invalidate() {
+    scanCurrent_ = false;
     impl_->integrator.reset();
     evaluate();
     ratesCurrent_ = true;
@@ -158,6 +182,7 @@ void Simulation<Dim, Real>::invalidate() {
 template <int Dim, class Real>
 void Simulation<Dim, Real>::synchronise() {
     if (ratesCurrent_) return; // the last evaluation was at exactly this state
+    scanCurrent_ = false;      // the derived fields (sound speed) change
     const auto y = integrand();
     std::vector<AlignedVector<Real>> saved;
     for (const auto* group : {&y.positions, &y.others})
@@ -177,10 +202,13 @@ Integrand<Real> Simulation<Dim, Real>::integrand() {
     Integrand<Real> y;
     y.n = particles_.size() - setup_.boundaryCount; // boundary particles sit at the end and are never advanced
     auto& p = particles_;
-    const bool xsph = p.hasField(field::xsph_correction);
+    // The drift correction: XSPH's or particle shifting's (the constructor allows one of the two).
+    const std::string_view drift = p.hasField(field::xsph_correction)     ? field::xsph_correction
+                                   : p.hasField(field::shifting_velocity) ? field::shifting_velocity
+                                                                          : std::string_view{};
     for (int d = 0; d < Dim; ++d)
         y.positions.push_back({p.data(field::position, d), p.data(field::velocity, d),
-                               xsph ? p.data(field::xsph_correction, d) : nullptr});
+                               drift.empty() ? nullptr : p.data(drift, d)});
     if (p.hasField(field::acceleration))
         for (int d = 0; d < Dim; ++d)
             y.others.push_back({p.data(field::velocity, d), p.data(field::acceleration, d)});
@@ -228,69 +256,304 @@ void Simulation<Dim, Real>::sortStore() {
 
 template <int Dim, class Real>
 double Simulation<Dim, Real>::proposedDt() const {
+    if (setup_.timestep.mode != TimeStepMode::Adaptive) return policyDt(StepLimit{});
+    return policyDt(scanCurrent_ && scan_.limit.step >= 0 ? scan_.limit : scan(true).limit);
+}
+
+template <int Dim, class Real>
+double Simulation<Dim, Real>::policyDt(const StepLimit& limit) const {
     const auto& ts = setup_.timestep;
     double dt = ts.dt;
-    if (ts.mode == TimeStepMode::Adaptive) {
-        const auto& p = particles_;
-        const std::size_t n = p.size() - setup_.boundaryCount; // fixed boundary particles do not limit the step
-        const Real* h = p.data(field::smoothing_length);
-        const auto v = p.vector(field::velocity);
-        const Real* c = p.hasField(field::sound_speed) ? p.data(field::sound_speed) : nullptr;
-        const bool hasA = p.hasField(field::acceleration);
-        std::array<const Real*, Dim> a{};
-        if (hasA) a = p.vector(field::acceleration);
-        const Real* rho = p.hasField(field::density) ? p.data(field::density) : nullptr;
-        double best = std::numeric_limits<double>::infinity();
-        for (std::size_t i = 0; i < n; ++i) {
+    if (ts.mode == TimeStepMode::Adaptive) dt = std::isfinite(limit.dt) ? limit.dt : ts.dt;
+    if (setup_.integrator == IntegratorType::AdaptiveRK && impl_->integrator.suggestedDt() > 0)
+        dt = std::min(dt, impl_->integrator.suggestedDt());
+    return std::clamp(dt, ts.dtMin, ts.dtMax);
+}
+
+// The stable-step estimate is needed every step in adaptive mode; with a fixed step it only explains a failure, so it
+// is refreshed every 16 steps (its cost, two square roots and a division per particle, is then negligible).
+template <int Dim, class Real>
+bool Simulation<Dim, Real>::limitDue() const {
+    return setup_.timestep.mode == TimeStepMode::Adaptive || steps_ % 16 == 0;
+}
+
+// One pass over the particles after each step (the memory traffic of the finiteness check alone): the lowest particle
+// with a non-finite value in any field, the energies (as totals()), the fastest particle, and when asked the time-step
+// policy's limits over the moving particles (fixed boundary particles do not limit the step). Per-thread partials are
+// combined in thread order, minima and maxima with ties to the lowest index: the result does not depend on scheduling.
+template <int Dim, class Real>
+typename Simulation<Dim, Real>::Scan Simulation<Dim, Real>::scan(bool withLimit) const {
+    const auto& p = particles_;
+    const auto& ts = setup_.timestep;
+    const std::size_t n = p.size(), moving = n - setup_.boundaryCount;
+    std::vector<const Real*> columns;
+    for (const auto& name : p.fieldNames())
+        for (int c = 0; c < componentCount(p.kind(name), Dim); ++c)
+            columns.push_back(p.data(name, c));
+    const std::size_t ncol = columns.size();
+    const Real* m = p.data(field::mass);
+    const Real* h = p.data(field::smoothing_length);
+    const auto v = p.vector(field::velocity);
+    const Real* c = p.hasField(field::sound_speed) ? p.data(field::sound_speed) : nullptr;
+    const Real* e = p.hasField(field::internal_energy) ? p.data(field::internal_energy) : nullptr;
+    const Real* rho = p.hasField(field::density) ? p.data(field::density) : nullptr;
+    const bool hasA = p.hasField(field::acceleration);
+    std::array<const Real*, Dim> a{};
+    if (hasA) a = p.vector(field::acceleration);
+    const double mu = impl_->viscosity;
+    constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
+    struct Partial {
+        double kinetic = 0, internal = 0, acoustic = 0, v2max = -1, dt = std::numeric_limits<double>::infinity();
+        std::size_t bad = none, fastest = none, limiting = none;
+        int kind = 0;
+    };
+    const int threads = omp_get_max_threads();
+    const bool parallel = static_cast<std::int64_t>(n) >= kParallelChecks;
+    std::vector<Partial> parts(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads) if (parallel)
+    {
+        Partial q;
+#pragma omp for schedule(static)
+        for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(n); ++ii) {
+            const auto i = static_cast<std::size_t>(ii);
+            if (q.bad == none)
+                for (std::size_t f = 0; f < ncol; ++f)
+                    if (!std::isfinite(columns[f][i])) q.bad = i;
             double v2 = 0, a2 = 0;
             for (int d = 0; d < Dim; ++d) {
                 v2 += double(v[d][i]) * v[d][i];
                 if (hasA) a2 += double(a[d][i]) * a[d][i];
             }
+            q.kinetic += 0.5 * double(m[i]) * v2;
+            if (e) q.internal += double(m[i]) * e[i];
+            if (c) q.acoustic += 0.5 * double(m[i]) * double(c[i]) * c[i];
+            if (v2 > q.v2max) q.v2max = v2, q.fastest = i;
+            if (!withLimit || i >= moving) continue;
+            // The expressions of the policy (integrators/time_step.hpp), in the same order as always.
             const double hi = h[i];
             const double speed = (c ? double(c[i]) : 0.0) + std::sqrt(v2);
-            if (speed > 0) best = std::min(best, ts.cfl * hi / speed);
-            if (a2 > 0) best = std::min(best, ts.force * std::sqrt(hi / std::sqrt(a2)));
-            if (impl_->viscosity > 0 && rho)
-                best = std::min(best, ts.viscous * double(rho[i]) * hi * hi / impl_->viscosity);
+            auto take = [&](double dt, int kind) {
+                if (dt < q.dt) q.dt = dt, q.limiting = i, q.kind = kind;
+            };
+            if (speed > 0) take(ts.cfl * hi / speed, 1);
+            if (a2 > 0) take(ts.force * std::sqrt(hi / std::sqrt(a2)), 2);
+            if (mu > 0 && rho) take(ts.viscous * double(rho[i]) * hi * hi / mu, 3);
         }
-        dt = std::isfinite(best) ? best : ts.dt;
+        parts[static_cast<std::size_t>(omp_get_thread_num())] = q;
     }
-    if (setup_.integrator == IntegratorType::AdaptiveRK && impl_->integrator.suggestedDt() > 0)
-        dt = std::min(dt, impl_->integrator.suggestedDt());
-    return std::clamp(dt, ts.dtMin, ts.dtMax);
+    Scan s;
+    double kinetic = 0, internal = 0, acoustic = 0, v2max = -1;
+    std::size_t bad = none, fastest = none, limiting = none;
+    int kind = 0;
+    for (const Partial& q : parts) { // static schedule: thread k holds a lower index range than thread k + 1
+        kinetic += q.kinetic, internal += q.internal, acoustic += q.acoustic;
+        if (bad == none) bad = q.bad;
+        if (q.v2max > v2max) v2max = q.v2max, fastest = q.fastest;
+        if (q.dt < s.limit.dt) s.limit.dt = q.dt, limiting = q.limiting, kind = q.kind;
+    }
+    s.energy = kinetic + internal;
+    s.scale = kinetic + std::abs(internal) + acoustic;
+    s.vmax = std::sqrt(std::max(v2max, 0.0));
+    s.nonFinite = bad == none ? -1 : static_cast<std::int64_t>(bad);
+    if (fastest != none) s.fastestId = p.ids()[fastest];
+    if (withLimit) s.limit.step = steps_;
+    if (limiting != none) s.limit.id = p.ids()[limiting];
+    s.limit.kind = kind == 1 ? "CFL" : kind == 2 ? "force" : kind == 3 ? "viscous" : "";
+    return s;
+}
+
+template <int Dim, class Real>
+std::string Simulation<Dim, Real>::at() const {
+    return "step " + std::to_string(steps_) + " (t = " + formatValue(time_) + ")";
+}
+
+// What most likely broke the run: the step taken against the policy's stable-step estimate (CFL, force, viscous
+// limits with the policy's factors) of the initial state and the latest one before the failing step. The factors
+// (C_cfl = 0.3 by default) leave a margin: a step up to 2x the estimate is usually still stable.
+template <int Dim, class Real>
+std::string Simulation<Dim, Real>::likelyCause() const {
+    if (!(stepDt_ > 0)) return "the initial state is inconsistent (check the particles' fields and the passes)";
+    const StepLimit& first = firstLimit_;
+    const StepLimit& now = stepLimit_;
+    const bool hasFirst = first.id >= 0, hasNow = now.id >= 0 && now.step > 0;
+    if (!hasFirst && !hasNow) return "no stable-step estimate could be formed (no particle moves or has a sound speed)";
+    const double r0 = hasFirst ? stepDt_ / first.dt : 0, r1 = hasNow ? stepDt_ / now.dt : 0;
+    auto limit = [](const StepLimit& l) {
+        return formatValue(l.dt) + " (the " + l.kind + " limit of particle id " + std::to_string(l.id) + ")";
+    };
+    const std::string when = now.step == steps_ ? "at the start of this step" : "at step " + std::to_string(now.step);
+    const std::string estimates =
+        (hasFirst ? formatValue(r0, 2) + "x the stable-step estimate of the initial state, " + limit(first) : "") +
+        (hasFirst && hasNow ? ", and " : "") +
+        (hasNow
+             ? formatValue(r1, 2) + "x " + (hasFirst ? "that " : "the stable-step estimate ") + when + ", " + limit(now)
+             : "");
+    // An adaptive step follows the current estimate; only dt_min can hold it above.
+    const bool adaptive = setup_.timestep.mode == TimeStepMode::Adaptive;
+    const std::string dt = "the time step dt = " + formatValue(stepDt_) + " is " + estimates;
+    if ((adaptive ? r1 : std::max(r0, r1)) > 2)
+        return dt + (adaptive ? ": time_step.dt_min holds it there; lower time_step.dt_min"
+                              : ": lower time_step.dt or use time_step.mode = \"adaptive\"");
+    return dt + "; within the 2x margin of the policy's safety factors that is not the likely cause: check the initial "
+                "state (overlapping particles, a discontinuity without artificial viscosity), the boundaries, and the "
+                "kernel and density form (README.md, Stability)";
 }
 
 template <int Dim, class Real>
 double Simulation<Dim, Real>::step(double maxDt) {
     if (!(maxDt > 0)) throw InvalidArgument("Simulation::step: maxDt must be > 0, got " + std::to_string(maxDt));
     sortStore();
-    const double dt = std::min(proposedDt(), maxDt);
+    if (!scanCurrent_) {
+        scan_ = scan(limitDue());
+        scanCurrent_ = true;
+        if (scan_.nonFinite >= 0) throwNonFinite(static_cast<std::size_t>(scan_.nonFinite));
+    }
+    const Scan before = scan_;
+    const auto& health = setup_.health;
+    if (before.limit.step >= 0) stepLimit_ = before.limit;
+    const double policy = policyDt(before.limit);
+    if (steps_ == 0) firstDt_ = policy, firstLimit_ = before.limit;
+    const bool adaptiveRK = setup_.integrator == IntegratorType::AdaptiveRK;
+    const bool varies = setup_.timestep.mode == TimeStepMode::Adaptive || adaptiveRK;
+    auto collapse = [&](double dt, bool beforeStep) {
+        if (!varies || !(health.dtCollapse > 0) || !(dt < health.dtCollapse * firstDt_)) return;
+        throw HealthCheckFailed(
+            HealthCheckFailed::Cause::DtCollapse,
+            at() + ": the time step collapsed to " + formatValue(dt) + ", " + formatValue(dt / firstDt_, 2) +
+                " of the first step " + formatValue(firstDt_) +
+                " (bound health.dt_collapse = " + formatValue(health.dtCollapse) + "); " +
+                (adaptiveRK ? "adaptive_rk's error control keeps shortening it; " : "") + "the stable-step estimate " +
+                formatValue(stepLimit_.dt) + " is set by the " + stepLimit_.kind + " limit of particle id " +
+                std::to_string(stepLimit_.id) + describeParticle(stepLimit_.id) +
+                ": the step is chasing a blow-up (particles about to overlap, a pressure or sound speed running away); "
+                "check the scene where that particle is. The state is that " +
+                (beforeStep ? "before this step" : "after this step"));
+    };
+    collapse(policy, true);
+    const double dt = std::min(policy, maxDt);
+    stepDt_ = dt;
     const auto y = integrand();
-    const double taken = impl_->integrator.step(
-        y, dt, ratesCurrent_, [this] { evaluate(); }, [this] { wrapPositions(); });
+    double taken = 0;
+    try {
+        taken = impl_->integrator.step(
+            y, dt, ratesCurrent_,
+            [this] {
+                try {
+                    evaluate();
+                } catch (const InvalidState&) {
+                    checkPositions(); // the search rejects bad positions: name the particle and the likely cause
+                    throw;
+                }
+            },
+            [this] { wrapPositions(); });
+    } catch (const HealthCheckFailed&) {
+        throw;
+    } catch (const Error& e) {
+        throw HealthCheckFailed(HealthCheckFailed::Cause::Other, "during step " + std::to_string(steps_ + 1) +
+                                                                     " (from t = " + formatValue(time_) +
+                                                                     "): " + e.what() + "; " + likelyCause());
+    }
     time_ += taken;
     ++steps_;
     ratesCurrent_ = impl_->integrator.ratesCurrentAfterStep();
-    checkFinite();
+    scan_ = scan(limitDue());
+    scanCurrent_ = true;
+    if (scan_.nonFinite >= 0) throwNonFinite(static_cast<std::size_t>(scan_.nonFinite));
+    checkEnergy(before, scan_);
+    if (adaptiveRK && taken < dt) collapse(taken, false);
     return taken;
 }
 
 template <int Dim, class Real>
-void Simulation<Dim, Real>::checkFinite() const {
+std::string Simulation<Dim, Real>::describeParticle(std::int64_t id) const {
+    const auto& p = particles_;
+    const auto ids = p.ids();
+    const auto it = std::find(ids.begin(), ids.end(), id);
+    if (it == ids.end()) return "";
+    const auto i = static_cast<std::size_t>(it - ids.begin());
+    double v2 = 0, a2 = 0;
+    const bool hasA = p.hasField(field::acceleration);
+    for (int d = 0; d < Dim; ++d) {
+        v2 += double(p.data(field::velocity, d)[i]) * p.data(field::velocity, d)[i];
+        if (hasA) a2 += double(p.data(field::acceleration, d)[i]) * p.data(field::acceleration, d)[i];
+    }
+    std::string s =
+        " (h = " + formatValue(p.data(field::smoothing_length)[i]) + ", |v| = " + formatValue(std::sqrt(v2));
+    if (p.hasField(field::sound_speed)) s += ", c = " + formatValue(p.data(field::sound_speed)[i]);
+    if (hasA) s += ", |a| = " + formatValue(std::sqrt(a2));
+    return s + ")";
+}
+
+// After the neighbour search rejected the positions: finite positions and smoothing lengths, and particles inside the
+// box on its bounded non-periodic axes. Throws naming the lowest offending particle (the one the search names too);
+// returns if there is none (the search failed for another reason).
+template <int Dim, class Real>
+void Simulation<Dim, Real>::checkPositions() const {
+    const auto& p = particles_;
+    const auto& box = setup_.box;
+    const Real* h = p.data(field::smoothing_length);
+    const auto x = p.positions();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const std::string who = "during step " + std::to_string(steps_ + 1) + " (from t = " + formatValue(time_) +
+                                "): particle id " + std::to_string(p.ids()[i]);
+        if (!(h[i] > 0 && std::isfinite(h[i])))
+            throw HealthCheckFailed(std::isfinite(h[i]) ? HealthCheckFailed::Cause::Other
+                                                        : HealthCheckFailed::Cause::NonFinite,
+                                    who + " has smoothing_length " + formatValue(h[i]) +
+                                        " (it must be positive and finite); " + likelyCause());
+        for (int d = 0; d < Dim; ++d) {
+            const Real xd = x[d][i];
+            if (!std::isfinite(xd))
+                throw HealthCheckFailed(HealthCheckFailed::Cause::NonFinite, who + " has a non-finite position (axis " +
+                                                                                 std::to_string(d) + "); " +
+                                                                                 likelyCause());
+            if (!box.periodic[d] && box.bounded(d) && !(xd >= box.lo[d] && xd <= box.hi[d]))
+                throw HealthCheckFailed(HealthCheckFailed::Cause::Domain,
+                                        who + " left the domain: position[" + std::to_string(d) +
+                                            "] = " + formatValue(xd) + " is outside [" + formatValue(box.lo[d]) + ", " +
+                                            formatValue(box.hi[d]) + "] (a non-periodic axis); " + likelyCause() +
+                                            ". (If particles may leave, enlarge [domain] or make the axis open)");
+        }
+    }
+}
+
+template <int Dim, class Real>
+void Simulation<Dim, Real>::checkEnergy(const Scan& before, const Scan& after) const {
+    const double bound = setup_.health.energyJump;
+    if (!(bound > 0) || !(before.scale > 0)) return;
+    const double jump = std::abs(after.energy - before.energy) / before.scale;
+    if (!(jump > bound)) return;
+    throw HealthCheckFailed(HealthCheckFailed::Cause::EnergyJump,
+                            at() + ": the total energy (kinetic + internal) jumped from " + formatValue(before.energy) +
+                                " to " + formatValue(after.energy) + " in one step, " + formatValue(jump, 2) +
+                                " of the energy scale " + formatValue(before.scale) +
+                                " (bound health.energy_jump = " + formatValue(bound) +
+                                "); the fastest particle is id " + std::to_string(after.fastestId) +
+                                describeParticle(after.fastestId) + "; " + likelyCause());
+}
+
+template <int Dim, class Real>
+void Simulation<Dim, Real>::throwNonFinite(std::size_t i) const {
     const auto& p = particles_;
     for (const auto& name : p.fieldNames()) {
         const int comps = componentCount(p.kind(name), Dim);
         for (int c = 0; c < comps; ++c) {
-            const auto values = p.component(name, c);
-            for (std::size_t i = 0; i < values.size(); ++i)
-                if (!std::isfinite(values[i]))
-                    throw InvalidState("step " + std::to_string(steps_) + " (t = " + std::to_string(time_) +
-                                       "): particle id " + std::to_string(p.ids()[i]) + " has a non-finite " + name +
-                                       "; the time step may be too large (try time_step.mode = \"adaptive\" or a "
-                                       "smaller dt) or the initial state inconsistent");
+            const Real value = p.data(name, c)[i];
+            if (std::isfinite(value)) continue;
+            throw HealthCheckFailed(HealthCheckFailed::Cause::NonFinite,
+                                    at() + ": particle id " + std::to_string(p.ids()[i]) + " has a non-finite " + name +
+                                        (comps > 1 ? "[" + std::to_string(c) + "]" : "") + " (" + formatValue(value) +
+                                        "); " + likelyCause());
         }
     }
+    throw HealthCheckFailed(HealthCheckFailed::Cause::NonFinite,
+                            at() + ": particle " + std::to_string(i) + " has a non-finite value; " + likelyCause());
+}
+
+template <int Dim, class Real>
+void Simulation<Dim, Real>::checkFinite() const {
+    const Scan s = scan(false);
+    if (s.nonFinite >= 0) throwNonFinite(static_cast<std::size_t>(s.nonFinite));
 }
 
 template <int Dim, class Real>

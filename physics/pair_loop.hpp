@@ -19,8 +19,11 @@
 
 namespace sph {
 
-/// @brief How a pair with different smoothing lengths is given one kernel (Liu & Liu 2003, sec. 4.4.4).
-enum class HSymmetrisation { ArithmeticMean, HarmonicMean, Min, Max, AveragedKernel };
+/// @brief How a pair with different smoothing lengths is given one kernel (Liu & Liu 2003, sec. 4.4.4). None is the
+/// unsymmetrised gather form, row i using W(r, h_i): then W_ij != W_ji, the pair forces are no longer equal and
+/// opposite and total momentum is not conserved (tests/physics/stability_test.cpp shows it); it exists to show why the
+/// others do.
+enum class HSymmetrisation { ArithmeticMean, HarmonicMean, Min, Max, AveragedKernel, None };
 
 /// @brief Everything a pass may need about pair (i, j): dx = x_i - x_j (minimum image), r = |dx|, the symmetrised
 /// kernel W_ij, dW_ij/dr, the gradient grad_i W_ij = dW/dr dx / r, and h_ij.
@@ -54,6 +57,8 @@ inline Real symmetricH(HSymmetrisation s, Real hi, Real hj) {
         return hi < hj ? hi : hj;
     case HSymmetrisation::Max:
         return hi > hj ? hi : hj;
+    case HSymmetrisation::None:
+        return hi; // gather: particle i's own h
     default:
         return Real(0.5) * (hi + hj); // arithmetic mean; also the h_ij the averaged kernel reports
     }

@@ -25,4 +25,36 @@ grep -q "kernal" "$work/bad.err" || fail "the error does not name the key: $(cat
 
 "$sph" list | grep -q shock_tube_liu || fail "sph list does not show shock_tube_liu"
 "$sph" info sod_shock_tube --set time_step.cfl=0.2 | grep -q "particles" || fail "sph info prints no particle count"
+
+# A time step 6x the stable-step estimate: the run blows up, a health check of the engine stops it with exit code 3
+# and the cause named, and the snapshots written before stay readable (h5py; every dataset the XDMF names exists).
+"$sph" run shock_tube_liu --out "$work/unstable" --quiet --set time_step.dt=0.02 --set output.interval=0.02 \
+  2>"$work/unstable.err"
+rc=$?
+[ $rc -eq 3 ] || fail "an unstable run should exit 3, got $rc: $(cat "$work/unstable.err")"
+for text in "became unstable" "the total energy" "particle id" "lower time_step.dt" \
+  "the last good state is snapshot 1 (step 1, t = 0.02)"; do
+  grep -qF "$text" "$work/unstable.err" || fail "the unstable run's message lacks '$text': $(cat "$work/unstable.err")"
+done
+if [ -x /usr/bin/python3 ] && /usr/bin/python3 -c 'import h5py, numpy' 2>/dev/null; then
+  /usr/bin/python3 - "$work/unstable" <<'EOF' || fail "the unstable run's output is not readable as expected"
+import re, sys
+import h5py, numpy as np
+d = sys.argv[1]
+with h5py.File(d + "/run.h5", "r") as f:
+    snaps = sorted(f["snapshots"])
+    assert len(snaps) == 3, snaps                      # t = 0, the last good state (t = 0.02), the failed state
+    good = f["snapshots"][snaps[1]]
+    assert "failed" not in good.attrs and abs(good.attrs["time"] - 0.02) < 1e-12, dict(good.attrs)
+    for name, data in good.items():
+        if isinstance(data, h5py.Dataset):
+            assert np.all(np.isfinite(data[...])), name
+    assert f["snapshots"][snaps[2]].attrs["failed"] == 1
+    paths = re.findall(r"run\.h5:(/[^<]+)</DataItem>", open(d + "/run.xmf").read())
+    assert any(p.startswith("/snapshots/" + snaps[1] + "/") for p in paths)
+    for p in paths:
+        assert p in f, p
+EOF
+fi
+
 echo "sph command: all checks passed"
