@@ -2,9 +2,6 @@
 
 #include <algorithm>
 
-#include "physics/force_bodies.hpp"
-
-#include "physics/force_bodies.hpp"
 #include <cmath>
 #include <cstdio>
 #include <omp.h>
