@@ -1,14 +1,16 @@
 #include "engine/simulation.hpp"
 
-#include <algorithm>
+#include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <omp.h>
 #include <set>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "physics/force_bodies.hpp"
 
 namespace sph {
 
