@@ -62,6 +62,7 @@ if(SPH_BUILD_BENCH)
     add_executable(sph_bench ${SPH_BENCH_SOURCES})
     target_link_libraries(sph_bench PRIVATE sph::sph benchmark::benchmark)
     target_compile_options(sph_bench PRIVATE -Wall -Wextra -Wpedantic)
+    target_compile_definitions(sph_bench PRIVATE SPH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}") # the built-in scenes
     if(nanoflann_FOUND)
         target_link_libraries(sph_bench PRIVATE nanoflann::nanoflann)
         target_compile_definitions(sph_bench PRIVATE SPH_HAVE_NANOFLANN=1)

@@ -6,9 +6,14 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
+#include <memory>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "engine/simulation.hpp"
+#include "scenes/scene.hpp"
 
 namespace {
 
@@ -78,29 +83,59 @@ void finish(SimulationSetup<Dim>& s) {
     s.timestep.dt = 0.05 * hmin / 1.2;
 }
 
+/// Times sim.step(). A run that reaches endTime (an evolving scene) starts again from the setup, untimed.
+template <int Dim>
+void timeSteps(benchmark::State& state, const SimulationSetup<Dim>& setup,
+               double endTime = std::numeric_limits<double>::infinity()) {
+    auto start = [&] {
+        auto s = std::make_unique<Simulation<Dim>>(setup);
+        for (int k = 0; k < 2; ++k)
+            s->step(); // warm-up: buffers reach their size, pages are touched
+        return s;
+    };
+    auto sim = start();
+    double pairs = 0; // neighbour pairs x evaluations, step by step (the list changes as the flow evolves)
+    for (auto _ : state) {
+        if (sim->time() >= endTime) {
+            state.PauseTiming();
+            sim = start();
+            state.ResumeTiming();
+        }
+        const auto e = sim->evaluations();
+        sim->step();
+        pairs += double(sim->pairCount()) * double(sim->evaluations() - e);
+    }
+    const double steps = double(state.iterations());
+    state.counters["particle-steps/s"] =
+        benchmark::Counter(double(sim->particles().size()) * steps, benchmark::Counter::kIsRate);
+    // Three pair passes (density, momentum, energy) per evaluation.
+    state.counters["pair-interactions/s"] = benchmark::Counter(3.0 * pairs, benchmark::Counter::kIsRate);
+    state.counters["nb/particle"] = double(sim->pairCount()) / double(sim->particles().size());
+    state.counters["threads"] = omp_get_max_threads();
+}
+
 template <int Dim>
 void runSteps(benchmark::State& state, SimulationSetup<Dim> setup, bool fuse = true) {
     finish(setup);
     setup.fusePasses = fuse;
-    Simulation<Dim> sim(std::move(setup));
-    for (int k = 0; k < 2; ++k)
-        sim.step(); // warm-up: buffers reach their size, pages are touched
-    const auto e0 = sim.evaluations();
-    for (auto _ : state)
-        sim.step();
-    const double steps = double(state.iterations());
-    const double evals = double(sim.evaluations() - e0);
-    state.counters["particle-steps/s"] =
-        benchmark::Counter(double(sim.particles().size()) * steps, benchmark::Counter::kIsRate);
-    // Three pair passes (density, momentum, energy) per evaluation.
-    state.counters["pair-interactions/s"] =
-        benchmark::Counter(3.0 * double(sim.pairCount()) * evals, benchmark::Counter::kIsRate);
-    state.counters["nb/particle"] = double(sim.pairCount()) / double(sim.particles().size());
-    state.counters["threads"] = omp_get_max_threads();
+    timeSteps(state, setup);
+}
+
+/// The built-in Sedov-Taylor scene (scenes/sedov_3d.toml) on an n^3 lattice, n = round(cbrt(N)), the energy into
+/// the 32 central particles as in the scene: every pass, the kd-tree search and the adaptive leap-frog of the file.
+SimulationSetup<3> sedov3d(std::size_t count) {
+    const int n = std::max(4, static_cast<int>(std::lround(std::cbrt(double(count)))));
+    const std::vector<std::string> sets{"particles.0.spacing=" + std::to_string(1.0 / n),
+                                        "particles.0.energy_deposit.radius=" + std::to_string(1.92 / n)};
+    return buildSetup<3>(loadScene(std::string(SPH_SOURCE_DIR) + "/scenes/sedov_3d.toml", sets));
 }
 
 void BM_Step_Tube1D(benchmark::State& state) {
     runSteps<1>(state, tube(static_cast<std::size_t>(state.range(0))));
+}
+// One step of the Sedov blast, the gas scene by which sph's whole-step speed is compared with other SPH codes.
+void BM_Step_Sedov3D(benchmark::State& state) {
+    timeSteps<3>(state, sedov3d(static_cast<std::size_t>(state.range(0))), 0.05); // the scene's end_time
 }
 void BM_Step_Lattice3D(benchmark::State& state) {
     runSteps<3>(state, lattice3d(static_cast<std::size_t>(state.range(0))));
@@ -126,5 +161,9 @@ BENCHMARK(BM_Step_Tube1D)->Apply(stepSizes);
 BENCHMARK(BM_Step_Lattice3D)->Apply(stepSizes);
 BENCHMARK(BM_Step_Tube1D_Unfused)->Apply(stepSizes);
 BENCHMARK(BM_Step_Lattice3D_Unfused)->Apply(stepSizes);
+BENCHMARK(BM_Step_Sedov3D)->Apply([](benchmark::internal::Benchmark* b) {
+    const char* small = std::getenv("SPH_BENCH_SMALL");
+    b->Arg(small && small[0] == '1' ? 2000 : 1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+});
 
 } // namespace

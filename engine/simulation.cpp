@@ -77,7 +77,8 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
         std::visit(
             [&](const auto& pass) {
                 using P = std::decay_t<decltype(pass)>;
-                if constexpr (std::is_same_v<P, EquationOfState> || std::is_same_v<P, ParticleShifting>) pass.validate();
+                if constexpr (std::is_same_v<P, EquationOfState> || std::is_same_v<P, ParticleShifting>)
+                    pass.validate();
                 mu = std::max(mu, passViscosity(pass));
                 const auto uses = pass.fields();
                 for (const auto& u : uses) {

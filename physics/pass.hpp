@@ -9,6 +9,7 @@
 #include "physics/equation_of_state.hpp"
 #include "physics/gradient_correction.hpp"
 #include "physics/momentum.hpp"
+#include "physics/particle_shifting.hpp"
 #include "physics/reconstructed_density.hpp"
 #include "physics/smoothing_length.hpp"
 #include "physics/strain_rate.hpp"
@@ -19,7 +20,7 @@ namespace sph {
 
 using Pass = std::variant<SummationDensity, NormalisedDensity, ContinuityDensity, ReconstructedDensity,
                           EquationOfState, GradientCorrection, StrainRate, Momentum, Energy, SmoothingLengthUpdate,
-                          ElasticStress, StressMomentum, Xsph>;
+                          ElasticStress, StressMomentum, Xsph, ParticleShifting>;
 
 inline std::string_view passName(const Pass& pass) {
     return std::visit([](const auto& p) { return std::decay_t<decltype(p)>::name; }, pass);

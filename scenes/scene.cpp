@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "kernels/cubic_spline.hpp"
 
 namespace sph {
 namespace {
@@ -195,12 +196,16 @@ enum class Kind {
     Output,
     Particles,
     VelocityPerturbation,
+    VelocityField,
+    EnergyDeposit,
     Pass,
     ArtificialViscosity,
     ArtificialHeat,
+    ArtificialStress,
     Verification,
     Riemann,
-    RiemannState
+    RiemannState,
+    Health
 };
 
 constexpr std::string_view kPassTypes[] = {"summation_density",
@@ -210,10 +215,17 @@ constexpr std::string_view kPassTypes[] = {"summation_density",
                                            "strain_rate",
                                            "momentum",
                                            "energy",
-                                           "smoothing_length"};
+                                           "smoothing_length",
+                                           "reconstructed_density",
+                                           "gradient_correction",
+                                           "xsph",
+                                           "elastic_stress",
+                                           "stress_momentum",
+                                           "particle_shifting"};
 constexpr std::string_view kEosTypes[] = {"ideal_gas", "tait", "isothermal"};
 constexpr std::string_view kGenerators[] = {"lattice", "random"};
-constexpr std::string_view kHsymNames[] = {"arithmetic_mean", "harmonic_mean", "min", "max", "averaged_kernel"};
+// In HSymmetrisation's order ("none": the unsymmetrised gather form, for demonstrating its momentum error).
+constexpr std::string_view kHsymNames[] = {"arithmetic_mean", "harmonic_mean", "min", "max", "averaged_kernel", "none"};
 
 std::string_view stringAt(const toml::table& t, std::string_view key, std::string_view fallback) {
     if (const toml::node* n = t.get(key))
@@ -224,8 +236,8 @@ std::string_view stringAt(const toml::table& t, std::string_view key, std::strin
 std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
     switch (kind) {
     case Kind::Root:
-        return {"scene",     "kernel", "search",    "domain", "integrator",
-                "time_step", "output", "particles", "passes", "verification"};
+        return {"scene",  "kernel", "search",    "domain", "integrator",  "time_step",
+                "health", "output", "particles", "passes", "verification"};
     case Kind::Scene:
         return {"name", "description", "dimension", "end_time", "max_steps"};
     case Kind::Kernel:
@@ -246,12 +258,17 @@ std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
             keys.insert(keys.end(), {"count", "seed"});
         else
             keys.insert(keys.end(), {"spacing", "offset", "jitter", "seed"});
-        keys.insert(keys.end(), {"density", "mass", "velocity", "velocity_perturbation", "internal_energy", "pressure",
-                                 "smoothing_length", "smoothing_length_factor", "boundary"});
+        keys.insert(keys.end(), {"density", "mass", "velocity", "velocity_perturbation", "velocity_field",
+                                 "internal_energy", "pressure", "energy_deposit", "smoothing_length",
+                                 "smoothing_length_factor", "boundary"});
         return keys;
     }
     case Kind::VelocityPerturbation:
         return {"amplitude", "mode"};
+    case Kind::VelocityField:
+        return {"type", "amplitude", "wavenumber", "pressure"};
+    case Kind::EnergyDeposit:
+        return {"energy", "radius", "centre"};
     case Kind::Pass: {
         const std::string_view type = stringAt(t, "type", "");
         if (type == "continuity_density") return {"type", "form"};
@@ -263,22 +280,35 @@ std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
             return {"type", "eos"};
         }
         if (type == "momentum")
-            return {"type", "form", "artificial_viscosity", "viscosity", "viscous_form", "body_force"};
+            return {"type", "form", "artificial_viscosity", "viscosity", "viscous_form", "body_force",
+                    "corrected_gradient"};
         if (type == "energy")
-            return {"type", "form", "artificial_viscosity", "viscosity", "viscous_form", "artificial_heat"};
+            return {"type",          "form",           "artificial_viscosity", "viscosity", "viscous_form",
+                    "artificial_heat", "corrected_gradient"};
         if (type == "smoothing_length") return {"type", "mode"};
+        if (type == "strain_rate") return {"type", "corrected_gradient"};
+        if (type == "gradient_correction") return {"type", "form"};
+        if (type == "xsph") return {"type", "epsilon"};
+        if (type == "particle_shifting") return {"type", "coefficient", "speed", "spacing"};
+        if (type == "elastic_stress") return {"type", "shear_modulus", "corrected_gradient"};
+        if (type == "stress_momentum")
+            return {"type", "artificial_viscosity", "artificial_stress", "corrected_gradient", "body_force"};
         return {"type"};
     }
     case Kind::ArtificialViscosity:
         return {"alpha", "beta", "eta"};
     case Kind::ArtificialHeat:
         return {"g1", "g2"};
+    case Kind::ArtificialStress:
+        return {"epsilon", "exponent", "spacing"};
     case Kind::Verification:
         return {"riemann"};
     case Kind::Riemann:
         return {"left", "right", "x0", "gamma"};
     case Kind::RiemannState:
         return {"density", "velocity", "pressure"};
+    case Kind::Health:
+        return {"energy_jump", "dt_collapse"};
     case Kind::None:
         return {};
     }
@@ -299,6 +329,7 @@ std::optional<Kind> childKind(Kind parent, std::string_view key, bool* array = n
         if (key == "time_step") return Kind::TimeStep;
         if (key == "output") return Kind::Output;
         if (key == "verification") return Kind::Verification;
+        if (key == "health") return Kind::Health;
         if (key == "particles" || key == "passes") {
             if (array) *array = true;
             return key == "particles" ? Kind::Particles : Kind::Pass;
@@ -306,10 +337,13 @@ std::optional<Kind> childKind(Kind parent, std::string_view key, bool* array = n
         return std::nullopt;
     case Kind::Particles:
         if (key == "velocity_perturbation") return Kind::VelocityPerturbation;
+        if (key == "velocity_field") return Kind::VelocityField;
+        if (key == "energy_deposit") return Kind::EnergyDeposit;
         return std::nullopt;
     case Kind::Pass:
         if (key == "artificial_viscosity") return Kind::ArtificialViscosity;
         if (key == "artificial_heat") return Kind::ArtificialHeat;
+        if (key == "artificial_stress") return Kind::ArtificialStress;
         return std::nullopt;
     case Kind::Verification:
         if (key == "riemann") return Kind::Riemann;
@@ -489,6 +523,23 @@ struct Perturbation {
     std::vector<double> mode;
 };
 
+// velocity_field = { type = "taylor_green", ... }: the 2-D Taylor-Green vortex of the block's square.
+struct VelocityField {
+    double amplitude = 0;  // U
+    double wavenumber = 1; // n: n x n vortex pairs across the block
+    // Also set the vortex's pressure through the density: rho = density + p / c0^2 (c0 of the first
+    // equation_of_state pass, tait or isothermal), 0 = none.
+    double pressureC0 = 0;
+};
+
+// energy_deposit = { energy, radius, centre }: E spread over the block's particles with a cubic-spline weight of
+// support `radius` about `centre`.
+struct EnergyDeposit {
+    double energy = 0;
+    double radius = 0;
+    std::vector<double> centre;
+};
+
 struct Block {
     std::string path; // "particles[k]"
     bool random = false;
@@ -503,6 +554,8 @@ struct Block {
     std::optional<double> mass;
     std::vector<double> velocity;
     std::optional<Perturbation> perturbation;
+    std::optional<VelocityField> velocityField;
+    std::optional<EnergyDeposit> energyDeposit;
     std::optional<double> internalEnergy; // already converted from pressure when pressure was given
     std::optional<double> h, hFactor;
     std::vector<std::int64_t> cells; // lattice: count per axis
@@ -522,8 +575,10 @@ struct Spec {
     IntegratorType integrator = IntegratorType::LeapFrog;
     AdaptiveSettings adaptive;
     TimeStepPolicy timestep;
+    HealthChecks health;
     std::vector<Pass> passes;
     std::optional<double> idealGamma; // gamma of the first ideal-gas equation_of_state pass
+    std::optional<EquationOfState> firstEos;
     bool anyEnergy = false;           // a block sets internal_energy or pressure
     std::vector<Block> blocks;
 };
@@ -663,6 +718,18 @@ void parseTimeStep(const toml::table& root, Spec& s) {
     r.check("dt_max", ts.dtMax > ts.dtMin, "must exceed time_step.dt_min = " + formatNumber(ts.dtMin));
 }
 
+void parseHealth(const toml::table& root, Spec& s) {
+    const toml::node* n = root.get("health");
+    if (!n) return;
+    if (!n->as_table()) throw InvalidArgument("health = " + formatNode(*n) + ": expected a table, got " + typeName(*n));
+    Reader r(*n->as_table(), "health", Kind::Health);
+    HealthChecks& h = s.health;
+    h.energyJump = r.number("energy_jump", h.energyJump);
+    nonNegative(r, "energy_jump", h.energyJump);
+    h.dtCollapse = r.number("dt_collapse", h.dtCollapse);
+    r.check("dt_collapse", h.dtCollapse >= 0 && h.dtCollapse < 1, "must be in [0, 1) (0 = off)");
+}
+
 void parseOutput(const toml::table& root, Spec& s) {
     const toml::node* n = root.get("output");
     if (!n) return;
@@ -730,7 +797,62 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
 
     if (type == "summation_density") return SummationDensity{};
     if (type == "normalised_density") return NormalisedDensity{};
-    if (type == "strain_rate") return StrainRate{};
+    if (type == "strain_rate") {
+        StrainRate p;
+        p.correctedGradient = r.optBoolean("corrected_gradient").value_or(false);
+        return p;
+    }
+    if (type == "reconstructed_density") return ReconstructedDensity{};
+    if (type == "gradient_correction") {
+        constexpr std::string_view forms[] = {"kernel", "cspm"};
+        GradientCorrection p;
+        p.form = r.choice("form", forms, "kernel") == 0 ? GradientCorrectionForm::Kernel : GradientCorrectionForm::Cspm;
+        return p;
+    }
+    if (type == "particle_shifting") {
+        ParticleShifting p;
+        p.coefficient = r.number("coefficient", p.coefficient);
+        nonNegative(r, "coefficient", p.coefficient);
+        p.speed = r.requiredNumber("speed", "the largest flow speed U; the shift velocity scales with it");
+        positive(r, "speed", p.speed);
+        p.spacing = r.requiredNumber("spacing", "the initial particle spacing dp");
+        positive(r, "spacing", p.spacing);
+        return p;
+    }
+    if (type == "xsph") {
+        Xsph p;
+        p.epsilon = r.number("epsilon", p.epsilon);
+        r.check("epsilon", p.epsilon >= 0 && p.epsilon <= 1, "must be in [0, 1] (Monaghan suggests 0.5)");
+        return p;
+    }
+    if (type == "elastic_stress") {
+        ElasticStress p;
+        p.shearModulus = r.requiredNumber("shear_modulus", "the shear modulus G = E / (2 (1 + nu))");
+        positive(r, "shear_modulus", p.shearModulus);
+        p.correctedGradient = r.optBoolean("corrected_gradient").value_or(false);
+        return p;
+    }
+    if (type == "stress_momentum") {
+        StressMomentum p;
+        p.artificialViscosity = parseViscosity(r);
+        if (const auto as = r.sub("artificial_stress", Kind::ArtificialStress)) {
+            ArtificialStress a;
+            a.epsilon = as->number("epsilon", a.epsilon);
+            positive(*as, "epsilon", a.epsilon);
+            a.exponent = as->number("exponent", a.exponent);
+            positive(*as, "exponent", a.exponent);
+            a.spacing = as->requiredNumber("spacing", "the initial particle spacing dp of f = W(r) / W(dp)");
+            positive(*as, "spacing", a.spacing);
+            p.artificialStress = a;
+        }
+        p.correctedGradient = r.optBoolean("corrected_gradient").value_or(false);
+        if (const auto g = r.optNumbers("body_force", dim, kDimWhat))
+            for (std::size_t d = 0; d < dim; ++d) {
+                r.check("body_force", std::isfinite((*g)[d]), "components must be finite");
+                p.bodyForce[d] = (*g)[d];
+            }
+        return p;
+    }
     if (type == "continuity_density") {
         constexpr std::string_view forms[] = {"mass", "rho_weighted"};
         ContinuityDensity p;
@@ -759,6 +881,7 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
             positive(r, "c0", p.c0);
             break;
         }
+        if (!s.firstEos) s.firstEos = p;
         return p;
     }
     if (type == "momentum" || type == "energy") {
@@ -770,12 +893,14 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
         constexpr std::string_view viscousForms[] = {"strain_rate", "morris"};
         const ViscousForm vform =
             r.choice("viscous_form", viscousForms, "strain_rate") == 0 ? ViscousForm::StrainRate : ViscousForm::Morris;
+        const bool corrected = r.optBoolean("corrected_gradient").value_or(false);
         if (type == "momentum") {
             Momentum p;
             p.form = form;
             p.artificialViscosity = av;
             p.viscosity = mu;
             p.viscousForm = vform;
+            p.correctedGradient = corrected;
             if (const auto g = r.optNumbers("body_force", dim, kDimWhat)) {
                 for (std::size_t d = 0; d < dim; ++d) {
                     r.check("body_force", std::isfinite((*g)[d]), "components must be finite");
@@ -789,6 +914,7 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
         p.artificialViscosity = av;
         p.viscosity = mu;
         p.viscousForm = vform;
+        p.correctedGradient = corrected;
         if (const auto heat = r.sub("artificial_heat", Kind::ArtificialHeat)) {
             ArtificialHeat ah;
             ah.g1 = heat->number("g1", ah.g1);
@@ -823,6 +949,10 @@ void parsePasses(const toml::table& root, Spec& s) {
     const toml::array& a = tableArray(root, "passes", "the physics, run in order each evaluation");
     for (std::size_t k = 0; k < a.size(); ++k)
         s.passes.push_back(parsePass(*a[k].as_table(), joinIndex("passes", k), s));
+    // The momentum of a solid includes the deviatoric stress that an elastic_stress pass advances.
+    const bool elastic = std::ranges::any_of(s.passes, [](const Pass& p) { return std::holds_alternative<ElasticStress>(p); });
+    for (auto& p : s.passes)
+        if (auto* m = std::get_if<StressMomentum>(&p)) m->deviatoric = elastic;
 }
 
 // ---- particle blocks ---------------------------------------------------------------------------------------------
@@ -912,6 +1042,29 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
         pr->check("mode", norm > 0, "must not be all zero");
         b.perturbation = p;
     }
+    if (const auto fr = r.sub("velocity_field", Kind::VelocityField)) {
+        constexpr std::string_view fieldTypes[] = {"taylor_green"};
+        (void)fr->choice("type", fieldTypes, "taylor_green");
+        r.check("velocity_field", dim == 2,
+                "the Taylor-Green vortex is 2-D; the scene is " + std::to_string(dim) + "-D");
+        const double side = b.hi[0] - b.lo[0];
+        r.check("velocity_field", std::abs((b.hi[1] - b.lo[1]) - side) <= 1e-12 * side,
+                "the Taylor-Green vortex needs a square block (hi - lo equal on both axes), else it is not "
+                "divergence-free");
+        VelocityField f;
+        f.amplitude = fr->requiredNumber("amplitude", "the velocity scale U of the vortex");
+        fr->check("amplitude", std::isfinite(f.amplitude), "must be finite");
+        f.wavenumber = fr->number("wavenumber", 1.0);
+        fr->check("wavenumber", f.wavenumber >= 1 && f.wavenumber == std::floor(f.wavenumber) && f.wavenumber < 1e6,
+                  "must be a whole number >= 1 (vortex pairs across the block: periodic only then)");
+        if (fr->optBoolean("pressure").value_or(false)) {
+            if (!s.firstEos || s.firstEos->type == EosType::IdealGas)
+                fr->fail("pressure", "setting the vortex's pressure through the density (rho = density + p / c0^2) "
+                                     "needs a first equation_of_state pass with eos = \"tait\" or \"isothermal\"");
+            f.pressureC0 = s.firstEos->c0;
+        }
+        b.velocityField = f;
+    }
 
     const auto e = r.optNumber("internal_energy");
     const auto p = r.optNumber("pressure");
@@ -926,6 +1079,20 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
             r.fail("pressure", "converting a pressure to internal energy needs an equation_of_state pass with "
                                "eos = \"ideal_gas\" (e = p / ((gamma - 1) rho)); give internal_energy instead");
         b.internalEnergy = *p / ((*s.idealGamma - 1) * b.density);
+    }
+    if (const auto er = r.sub("energy_deposit", Kind::EnergyDeposit)) {
+        EnergyDeposit d;
+        d.energy = er->requiredNumber("energy", "the total energy E deposited");
+        positive(*er, "energy", d.energy);
+        d.radius = er->requiredNumber("radius", "the support radius of the deposit");
+        positive(*er, "radius", d.radius);
+        std::vector<double> centre(dim);
+        for (std::size_t a = 0; a < dim; ++a)
+            centre[a] = 0.5 * (b.lo[a] + b.hi[a]);
+        d.centre = er->optNumbers("centre", dim, kDimWhat).value_or(centre);
+        for (double c : d.centre)
+            er->check("centre", std::isfinite(c), "components must be finite");
+        b.energyDeposit = d;
     }
 
     b.h = r.optNumber("smoothing_length");
@@ -950,7 +1117,7 @@ void parseBlocks(const toml::table& root, Spec& s) {
     for (std::size_t k = 0; k < a.size(); ++k) {
         s.blocks.push_back(parseBlock(*a[k].as_table(), joinIndex("particles", k), s));
         total += s.blocks.back().total;
-        s.anyEnergy = s.anyEnergy || s.blocks.back().internalEnergy.has_value();
+        s.anyEnergy = s.anyEnergy || s.blocks.back().internalEnergy || s.blocks.back().energyDeposit;
         if (total >= (std::int64_t{1} << 32))
             throw InvalidArgument("particles: the blocks hold " + std::to_string(total) +
                                   " particles, the limit is 2^32 - 1");
@@ -1002,6 +1169,7 @@ Spec parseSpec(const toml::table& root, std::string_view defaultName) {
     parseDomain(root, s);
     parseIntegrator(root, s);
     parseTimeStep(root, s);
+    parseHealth(root, s);
     parseOutput(root, s);
     parsePasses(root, s); // before the particles: a pressure is converted with the ideal-gas gamma
     parseBlocks(root, s);
@@ -1042,6 +1210,49 @@ struct SplitMix64 {
     }
     double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; } // [0, 1)
 };
+
+// The Taylor-Green vortex (Taylor & Green 1937) of the square block, k = 2 pi n / L, coordinates from lo:
+//   u = -U cos(kx) sin(ky),  v = U sin(kx) cos(ky),  p = -rho0 U^2 / 4 (cos 2kx + cos 2ky)
+// (the pressure balancing u . grad u = -grad p / rho0: low at the vortex centres, high at the stagnation points),
+// added to the block's velocity; with pressureC0 > 0 the pressure is set through the density and mass,
+// rho = rho0 + p / c0^2 (the weakly compressible EOS to first order).
+void taylorGreen(const Block& b, const VelocityField& f, double x, double y, double& u, double& v, double& m,
+                 double& rho) {
+    const double k = 2 * std::numbers::pi * f.wavenumber / (b.hi[0] - b.lo[0]);
+    const double kx = k * (x - b.lo[0]), ky = k * (y - b.lo[1]);
+    u += -f.amplitude * std::cos(kx) * std::sin(ky);
+    v += f.amplitude * std::sin(kx) * std::cos(ky);
+    if (f.pressureC0 > 0) {
+        const double p = -b.density * f.amplitude * f.amplitude / 4 * (std::cos(2 * kx) + std::cos(2 * ky));
+        rho = b.density + p / (f.pressureC0 * f.pressureC0);
+        m *= rho / b.density;
+    }
+}
+
+// Adds e_i += E w_i / sum_j m_j w_j over the block's particles, w_i = W_cubic(|x_i - centre|) of support `radius`,
+// so that sum_i m_i (added e_i) = E. Distances are not wrapped across periodic axes.
+template <int Dim>
+void depositEnergy(const Block& b, const EnergyDeposit& d, Particles<Dim>& p, std::size_t first) {
+    const auto x = p.positions();
+    const double* m = p.data(field::mass);
+    double* e = p.data(field::internal_energy);
+    const double h = d.radius / CubicSpline<Dim>::kappa;
+    std::vector<double> w(static_cast<std::size_t>(b.total));
+    double sum = 0;
+    for (std::size_t q = 0; q < w.size(); ++q) {
+        double r2 = 0;
+        for (int a = 0; a < Dim; ++a)
+            r2 += (x[a][first + q] - d.centre[static_cast<std::size_t>(a)]) *
+                  (x[a][first + q] - d.centre[static_cast<std::size_t>(a)]);
+        w[q] = CubicSpline<Dim>::W(std::sqrt(r2), h);
+        sum += m[first + q] * w[q];
+    }
+    if (!(sum > 0))
+        throw InvalidArgument(b.path + ".energy_deposit.radius = " + formatNumber(d.radius) +
+                              ": no particle of the block lies within it of the centre; make it a few spacings");
+    for (std::size_t q = 0; q < w.size(); ++q)
+        e[first + q] += d.energy * w[q] / sum;
+}
 
 template <int Dim>
 void generate(const Block& b, std::size_t blockIndex, Particles<Dim>& p, std::size_t first, bool energy) {
@@ -1086,7 +1297,10 @@ void generate(const Block& b, std::size_t blockIndex, Particles<Dim>& p, std::si
                       std::sin(2 * std::numbers::pi * phase);
             v[static_cast<int>(d)][i] = vd;
         }
+        if constexpr (Dim == 2)
+            if (b.velocityField) taylorGreen(b, *b.velocityField, x[0][i], x[1][i], v[0][i], v[1][i], m[i], rho[i]);
     }
+    if (b.energyDeposit) depositEnergy<Dim>(b, *b.energyDeposit, p, first);
 }
 
 // A whole document: top-level values, then [tables] and [[arrays of tables]], deeper tables inline.
@@ -1277,6 +1491,7 @@ SimulationSetup<Dim> buildSetup(const Scene& scene) {
     setup.integrator = spec.integrator;
     setup.adaptive = spec.adaptive;
     setup.timestep = spec.timestep;
+    setup.health = spec.health;
     if (spec.hasDomain) {
         std::array<double, Dim> lo{}, hi{};
         std::array<bool, Dim> periodic{};

@@ -1,0 +1,32 @@
+#pragma once
+/// @file
+/// @brief Particle shifting (the delta+-SPH shifting of Sun, Colagrossi, Marrone & Zhang 2017, after Lind et al.
+/// 2012): particles drift down the gradient of the particle concentration, so that a flow which stretches the
+/// particle arrangement (the hyperbolic points of a vortex array, where plain SPH particles line up and the flow
+/// breaks down) keeps it nearly isotropic. Written as a drift velocity,
+///   dx_i/dt = v_i + du_i,   du_i = -C U sum_j h_ij (m_j / rho_j) [1 + R (W_ij / W(dp, h_ij))^n] grad_i W_ij,
+/// with R = 0.2 and n = 4 (the anti-clumping term). Sun et al.'s shift per step, -CFL Ma (2h)^2 sum ..., over the
+/// step dt = CFL h / c0 is this with C = 4 and U = Ma c0, the largest flow speed. The pass writes du to the vector
+/// field `shifting_velocity`; the integrator adds it to the velocity when it moves the particles (as XSPH's
+/// correction; a scene uses one of the two). The velocity and the other fields are not corrected for the shift
+/// (an error of order du . grad v). There is no free-surface treatment: at a free surface the concentration
+/// gradient would push particles outwards, so use it in flows without one.
+#include <vector>
+
+#include "physics/pass_context.hpp"
+
+namespace sph {
+
+struct ParticleShifting {
+    static constexpr std::string_view name = "particle_shifting";
+    double coefficient = 4.0; ///< C (Sun et al. 2017: 4)
+    double speed = 0;         ///< U, the reference (largest) flow speed, > 0
+    double spacing = 0;       ///< dp, the initial particle spacing, > 0 (the anti-clumping term's W(dp))
+    std::vector<FieldUse> fields() const;
+    /// @throws InvalidArgument for a coefficient < 0 or a speed or spacing that is not > 0
+    void validate() const;
+    template <int Dim, class Real>
+    void run(const PassContext<Dim, Real>& ctx) const;
+};
+
+} // namespace sph
