@@ -62,16 +62,20 @@ void Integrator<Real>::ensureScratch(const Integrand<Real>& y, std::size_t copie
 
 namespace {
 
+// Below this many values an array update is cheaper on one thread than the fork and join of a parallel region
+// (a few microseconds, and far more when the machine is oversubscribed). Element-wise: the result is the same.
+constexpr std::int64_t kParallelFrom = 32768;
+
 template <class Real>
 void axpy(std::size_t n, Real* __restrict y, const Real* __restrict x, Real a) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (static_cast<std::int64_t>(n) >= kParallelFrom)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
         y[i] += a * x[i];
 }
 
 template <class Real>
 void copy(std::size_t n, Real* __restrict dst, const Real* __restrict src) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (static_cast<std::int64_t>(n) >= kParallelFrom)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
         dst[i] = src[i];
 }
