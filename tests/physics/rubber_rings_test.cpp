@@ -4,6 +4,8 @@
 // clump and the rings fragment); with it they bounce off whole. Stability suite item 2 of the accuracy issue.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -89,8 +91,14 @@ TEST(RubberRings, RingsFragmentWithoutArtificialStressAndBounceWithIt) {
     // separating, its kinetic energy spent tearing; with it the distance stays above 0.575 dp and the ring leaves at
     // -134 m/s, 74 % of its approach speed. Bounds: "clumped" below 0.1 dp, "whole" above 0.4 dp; "bounced" faster
     // than half the approach speed.
+    // One thread: at 2 x 1100 particles a second one gains nothing (6.1 s against 6.6 s measured), and the 2 x 2200
+    // steps, each with dozens of parallel regions, took 183 s on an oversubscribed machine. The results do not
+    // depend on the thread count (Determinism.*).
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
     const auto plain = collide(false, 0.002, 4e-4);
     const auto cured = collide(true, 0.002, 4e-4);
+    omp_set_num_threads(threads);
     EXPECT_LT(plain.minDistance, 0.1);
     EXPECT_GT(plain.leftVelocity, -0.5 * kSpeed);
     EXPECT_GT(cured.minDistance, 0.4);
