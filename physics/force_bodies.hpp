@@ -8,24 +8,19 @@
 #include <utility>
 
 #include "physics/energy.hpp"
+#include "physics/gradient_correction.hpp"
 #include "physics/momentum.hpp"
 #include "physics/pass_context.hpp"
 #include "physics/pressure_factors.hpp"
 
 namespace sph {
 
-/// @brief The pair geometry with grad W replaced by the corrected (L_i + L_j)/2 grad_i W_ij (the average keeps the
-/// gradient antisymmetric, so momentum and energy stay conserved).
+/// @brief The pair geometry with grad W replaced by the pair-corrected gradient (gradient_correction.hpp).
 template <int Dim, class Real>
 inline PairGeometry<Dim, Real> correctedGeometry(const std::array<const Real*, Dim * Dim>& L, std::size_t i,
                                                  std::size_t j, const PairGeometry<Dim, Real>& g) {
     PairGeometry<Dim, Real> c = g;
-    for (int a = 0; a < Dim; ++a) {
-        Real s = 0;
-        for (int b = 0; b < Dim; ++b)
-            s += Real(0.5) * (L[a * Dim + b][i] + L[a * Dim + b][j]) * g.gradW[b];
-        c.gradW[a] = s;
-    }
+    pairCorrectedGradient<Dim>(L, i, j, g.gradW, c.gradW);
     return c;
 }
 

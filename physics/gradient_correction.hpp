@@ -13,6 +13,8 @@
 ///   axis, cheaper and never singular where a particle has neighbours on both sides of an axis.
 /// The pass writes L_i to the tensor field `gradient_correction` (row-major); passes with `corrected_gradient` read
 /// it. A particle whose B_i is singular (too few or collinear neighbours) is an InvalidState naming it.
+#include <array>
+#include <cstddef>
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -36,6 +38,19 @@ inline void applyCorrection(const Real* L, const Real* gradW, Real* out) {
         Real s = 0;
         for (int b = 0; b < Dim; ++b)
             s += L[a * Dim + b] * gradW[b];
+        out[a] = s;
+    }
+}
+
+/// @brief The pair form for force passes, (L_i + L_j)/2 grad_i W_ij: antisymmetric in (i, j) like grad W itself,
+/// so a pair force built on it still conserves momentum (and, used in the energy pass too, energy).
+template <int Dim, class Real>
+inline void pairCorrectedGradient(const std::array<const Real*, Dim * Dim>& L, std::size_t i, std::size_t j,
+                                  const Real* gradW, Real* out) {
+    for (int a = 0; a < Dim; ++a) {
+        Real s = 0;
+        for (int b = 0; b < Dim; ++b)
+            s += Real(0.5) * (L[a * Dim + b][i] + L[a * Dim + b][j]) * gradW[b];
         out[a] = s;
     }
 }

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 
 #include "core/aligned_allocator.hpp"
+#include "physics/gradient_correction.hpp"
 
 namespace sph {
 
@@ -99,12 +100,7 @@ void StressMomentum::run(const PassContext<Dim, Real>& ctx) const {
             void pair(std::size_t i, std::size_t j, const PairGeometry<Dim, Real>& geo, Acc& out) const {
                 Real grad[Dim];
                 if (corrected) {
-                    for (int a = 0; a < Dim; ++a) {
-                        Real sum = 0;
-                        for (int b = 0; b < Dim; ++b)
-                            sum += Real(0.5) * (L[a * Dim + b][i] + L[a * Dim + b][j]) * geo.gradW[b];
-                        grad[a] = sum;
-                    }
+                    pairCorrectedGradient<Dim>(L, i, j, geo.gradW, grad);
                 } else {
                     for (int a = 0; a < Dim; ++a)
                         grad[a] = geo.gradW[a];
