@@ -1,10 +1,13 @@
 cmake_minimum_required(VERSION 3.25)
 project(sph VERSION 0.1.0 LANGUAGES C CXX DESCRIPTION "Smoothed Particle Hydrodynamics engine")
 
-option(SPH_BUILD_TESTS "Build the GoogleTest suite (sph_tests)" ON)
-option(SPH_BUILD_BENCH "Build the Google Benchmark micro-benchmarks (sph_bench)" ON)
-option(SPH_BUILD_APPS "Build the sph command-line program" ON)
+# Tests, benchmarks and the command default to ON only in a top-level build (not under add_subdirectory).
+option(SPH_BUILD_TESTS "Build the GoogleTest suite (sph_tests)" ${PROJECT_IS_TOP_LEVEL})
+option(SPH_BUILD_BENCH "Build the Google Benchmark micro-benchmarks (sph_bench)" ${PROJECT_IS_TOP_LEVEL})
+option(SPH_BUILD_APPS "Build the sph command-line program" ${PROJECT_IS_TOP_LEVEL})
+option(SPH_INSTALL "Generate the install rules (library, headers, CMake package, sph, scenes)" ${PROJECT_IS_TOP_LEVEL})
 option(SPH_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
+option(SPH_FUZZ "Build the libFuzzer targets sph_fuzz_scene and sph_fuzz_hdf5 (clang; fuzz/README.md)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
     set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -34,6 +37,8 @@ target_compile_options(sph PRIVATE -fno-math-errno -fno-trapping-math)
 # Searches compare distances at the support radius bit for bit across variants: no FMA contraction there.
 file(GLOB SPH_SEARCH_SOURCES CONFIGURE_DEPENDS search/*.cpp)
 set_source_files_properties(${SPH_SEARCH_SOURCES} PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The fused continuity + momentum rows give the same bits on every instruction set they are compiled for: no FMA.
+set_source_files_properties(physics/continuity_momentum.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 if(SPH_NATIVE)
     target_compile_options(sph PUBLIC -march=native)
 endif()
@@ -84,5 +89,19 @@ if(SPH_BUILD_APPS)
         add_test(NAME sph_command COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/apps/sph_cli_test.sh
                  $<TARGET_FILE:sph_app> ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sph_command_test)
         set_tests_properties(sph_command PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_WAIT_POLICY=PASSIVE")
+        # Checkpoints, SIGTERM (exit 130) and --restart to a bit-identical end; refused restarts and output places.
+        add_test(NAME sph_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/apps/sph_restart_test.sh
+                 $<TARGET_FILE:sph_app> ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sph_restart_test)
+        set_tests_properties(sph_restart PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_WAIT_POLICY=PASSIVE")
     endif()
+endif()
+
+# ---- fuzz targets (libFuzzer, clang) -------------------------------------------------------------------------------
+if(SPH_FUZZ)
+    include(cmake/SphFuzz.cmake)
+endif()
+
+# ---- install: library, headers, the exported CMake package (find_package(sph)), the command, the scenes -------------
+if(SPH_INSTALL)
+    include(cmake/SphInstall.cmake)
 endif()

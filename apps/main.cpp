@@ -1,7 +1,7 @@
 /// @file
 /// @brief The `sph` command: run a scene, list the built-in scenes, describe a scene.
 ///
-///   sph run SCENE [--out DIR] [--set key=value ...] [--threads N] [--quiet]
+///   sph run SCENE [--out DIR] [--set key=value ...] [--threads N] [--quiet] [--restart CHECKPOINT]
 ///   sph list
 ///   sph info SCENE [--set key=value ...]
 ///   sph --version
@@ -10,7 +10,8 @@
 /// 2 bad input (command line, scene file, setup, output location); 3 the run became unstable (a health check of the
 /// engine failed: a non-finite value, a particle leaving the domain, an energy jump or a collapsing time step; the
 /// snapshots written before stay as they were, the state reached is appended flagged `failed = 1` when it is finite);
-/// 130 interrupted.
+/// 130 interrupted by SIGINT or SIGTERM (the step under way is finished, the state reached written as the last snapshot,
+/// flagged `interrupted = 1`, and as the checkpoint `DIR/checkpoint.h5`, which `sph run SCENE --restart` continues).
 #include <CLI/CLI.hpp>
 #include <omp.h>
 #include <unistd.h>
@@ -25,12 +26,14 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "apps/progress.hpp"
 #include "core/error.hpp"
 #include "engine/simulation.hpp"
+#include "io/checkpoint.hpp"
 #include "io/snapshot_writer.hpp"
 #include "physics/exact_riemann.hpp"
 #include "scenes/scene.hpp"
@@ -78,6 +81,7 @@ std::vector<fs::path> builtinDirs() {
     std::error_code ec;
     const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
     if (!ec) dirs.push_back(exe.parent_path().parent_path() / "scenes");
+    if (!ec) dirs.push_back(exe.parent_path().parent_path() / "share" / "sph" / "scenes"); // cmake --install
     std::vector<fs::path> existing;
     for (const auto& d : dirs)
         if (fs::is_directory(d, ec) && std::ranges::find(existing, d) == existing.end()) existing.push_back(d);
@@ -144,6 +148,15 @@ std::string describePass(const Pass& pass) {
                 s += ")";
             } else if constexpr (std::is_same_v<P, SmoothingLengthUpdate>) {
                 s += p.mode == SmoothingLengthMode::Density ? " (mode density)" : " (mode rate)";
+            } else if constexpr (std::is_same_v<P, WallPressure>) {
+                s += p.slip == WallSlip::NoSlip ? " (no_slip" : " (free_slip";
+                s += std::string(p.viscous ? ", ghost velocity for the viscous term" : "") + ")";
+            } else if constexpr (std::is_same_v<P, DensityDiffusion>) {
+                s += std::string(p.form == DiffusionForm::Fourtakas ? " (fourtakas" : " (molteni") + ", delta=" +
+                     num(p.delta) + " c0=" + num(p.c0) + ")";
+            } else if constexpr (std::is_same_v<P, RepulsiveWall>) {
+                s += " (D=" + num(p.strength) + " r0=" + num(p.range) + " n=" + std::to_string(p.n1) + "," +
+                     std::to_string(p.n2) + ", " + std::to_string(p.points ? p.points->size() : 0) + " wall points)";
             }
         },
         pass);
@@ -207,7 +220,23 @@ struct RunOptions {
     fs::path out;
     std::vector<std::string> sets;
     bool quiet = false;
+    fs::path restart; // a checkpoint to continue from
 };
+
+constexpr const char* kCheckpointFile = "checkpoint.h5";
+
+// What a checkpoint must match to be continued: the merged scene without the keys that do not change the physics
+// (where and how often to write, when to stop, the description).
+std::string sceneIdentity(const Scene& scene) {
+    toml::table t = scene.table;
+    t.erase("output");
+    if (auto* header = t["scene"].as_table())
+        for (const char* key : {"end_time", "max_steps", "description"})
+            header->erase(key);
+    std::ostringstream out;
+    out << t;
+    return out.str();
+}
 
 template <int Dim>
 std::optional<Simulation<Dim>> makeSimulation(const Scene& scene) {
@@ -231,7 +260,21 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     auto sim = makeSimulation<Dim>(scene);
     checkFields(scene, *sim);
     const auto& setup = sim->setup();
-    const fs::path h5 = opt.out / scene.output.file;
+    const std::string identity = sceneIdentity(scene);
+    const bool restarted = !opt.restart.empty();
+    if (restarted) {
+        try {
+            restoreCheckpoint(opt.restart, *sim, identity);
+        } catch (const std::exception& e) {
+            throw BadInput(std::string("cannot restart: ") + e.what());
+        }
+    }
+    // A restarted run writes its snapshots beside the first run's: run.h5 -> run_from_step_<N>.h5.
+    fs::path h5 = opt.out / scene.output.file;
+    if (restarted)
+        h5.replace_filename(h5.stem().string() + "_from_step_" + std::to_string(sim->stepCount()) +
+                            h5.extension().string());
+    const fs::path checkpointFile = opt.out / kCheckpointFile;
     std::optional<SnapshotWriter<Dim, double>> writer;
     try {
         RunInfo info{scene.name, std::string(kernelName(setup.kernel)), {}, {}};
@@ -245,7 +288,8 @@ int runScene(const Scene& scene, const RunOptions& opt) {
         info.extraNumbers = {{"end_time", scene.endTime},
                              {"max_steps", static_cast<double>(scene.maxSteps)},
                              {"threads", static_cast<double>(omp_get_max_threads())}};
-        writer.emplace(h5, info);
+        if (restarted) info.extra.emplace_back("restarted_from", fs::absolute(opt.restart).string());
+        writer.emplace(h5, info, scene.output.atomic);
     } catch (const std::exception& e) {
         throw BadInput(std::string("cannot create the output: ") + e.what());
     }
@@ -254,6 +298,13 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     Progress progress(opt.quiet ? Progress::Mode::Quiet : tty ? Progress::Mode::Bar : Progress::Mode::Lines);
     const std::size_t n = sim->particles().size();
     const auto& riemann = scene.verification.riemann;
+
+    auto checkpoint = [&] {
+        writeCheckpoint(checkpointFile, *sim,
+                        CheckpointInfo{scene.name, identity, std::string(integratorName(setup.integrator))});
+        progress.line(fmt("checkpoint: step %lld t=%.6g -> %s", static_cast<long long>(sim->stepCount()), sim->time(),
+                          checkpointFile.string().c_str()));
+    };
 
     std::int64_t lastSnapshotStep = -1;
     double lastSnapshotTime = 0;
@@ -283,7 +334,8 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     // Times closer than this to an output time or the end count as on it (round-off of t += dt).
     const double tolEnd = std::isfinite(end) ? 1e-9 * end : 0;
     const double tolOut = 1e-9 * interval;
-    std::int64_t nextIndex = 1;
+    // The next output time after the current one (a restarted run starts past t = 0).
+    std::int64_t nextIndex = interval > 0 ? static_cast<std::int64_t>(std::floor(sim->time() / interval + 1e-9)) + 1 : 1;
     auto nextOutput = [&] {
         return interval > 0 ? static_cast<double>(nextIndex) * interval : std::numeric_limits<double>::infinity();
     };
@@ -303,10 +355,14 @@ int runScene(const Scene& scene, const RunOptions& opt) {
                           std::string(integratorName(setup.integrator)).c_str(), omp_get_max_threads(),
                           h5.string().c_str()));
 
-    try {
-        snapshot(false);
-    } catch (const std::exception& e) {
-        throw BadInput(std::string("cannot write the initial snapshot: ") + e.what());
+    // A restarted run's first state is the checkpoint's, already in the first run's output; writing it here would
+    // synchronise the derived fields and could change the adaptive step that follows (bit-identical restart).
+    if (!restarted) {
+        try {
+            snapshot(false);
+        } catch (const std::exception& e) {
+            throw BadInput(std::string("cannot write the initial snapshot: ") + e.what());
+        }
     }
     double dt = 0;
     // Ctrl-C (SIGINT) or SIGTERM: finish the step under way, write the state reached (attribute interrupted = 1),
@@ -330,10 +386,24 @@ int runScene(const Scene& scene, const RunOptions& opt) {
             // The snapshots already written are good states; append the state reached only when it is finite, so
             // that every grid of the XDMF holds readable data.
             progress.clear();
-            const std::size_t good = writer->snapshotCount() - 1;
+            const std::size_t good = writer->snapshotCount() == 0 ? 0 : writer->snapshotCount() - 1;
             const long long goodStep = static_cast<long long>(lastSnapshotStep);
             const double goodTime = lastSnapshotTime;
             std::string reached = "; the state reached holds non-finite values and is not written";
+            if (!e.stateFinite()) {
+                // A diagnostic snapshot beside the run's file (which stays readable): the state as it failed.
+                const fs::path diagnostic = opt.out / "failed_state.h5";
+                try {
+                    SnapshotWriter<Dim, double> d(diagnostic, RunInfo{scene.name, std::string(kernelName(setup.kernel)),
+                                                                      {{"failure", e.what()}}, {}});
+                    d.write(sim->particles(), sim->time(), sim->stepCount());
+                    d.writeSnapshotAttribute("failed", 1);
+                    reached = "; the state reached holds non-finite values: it is in the diagnostic file " +
+                              diagnostic.string();
+                } catch (const std::exception& w) {
+                    reached += std::string(" (nor could the diagnostic file be: ") + w.what() + ")";
+                }
+            }
             if (e.stateFinite()) {
                 try {
                     snapshot(true);
@@ -368,14 +438,18 @@ int runScene(const Scene& scene, const RunOptions& opt) {
         }
         if (every > 0 && sim->stepCount() % every == 0) write = true;
         if (write) snapshot(false);
+        // After the snapshot: the checkpoint holds exactly the state the run continues from.
+        if (scene.output.checkpointEvery > 0 && sim->stepCount() % scene.output.checkpointEvery == 0) checkpoint();
         const double wall = elapsed();
         progress.update(fraction(), sim->stepCount(), sim->time(), dt,
                         wall > 0 ? static_cast<double>(n) * static_cast<double>(sim->stepCount()) / wall : 0);
     }
     if (lastSnapshotStep != sim->stepCount()) snapshot(false);
+    if (interrupted) writer->writeSnapshotAttribute("interrupted", 1);
+    // Interrupted: always a checkpoint to continue from; at the end of a checkpointing run, one to extend it from.
+    if (interrupted || scene.output.checkpointEvery > 0) checkpoint();
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
-    if (interrupted) writer->writeSnapshotAttribute("interrupted", 1);
     const double wall = elapsed();
     const double steps = static_cast<double>(sim->stepCount());
     progress.update(fraction(), sim->stepCount(), sim->time(), dt, wall > 0 ? double(n) * steps / wall : 0, true);
@@ -407,10 +481,14 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     progress.summary(fmt("  energy   %.10g -> %.10g (kinetic %.6g + internal %.6g; relative drift %+.2e)",
                          initial.energy(), last.energy(), last.kinetic, last.internal,
                          rel(last.energy(), initial.energy())));
+    if (sim->setup().walls.active(Dim))
+        progress.summary(fmt("  walls    %lld crossing(s) stopped by the wall guard (0 = the wall treatment held)",
+                             static_cast<long long>(sim->wallCrossings())));
     if (interrupted) {
         std::fprintf(stderr, "sph: interrupted at step %lld (t = %.9g); the state reached is the last snapshot of %s "
-                             "(attribute interrupted = 1)\n",
-                     static_cast<long long>(sim->stepCount()), sim->time(), h5.string().c_str());
+                             "(attribute interrupted = 1) and the checkpoint %s (continue with --restart %s)\n",
+                     static_cast<long long>(sim->stepCount()), sim->time(), h5.string().c_str(),
+                     checkpointFile.string().c_str(), checkpointFile.string().c_str());
         return kExitInterrupted;
     }
     return 0;
@@ -526,6 +604,10 @@ int main(int argc, char** argv) {
     CLI::App cli{"sph: smoothed particle hydrodynamics. Runs scene files (TOML, see scenes/README.md)."};
     cli.set_version_flag("--version", std::string("sph ") + SPH_VERSION);
     cli.require_subcommand(1);
+    cli.footer("Exit codes: 0 success; 1 the run failed part-way (its last state written, flagged failed = 1); 2 bad "
+               "input (command line, scene, output location, checkpoint); 3 the run became unstable (a [health] check "
+               "failed; the snapshots written before stay whole); 130 interrupted by SIGINT or SIGTERM (the step under "
+               "way finished, its state written as the last snapshot and as DIR/checkpoint.h5 for --restart).");
 
     std::string sceneArg;
     RunOptions run;
@@ -541,6 +623,10 @@ int main(int argc, char** argv) {
     runCmd->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
         ->check(CLI::Range(1, 4096));
     runCmd->add_flag("--quiet,-q", run.quiet, "Print nothing but errors");
+    std::string restart;
+    runCmd->add_option("--restart", restart,
+                       "Continue from a checkpoint (DIR/checkpoint.h5, written every output.checkpoint_every steps and "
+                       "on SIGINT/SIGTERM) of this same scene; snapshots go to DIR/<file stem>_from_step_<N>.h5");
 
     CLI::App* listCmd = cli.add_subcommand("list", "List the built-in scenes");
 
@@ -577,6 +663,7 @@ int main(int argc, char** argv) {
             return dispatch(scene.dimension, [&](auto d) { return infoScene<decltype(d)::value>(scene, file); });
         run.sceneFile = file;
         run.out = out.empty() ? fs::path("out") / scene.name : fs::path(out);
+        run.restart = restart;
         return dispatch(scene.dimension, [&](auto d) { return runScene<decltype(d)::value>(scene, run); });
     } catch (const BadInput& e) {
         std::fprintf(stderr, "sph: error: %s\n", e.what());

@@ -133,3 +133,162 @@ BENCHMARK(BM_Pass_StressMomentumArtificialStress)->Apply(passSizes);
 BENCHMARK(BM_Pass_StressMomentumCorrected)->Apply(passSizes);
 
 } // namespace
+
+// ---- The passes of the 3-D dam break (bench/dam_break_3d.hpp) on their own --------------------------------------
+// BM_DamBreak3D_<part>/N: N fluid particles plus the walls, the state after the two warm-up steps of
+// BM_Step_DamBreak3D (so velocities, density and pressure are those of a running dam break), the store in the order
+// of the scene (walls last, as the engine keeps it). pair-interactions/s counts each ordered pair of the full list
+// once per run of the timed part (for the fused loop: once for both passes, as the target counts them).
+#include "bench/dam_break_3d.hpp"
+#include "physics/continuity_momentum.hpp"
+
+#include <map>
+#include <memory>
+
+namespace {
+
+struct DamBed {
+    Particles<3> p{0};
+    Box<3> box = Box<3>::unbounded();
+    NeighbourList list;
+    AlignedVector<double> radius;
+    std::size_t fluid = 0;
+    ContinuityDensity continuity;
+    Momentum momentum;
+    KernelType kernel = KernelType::WendlandC2;
+};
+
+DamBed& damBed(std::size_t n) {
+    static std::map<std::size_t, std::unique_ptr<DamBed>> beds;
+    auto& b = beds[n];
+    if (b) return *b;
+    b = std::make_unique<DamBed>();
+    auto setup = bench::damBreak3d(n);
+    b->box = setup.box;
+    b->fluid = setup.particles.size() - setup.boundaryCount;
+    b->continuity = std::get<ContinuityDensity>(setup.passes[0]);
+    b->momentum = std::get<Momentum>(setup.passes[2]);
+    b->kernel = setup.kernel;
+    Simulation<3> sim(std::move(setup));
+    for (int k = 0; k < 2; ++k)
+        sim.step();
+    b->p = sim.particles();
+    b->radius.assign(b->p.size(), 0.0);
+    for (std::size_t i = 0; i < b->p.size(); ++i)
+        b->radius[i] = 2.0 * b->p.data(field::smoothing_length)[i]; // Wendland C2: support 2h
+    NeighbourSearch<3> search(SearchType::SortedCells);
+    search.build(PointSet<3, double>::of(b->p, b->radius), b->box);
+    search.neighbours(b->list, ListKind::Full);
+    return *b;
+}
+
+template <class F>
+void timeDamPart(benchmark::State& state, F&& part) {
+    DamBed& b = damBed(static_cast<std::size_t>(state.range(0)));
+    part(b); // warm-up
+    for (auto _ : state)
+        part(b);
+    state.counters["pair-interactions/s"] =
+        benchmark::Counter(double(b.list.pairCount()) * double(state.iterations()), benchmark::Counter::kIsRate);
+    state.counters["nb/particle"] = double(b.list.pairCount()) / double(b.p.size());
+    state.counters["threads"] = omp_get_max_threads();
+}
+
+PassContext<3, double> damContext(DamBed& b) {
+    return {b.p, b.list, b.box, b.kernel, HSymmetrisation::ArithmeticMean, b.fluid};
+}
+
+void BM_DamBreak3D_Search(benchmark::State& s) {
+    NeighbourSearch<3> search(SearchType::SortedCells);
+    timeDamPart(s, [&](DamBed& b) {
+        search.build(PointSet<3, double>::of(b.p, b.radius), b.box);
+        search.neighbours(b.list, ListKind::Full);
+    });
+}
+void BM_DamBreak3D_Continuity(benchmark::State& s) {
+    timeDamPart(s, [](DamBed& b) { b.continuity.run(damContext(b)); });
+}
+void BM_DamBreak3D_Momentum(benchmark::State& s) {
+    timeDamPart(s, [](DamBed& b) { b.momentum.run(damContext(b)); });
+}
+// Both passes in one loop with the bodies of the separate passes (bit-identical to them), and the fast row kernel.
+void BM_DamBreak3D_ContinuityMomentumGeneric(benchmark::State& s) {
+    timeDamPart(s, [](DamBed& b) { runContinuityAndMomentum(b.continuity, b.momentum, damContext(b), false); });
+}
+void BM_DamBreak3D_ContinuityMomentum(benchmark::State& s) {
+    timeDamPart(s, [](DamBed& b) { runContinuityAndMomentum(b.continuity, b.momentum, damContext(b), true); });
+}
+
+// The fast row kernel in float (16 lanes): the same loop over the same list, on float copies of the fields.
+void BM_DamBreak3D_ContinuityMomentumFloat(benchmark::State& s) {
+    DamBed& b = damBed(static_cast<std::size_t>(s.range(0)));
+    const std::size_t n = b.p.size();
+    auto toFloat = [&](const double* x) {
+        AlignedVector<float> f(n);
+        for (std::size_t i = 0; i < n; ++i)
+            f[i] = float(x[i]);
+        return f;
+    };
+    std::array<AlignedVector<float>, 3> x, v, acc;
+    for (int d = 0; d < 3; ++d) {
+        x[d] = toFloat(b.p.data(field::position, d));
+        v[d] = toFloat(b.p.data(field::velocity, d));
+        acc[d].assign(n, 0.0f);
+    }
+    auto h = toFloat(b.p.data(field::smoothing_length)), m = toFloat(b.p.data(field::mass)),
+         rho = toFloat(b.p.data(field::density)), c = toFloat(b.p.data(field::sound_speed)),
+         q = toFloat(b.p.data(field::pressure));
+    for (std::size_t i = 0; i < n; ++i) { // p / rho^2, the symmetric form's factor
+        const float inv = 1.0f / rho[i];
+        q[i] = q[i] * inv * inv;
+    }
+    AlignedVector<float> drho(n);
+    ContinuityMomentumArgs<3, float> a;
+    for (int d = 0; d < 3; ++d) {
+        a.x[static_cast<std::size_t>(d)] = x[d].data();
+        a.v[static_cast<std::size_t>(d)] = v[d].data();
+        a.acc[static_cast<std::size_t>(d)] = acc[d].data();
+        a.g[static_cast<std::size_t>(d)] = float(b.momentum.bodyForce[static_cast<std::size_t>(d)]);
+    }
+    a.h = h.data(), a.m = m.data(), a.rho = rho.data(), a.c = c.data(), a.q = q.data();
+    a.uniformH = a.uniformMass = true; // as in the double run (one h, one mass)
+    a.drho = drho.data();
+    a.av = true;
+    a.alpha = float(b.momentum.artificialViscosity->alpha);
+    a.beta = float(b.momentum.artificialViscosity->beta);
+    a.eta = float(b.momentum.artificialViscosity->eta);
+    const auto row = continuityMomentumRow<3, float>(KernelType::WendlandC2, a);
+    const std::size_t* offsets = b.list.offsets.data();
+    const std::uint32_t* indices = b.list.indices.data();
+    auto run = [&] {
+#pragma omp parallel for schedule(dynamic, 256)
+        for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(n); ++ii) {
+            const auto i = static_cast<std::size_t>(ii);
+            row(a, i, indices + offsets[i], offsets[i + 1] - offsets[i]);
+        }
+    };
+    run();
+    for (auto _ : s)
+        run();
+    s.counters["pair-interactions/s"] =
+        benchmark::Counter(double(b.list.pairCount()) * double(s.iterations()), benchmark::Counter::kIsRate);
+    s.counters["threads"] = omp_get_max_threads();
+}
+
+void damSizes(benchmark::internal::Benchmark* b) {
+    const char* small = std::getenv("SPH_BENCH_SMALL");
+    if (small && small[0] == '1')
+        b->Arg(2000);
+    else
+        b->Arg(100000)->Arg(1000000);
+    b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
+BENCHMARK(BM_DamBreak3D_Search)->Apply(damSizes);
+BENCHMARK(BM_DamBreak3D_Continuity)->Apply(damSizes);
+BENCHMARK(BM_DamBreak3D_Momentum)->Apply(damSizes);
+BENCHMARK(BM_DamBreak3D_ContinuityMomentumGeneric)->Apply(damSizes);
+BENCHMARK(BM_DamBreak3D_ContinuityMomentum)->Apply(damSizes);
+BENCHMARK(BM_DamBreak3D_ContinuityMomentumFloat)->Apply(damSizes);
+
+} // namespace

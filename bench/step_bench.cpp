@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/dam_break_3d.hpp"
 #include "engine/simulation.hpp"
 #include "scenes/scene.hpp"
 
@@ -148,6 +149,36 @@ void BM_Step_Lattice3D_Unfused(benchmark::State& state) {
     runSteps<3>(state, lattice3d(static_cast<std::size_t>(state.range(0))), false);
 }
 
+// One step of the 3-D dam break (bench/dam_break_3d.hpp), the water scene by which whole-step speed is measured from
+// here on; N = state.range(0) fluid particles (plus about 0.65 N to 1.4 N wall particles). Besides the rates, the
+// memory: the simulation's own count (Simulation::memoryBytes(): store, neighbour list, search radii) and the peak
+// resident set of the process while this benchmark ran (VmHWM, reset at its start), both per particle (fluid + wall).
+void BM_Step_DamBreak3D(benchmark::State& state) {
+    bench::resetPeakRss();
+    auto setup = bench::damBreak3d(static_cast<std::size_t>(state.range(0)));
+    const double walls = double(setup.boundaryCount);
+    Simulation<3> sim(std::move(setup));
+    for (int k = 0; k < 2; ++k)
+        sim.step(); // warm-up: buffers reach their size, pages are touched
+    double pairs = 0;
+    for (auto _ : state) {
+        const auto e = sim.evaluations();
+        sim.step();
+        pairs += double(sim.pairCount()) * double(sim.evaluations() - e);
+    }
+    const double n = double(sim.particles().size()), fluid = n - walls;
+    const double steps = double(state.iterations());
+    state.counters["particle-steps/s"] = benchmark::Counter(n * steps, benchmark::Counter::kIsRate);
+    state.counters["fluid-steps/s"] = benchmark::Counter(fluid * steps, benchmark::Counter::kIsRate);
+    // Two pair passes (continuity, momentum) per evaluation, each ordered pair of the full list once per pass.
+    state.counters["pair-interactions/s"] = benchmark::Counter(2.0 * pairs, benchmark::Counter::kIsRate);
+    state.counters["nb/particle"] = double(sim.pairCount()) / n;
+    state.counters["particles"] = n;
+    state.counters["B/particle(sim)"] = double(sim.memoryBytes()) / n;
+    state.counters["B/particle(VmHWM)"] = bench::peakRssBytes() / n;
+    state.counters["threads"] = omp_get_max_threads();
+}
+
 void stepSizes(benchmark::internal::Benchmark* b) {
     const char* small = std::getenv("SPH_BENCH_SMALL");
     if (small && small[0] == '1')
@@ -161,6 +192,18 @@ BENCHMARK(BM_Step_Tube1D)->Apply(stepSizes);
 BENCHMARK(BM_Step_Lattice3D)->Apply(stepSizes);
 BENCHMARK(BM_Step_Tube1D_Unfused)->Apply(stepSizes);
 BENCHMARK(BM_Step_Lattice3D_Unfused)->Apply(stepSizes);
+// SPH_BENCH_DAMBREAK_N=<fluid particles> replaces the sizes (e.g. 10000000, the 24 GiB demonstration in README.md).
+BENCHMARK(BM_Step_DamBreak3D)->Apply([](benchmark::internal::Benchmark* b) {
+    const char* small = std::getenv("SPH_BENCH_SMALL");
+    const char* size = std::getenv("SPH_BENCH_DAMBREAK_N");
+    if (size && std::atoll(size) > 0)
+        b->Arg(std::atoll(size));
+    else if (small && small[0] == '1')
+        b->Arg(2000);
+    else
+        b->Arg(100000)->Arg(1000000);
+    b->Unit(benchmark::kMillisecond)->UseRealTime();
+});
 BENCHMARK(BM_Step_Sedov3D)->Apply([](benchmark::internal::Benchmark* b) {
     const char* small = std::getenv("SPH_BENCH_SMALL");
     b->Arg(small && small[0] == '1' ? 2000 : 1000000)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -34,6 +34,7 @@ inline constexpr std::string_view gradient_correction = "gradient_correction";  
 inline constexpr std::string_view deviatoric_stress = "deviatoric_stress";         ///< S^{ab}, tensor (elastic solid)
 inline constexpr std::string_view deviatoric_stress_rate = "deviatoric_stress_rate"; ///< dS^{ab}/dt, tensor
 inline constexpr std::string_view xsph_correction = "xsph_correction";             ///< XSPH drift correction, vector
+inline constexpr std::string_view viscous_velocity = "viscous_velocity";           ///< velocity in the viscous term (walls: ghost), vector
 inline constexpr std::string_view shifting_velocity = "shifting_velocity";         ///< particle-shifting drift, vector
 } // namespace field
 

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "physics/continuity_momentum.hpp"
 #include "physics/force_bodies.hpp"
 
 namespace sph {
@@ -22,6 +23,7 @@ struct Simulation<Dim, Real>::Impl {
     Integrator<Real> integrator;
     double kappa;
     double viscosity = 0; // largest mu of the passes, for the viscous time-step limit
+    std::size_t visitedPairs = 0; // pairs of the last evaluation run without a stored list (listFreePipeline)
 };
 
 namespace {
@@ -40,6 +42,23 @@ std::string formatValue(double v, int digits = 6) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.*g", digits, v);
     return buf;
+}
+
+// The neighbour search covers this multiple of the kernel support: room for a pass that changes h (gradh_density).
+double searchScale(const std::vector<Pass>& passes) {
+    double s = 1;
+    for (const auto& pass : passes)
+        if (std::holds_alternative<GradhDensity>(pass)) s = std::max(s, GradhDensity::kSearchScale);
+    return s;
+}
+
+// The pipeline continuity_density, equation_of_state, momentum and nothing else, on the fast fused kernel: its one
+// walk over the pairs takes the rows straight from the sorted-cell search, and no neighbour list is stored.
+bool listFreePipeline(const std::vector<Pass>& passes, KernelType kernel, HSymmetrisation hsym) {
+    if (passes.size() != 3) return false;
+    const auto* c = std::get_if<ContinuityDensity>(&passes[0]);
+    const auto* m = std::get_if<Momentum>(&passes[2]);
+    return c && m && std::holds_alternative<EquationOfState>(passes[1]) && fastContinuityMomentum(*c, *m, kernel, hsym);
 }
 
 template <class P>
@@ -77,8 +96,7 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
         std::visit(
             [&](const auto& pass) {
                 using P = std::decay_t<decltype(pass)>;
-                if constexpr (std::is_same_v<P, EquationOfState> || std::is_same_v<P, ParticleShifting>)
-                    pass.validate();
+                if constexpr (requires { pass.validate(); }) pass.validate(); // every pass with parameters to check
                 mu = std::max(mu, passViscosity(pass));
                 const auto uses = pass.fields();
                 for (const auto& u : uses) {
@@ -99,6 +117,9 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
                              : name == "density"     ? "; add a density pass before it or set an initial density"
                              : name == "strain_rate" ? "; add a strain_rate pass before it"
                              : name == "gradient_correction" ? "; add a gradient_correction pass before it"
+                             : name == kGradhOmega || name == kVelocityDivergence
+                                 ? "; add a gradh_density pass before it"
+                             : name == kViscosityAlpha ? "; add a viscosity_switch pass before it"
                              : name == "density_rate"
                                  ? "; smoothing_length mode 'rate' needs a continuity_density pass before it"
                                  : ""));
@@ -124,10 +145,11 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
     }
     impl_ = std::unique_ptr<Impl>(new Impl{NeighbourSearch<Dim, Real>(setup_.search, Real(skin)), NeighbourList{},
                                            AlignedVector<Real>{}, Integrator<Real>(setup_.integrator, setup_.adaptive),
-                                           kappa, mu});
+                                           kappa * searchScale(setup_.passes), mu});
     wrapPositions();
     evaluate();
     ratesCurrent_ = true;
+    initialNeighbours_ = meanNeighbours();
     checkFinite();
 }
 
@@ -138,6 +160,7 @@ Simulation<Dim, Real>::Simulation(Simulation&&) noexcept = default;
 
 template <int Dim, class Real>
 void Simulation<Dim, Real>::evaluate() {
+    restoredOrder_.clear(); // this build's order is the current one
     const std::size_t n = particles_.size();
     impl_->radius.resize(n);
     const Real* h = particles_.data(field::smoothing_length);
@@ -146,9 +169,20 @@ void Simulation<Dim, Real>::evaluate() {
         impl_->radius[i] = kappa * h[i];
     const auto points = PointSet<Dim, Real>::of(particles_, impl_->radius);
     impl_->search.build(points, setup_.box);
-    impl_->search.neighbours(impl_->list, ListKind::Full);
-    PassContext<Dim, Real> ctx{particles_, impl_->list, setup_.box, setup_.kernel, setup_.hsym};
+    PassContext<Dim, Real> ctx{particles_, impl_->list, setup_.box, setup_.kernel, setup_.hsym,
+                               particles_.size() - setup_.boundaryCount};
     const auto& passes = setup_.passes;
+    const auto* sorted = impl_->search.sortedCells();
+    if (setup_.fusePasses && sorted && listFreePipeline(passes, setup_.kernel, setup_.hsym)) {
+        impl_->list = NeighbourList{}; // no list: the rows come from the search (same rows, same bits)
+        std::get<EquationOfState>(passes[1]).run(ctx);
+        impl_->visitedPairs = runContinuityAndMomentumOverCells(std::get<ContinuityDensity>(passes[0]),
+                                                                std::get<Momentum>(passes[2]), ctx, *sorted);
+        ++evaluations_;
+        return;
+    }
+    impl_->visitedPairs = 0;
+    impl_->search.neighbours(impl_->list, ListKind::Full);
     for (std::size_t k = 0; k < passes.size(); ++k) {
         // A momentum pass directly followed by an energy pass of the same form shares one walk over the pairs
         // (geometry and kernel once); the result is bit-identical to running them in turn.
@@ -157,6 +191,18 @@ void Simulation<Dim, Real>::evaluate() {
         if (setup_.fusePasses && m && e && canFuse(*m, *e)) {
             runMomentumAndEnergy(*m, *e, ctx);
             ++k;
+            continue;
+        }
+        // continuity_density, equation_of_state, momentum (not followed by energy): the equation of state first (it
+        // reads only density, which continuity does not write), then continuity and momentum in one walk over the
+        // pairs (physics/continuity_momentum.hpp; equal to separate loops to round-off).
+        const auto* c = std::get_if<ContinuityDensity>(&passes[k]);
+        const auto* eos = c && k + 2 < passes.size() ? std::get_if<EquationOfState>(&passes[k + 1]) : nullptr;
+        const auto* cm = eos ? std::get_if<Momentum>(&passes[k + 2]) : nullptr;
+        if (setup_.fusePasses && cm && !(k + 3 < passes.size() && std::holds_alternative<Energy>(passes[k + 3]))) {
+            eos->run(ctx);
+            runContinuityAndMomentum(*c, *cm, ctx);
+            k += 2;
             continue;
         }
         std::visit([&](const auto& p) { p.run(ctx); }, passes[k]);
@@ -169,6 +215,12 @@ void HealthChecks::validate() const {
         throw InvalidArgument("health.energy_jump = " + formatValue(energyJump) + ": must be >= 0 (0 = off)");
     if (!(dtCollapse >= 0 && dtCollapse < 1))
         throw InvalidArgument("health.dt_collapse = " + formatValue(dtCollapse) + ": must be in [0, 1) (0 = off)");
+    if (!(neighbourExplosion == 0 || neighbourExplosion > 1))
+        throw InvalidArgument("health.neighbour_explosion = " + formatValue(neighbourExplosion) +
+                              ": must be > 1 (0 = off)");
+    if (!(neighbourCollapse >= 0 && neighbourCollapse < 1))
+        throw InvalidArgument("health.neighbour_collapse = " + formatValue(neighbourCollapse) +
+                              ": must be in [0, 1) (0 = off)");
 }
 
 template <int Dim, class Real>
@@ -223,6 +275,8 @@ Integrand<Real> Simulation<Dim, Real>::integrand() {
         y.others.push_back({p.data(field::density), p.data(field::density_rate)});
     if (p.hasField(field::smoothing_length_rate))
         y.others.push_back({p.data(field::smoothing_length), p.data(field::smoothing_length_rate)});
+    if (p.hasField(kViscosityAlphaRate)) // the viscosity switch's alpha_i
+        y.others.push_back({p.data(kViscosityAlpha), p.data(kViscosityAlphaRate)});
     if (p.hasField(field::deviatoric_stress_rate))
         for (int k = 0; k < Dim * Dim; ++k)
             y.others.push_back({p.data(field::deviatoric_stress, k), p.data(field::deviatoric_stress_rate, k)});
@@ -239,11 +293,47 @@ void Simulation<Dim, Real>::wrapPositions() {
     }
 }
 
+// SimulationSetup::walls: put a moving particle beyond a wall face back onto it and remove its velocity into the wall.
+// count: after a drift (a crossing); else only the velocities of particles on a face are checked.
+template <int Dim, class Real>
+void Simulation<Dim, Real>::guardWalls(bool count) {
+    const WallGuard& g = setup_.walls;
+    if (!g.active(Dim)) return;
+    auto& p = particles_;
+    const std::size_t moving = p.size() - setup_.boundaryCount;
+    std::int64_t crossed = 0;
+    for (int d = 0; d < Dim; ++d) {
+        const auto dd = static_cast<std::size_t>(d);
+        const Real lo = Real(g.lo[dd]), hi = Real(g.hi[dd]);
+        Real* x = p.data(field::position, d);
+        Real* v = p.data(field::velocity, d);
+        for (std::size_t i = 0; i < moving; ++i) {
+            const bool below = x[i] < lo, above = x[i] > hi;
+            if (below || above) {
+                if (count && g.failOnCrossing)
+                    throw HealthCheckFailed(
+                        HealthCheckFailed::Cause::WallCrossing,
+                        "during step " + std::to_string(steps_ + 1) + " (from t = " + formatValue(time_) +
+                            "): particle id " + std::to_string(p.ids()[i]) + " crossed the wall at position[" +
+                            std::to_string(d) + "] = " + formatValue(below ? lo : hi) + " (it reached " +
+                            formatValue(x[i]) + "; health.fail_on_wall_crossing = true): the wall treatment let it "
+                            "through; check the wall layers (at least the kernel support thick), the wall pass and the "
+                            "time step (" + likelyCause() + ")");
+                x[i] = below ? lo : hi;
+                crossed += count;
+            }
+            if ((x[i] <= lo && v[i] < 0) || (x[i] >= hi && v[i] > 0)) v[i] = 0;
+        }
+    }
+    wallCrossings_ += crossed;
+}
+
 template <int Dim, class Real>
 void Simulation<Dim, Real>::sortStore() {
     const bool sorted = setup_.search == SearchType::SortedCells || setup_.search == SearchType::SortedCellsMorton;
     if (!sorted || setup_.reorderEvery <= 0 || steps_ % setup_.reorderEvery != 0 || setup_.boundaryCount > 0) return;
-    const auto order = impl_->search.order(); // of the last build
+    // Of the last build (after restore(): the checkpointed run's last build).
+    const auto order = restoredOrder_.empty() ? impl_->search.order() : std::span<const std::uint32_t>(restoredOrder_);
     if (order.size() != particles_.size()) return;
     bool identity = true;
     for (std::size_t k = 0; k < order.size() && identity; ++k)
@@ -445,7 +535,10 @@ double Simulation<Dim, Real>::step(double maxDt) {
                     throw;
                 }
             },
-            [this] { wrapPositions(); });
+            [this] {
+                wrapPositions();
+                guardWalls(true);
+            });
     } catch (const HealthCheckFailed&) {
         throw;
     } catch (const Error& e) {
@@ -453,6 +546,7 @@ double Simulation<Dim, Real>::step(double maxDt) {
                                                                      " (from t = " + formatValue(time_) +
                                                                      "): " + e.what() + "; " + likelyCause());
     }
+    guardWalls(false); // the velocities of the step's end, into a face (a scheme may restore them after a drift)
     time_ += taken;
     ++steps_;
     ratesCurrent_ = impl_->integrator.ratesCurrentAfterStep();
@@ -460,6 +554,7 @@ double Simulation<Dim, Real>::step(double maxDt) {
     scanCurrent_ = true;
     if (scan_.nonFinite >= 0) throwNonFinite(static_cast<std::size_t>(scan_.nonFinite));
     checkEnergy(before, scan_);
+    checkNeighbours();
     if (adaptiveRK && taken < dt) collapse(taken, false);
     return taken;
 }
@@ -533,6 +628,50 @@ void Simulation<Dim, Real>::checkEnergy(const Scan& before, const Scan& after) c
 }
 
 template <int Dim, class Real>
+double Simulation<Dim, Real>::meanNeighbours() const {
+    const std::size_t moving = particles_.size() - setup_.boundaryCount;
+    const auto& list = impl_->list;
+    if (moving == 0 || list.particleCount() != particles_.size()) return 0;
+    return double(list.offsets[moving] - list.offsets[0]) / double(moving); // rows are contiguous
+}
+
+// The neighbour list of the last evaluation against the initial mean count (HealthChecks::neighbourExplosion,
+// neighbourCollapse).
+template <int Dim, class Real>
+void Simulation<Dim, Real>::checkNeighbours() const {
+    const auto& health = setup_.health;
+    const auto& list = impl_->list;
+    const std::size_t moving = particles_.size() - setup_.boundaryCount;
+    if (!(initialNeighbours_ > 0) || list.particleCount() != particles_.size()) return;
+    if (health.neighbourExplosion > 0) {
+        const double bound = health.neighbourExplosion * initialNeighbours_;
+        for (std::size_t i = 0; i < moving; ++i) {
+            if (!(double(list.count(i)) > bound)) continue;
+            const std::int64_t id = particles_.ids()[i];
+            throw HealthCheckFailed(
+                HealthCheckFailed::Cause::NeighbourCount,
+                at() + ": particle id " + std::to_string(id) + describeParticle(id) + " has " +
+                    std::to_string(list.count(i)) + " neighbours, " + formatValue(double(list.count(i)) / initialNeighbours_, 3) +
+                    "x the initial mean " + formatValue(initialNeighbours_, 4) + " (bound health.neighbour_explosion = " +
+                    formatValue(health.neighbourExplosion) +
+                    "): particles are piling up there (a pairing or compression blow-up) or its smoothing length ran "
+                    "away; " + likelyCause());
+        }
+    }
+    if (health.neighbourCollapse > 0) {
+        const double mean = meanNeighbours();
+        if (mean < health.neighbourCollapse * initialNeighbours_)
+            throw HealthCheckFailed(
+                HealthCheckFailed::Cause::NeighbourCount,
+                at() + ": the mean neighbour count fell to " + formatValue(mean, 4) + ", " +
+                    formatValue(mean / initialNeighbours_, 3) + " of the initial " + formatValue(initialNeighbours_, 4) +
+                    " (bound health.neighbour_collapse = " + formatValue(health.neighbourCollapse) +
+                    "): the smoothing lengths are shrinking away or the particles flying apart (check the "
+                    "smoothing_length pass and the boundaries); " + likelyCause());
+    }
+}
+
+template <int Dim, class Real>
 void Simulation<Dim, Real>::throwNonFinite(std::size_t i) const {
     const auto& p = particles_;
     for (const auto& name : p.fieldNames()) {
@@ -559,12 +698,13 @@ void Simulation<Dim, Real>::checkFinite() const {
 template <int Dim, class Real>
 std::size_t Simulation<Dim, Real>::memoryBytes() const {
     return particles_.memoryBytes() + impl_->list.indices.capacity() * sizeof(std::uint32_t) +
-           impl_->list.offsets.capacity() * sizeof(std::size_t) + impl_->radius.capacity() * sizeof(Real);
+           impl_->list.offsets.capacity() * sizeof(std::size_t) + impl_->radius.capacity() * sizeof(Real) +
+           impl_->search.memoryBytes();
 }
 
 template <int Dim, class Real>
 std::size_t Simulation<Dim, Real>::pairCount() const {
-    return impl_->list.pairCount();
+    return impl_->visitedPairs ? impl_->visitedPairs : impl_->list.pairCount();
 }
 
 template <int Dim, class Real>
@@ -585,6 +725,53 @@ Totals Simulation<Dim, Real>::totals() const {
         if (e) t.internal += double(m[i]) * e[i];
     }
     return t;
+}
+
+template <int Dim, class Real>
+CarriedState Simulation<Dim, Real>::carriedState() const {
+    CarriedState s;
+    s.time = time_, s.steps = steps_, s.evaluations = evaluations_, s.wallCrossings = wallCrossings_;
+    s.ratesCurrent = ratesCurrent_;
+    s.integratorStarted = impl_->integrator.started();
+    s.suggestedDt = impl_->integrator.suggestedDt();
+    s.rejectedSteps = static_cast<std::int64_t>(impl_->integrator.rejectedSteps());
+    s.firstDt = firstDt_, s.lastDt = stepDt_;
+    s.initialNeighbours = initialNeighbours_;
+    const auto order = restoredOrder_.empty() ? impl_->search.order() : std::span<const std::uint32_t>(restoredOrder_);
+    s.searchOrder.assign(order.begin(), order.end());
+    return s;
+}
+
+template <int Dim, class Real>
+void Simulation<Dim, Real>::restore(Particles<Dim, Real> particles, const CarriedState& state) {
+    auto describe = [](const Particles<Dim, Real>& p) {
+        std::set<std::string> names;
+        for (const auto& f : p.fieldNames())
+            names.insert(f + (p.kind(f) == FieldKind::Scalar ? "" : p.kind(f) == FieldKind::Vector ? " (vector)" : " (tensor)"));
+        return names;
+    };
+    const auto have = describe(particles_), got = describe(particles);
+    if (have != got)
+        throw InvalidArgument("Simulation::restore: the state holds the fields {" + join(got) +
+                              "}, this simulation's passes need {" + join(have) +
+                              "}: it is not a state of this setup (another scene, or other passes)");
+    if (!state.searchOrder.empty() && state.searchOrder.size() != particles.size())
+        throw InvalidArgument("Simulation::restore: the search order has " + std::to_string(state.searchOrder.size()) +
+                              " entries for " + std::to_string(particles.size()) + " particles");
+    if (setup_.boundaryCount > particles.size())
+        throw InvalidArgument("Simulation::restore: the state holds " + std::to_string(particles.size()) +
+                              " particles, fewer than the setup's " + std::to_string(setup_.boundaryCount) +
+                              " boundary particles");
+    particles_ = std::move(particles);
+    time_ = state.time, steps_ = state.steps, evaluations_ = state.evaluations, wallCrossings_ = state.wallCrossings;
+    ratesCurrent_ = state.ratesCurrent;
+    impl_->integrator.restore(state.integratorStarted, state.suggestedDt,
+                              static_cast<std::size_t>(std::max<std::int64_t>(state.rejectedSteps, 0)));
+    firstDt_ = state.firstDt, stepDt_ = state.lastDt;
+    initialNeighbours_ = state.initialNeighbours;
+    firstLimit_ = stepLimit_ = StepLimit{};
+    restoredOrder_ = state.searchOrder;
+    scanCurrent_ = false;
 }
 
 template class Simulation<1, double>;

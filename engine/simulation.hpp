@@ -36,15 +36,43 @@ struct HealthChecks {
     /// step is a collapse: a blow-up the step size is chasing. Checked before the step, so the state is still good.
     /// 0 = off.
     double dtCollapse = 1e-6;
+    /// A moving particle with more neighbours than this many times the initial mean count (over the moving particles)
+    /// is an explosion of the neighbour count: particles piling onto one spot (a pairing or compression blow-up) or a
+    /// smoothing length running away. Shocks compress a few times (4x for gamma = 1.4 in 1-D; h following the density
+    /// keeps the count), far below 20. 0 = off.
+    double neighbourExplosion = 20;
+    /// The mean neighbour count of the moving particles falling below this fraction of its initial value is a
+    /// collapse: the smoothing lengths shrinking away or the particles flying apart. 0 = off.
+    double neighbourCollapse = 0.05;
 
     /// @throws InvalidArgument for a negative bound or dtCollapse >= 1
     void validate() const;
 };
 
+/// @brief The last line of defence of a container: the inner faces of its walls, an axis-aligned box the moving
+/// particles must stay inside (-inf / +inf where an axis has no wall, e.g. an open top). Whenever the integrator moves
+/// the particles, one found beyond a face is put back onto it, its velocity into the wall is removed, and it is
+/// counted (Simulation::wallCrossings()); with failOnCrossing the run stops instead (HealthCheckFailed, naming the
+/// particle and the wall). A well-resolved wall treatment never lets it act: the count says whether it did.
+struct WallGuard {
+    std::array<double, 3> lo{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                             -std::numeric_limits<double>::infinity()};
+    std::array<double, 3> hi{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                             std::numeric_limits<double>::infinity()};
+    bool failOnCrossing = false;
+    bool active(int dim) const {
+        for (int d = 0; d < dim; ++d)
+            if (lo[static_cast<std::size_t>(d)] > -std::numeric_limits<double>::infinity() ||
+                hi[static_cast<std::size_t>(d)] < std::numeric_limits<double>::infinity())
+                return true;
+        return false;
+    }
+};
+
 /// @brief A health check of the run failed (HealthChecks): the state cannot go on.
 class HealthCheckFailed : public InvalidState {
 public:
-    enum class Cause { NonFinite, Domain, EnergyJump, DtCollapse, Other };
+    enum class Cause { NonFinite, Domain, EnergyJump, DtCollapse, WallCrossing, NeighbourCount, Other };
     HealthCheckFailed(Cause cause, const std::string& message) : InvalidState(message), cause_(cause) {}
     Cause cause() const { return cause_; }
     /// @brief Whether the state reached holds only finite values (every cause but NonFinite), so it can be written.
@@ -73,13 +101,17 @@ struct SimulationSetup {
     /// rates are computed, but the integrator never moves them or changes their velocity and energy. They close a
     /// domain without the density deficiency of a free edge. (The store is not spatially re-sorted when they exist.)
     std::size_t boundaryCount = 0;
-    /// Run a momentum pass and the energy pass right after it (same pressure form) in one loop over the pairs.
-    /// Bit-identical to separate loops; off only to measure the difference.
+    /// Run a momentum pass and the energy pass right after it (same pressure form) in one loop over the pairs
+    /// (bit-identical to separate loops), and continuity_density, equation_of_state, momentum as the EOS then one loop
+    /// over the pairs (physics/continuity_momentum.hpp: equal to separate loops to round-off; when these three are
+    /// the whole pipeline on the sorted-cell search, without storing a neighbour list). Off only to measure the
+    /// difference.
     bool fusePasses = true;
     IntegratorType integrator = IntegratorType::LeapFrog;
     AdaptiveSettings adaptive;
     TimeStepPolicy timestep;
     HealthChecks health;
+    WallGuard walls; ///< the container's inner faces (none by default)
 };
 
 /// @brief Totals over all particles (momentum components beyond Dim are zero).
@@ -89,6 +121,23 @@ struct Totals {
     double kinetic = 0;
     double internal = 0;
     double energy() const { return kinetic + internal; }
+};
+
+/// @brief What a run carries between steps beyond its particle store: with the store (every field, in its order, with
+/// the ids) it continues a run bit for bit (Simulation::restore; written and read by io/checkpoint.hpp).
+struct CarriedState {
+    double time = 0;
+    std::int64_t steps = 0;
+    std::int64_t evaluations = 0;
+    std::int64_t wallCrossings = 0;
+    bool ratesCurrent = false;      ///< the rate fields belong to the current values (velocity Verlet, adaptive_rk)
+    bool integratorStarted = false; ///< leap-frog: the non-position values are at half steps
+    double suggestedDt = 0;         ///< adaptive_rk's proposal for the next step
+    std::int64_t rejectedSteps = 0; ///< adaptive_rk's rejections so far
+    double firstDt = 0;             ///< the first step: the reference of the dt-collapse check
+    double initialNeighbours = 0;   ///< the initial mean neighbour count: the reference of the neighbour checks
+    double lastDt = 0;              ///< the last step taken
+    std::vector<std::uint32_t> searchOrder; ///< cell order of the last search build: the next spatial re-sort applies it
 };
 
 template <int Dim, class Real = double>
@@ -131,17 +180,30 @@ public:
 
     /// @brief The live fields (the union of the passes' declarations and what the integrator needs).
     std::vector<std::string> liveFields() const { return particles_.fieldNames(); }
+    /// @brief Bytes held by the particle store, the neighbour list and the search (sorted-cell variant).
     std::size_t memoryBytes() const;
-    /// @brief Neighbour pairs (full list) of the last search.
+    /// @brief Neighbour pairs (full list) of the last search (also when the pipeline ran without storing the list).
     std::size_t pairCount() const;
     /// @brief Total pass-evaluations of the pipeline so far (integrator stages included).
     std::int64_t evaluations() const { return evaluations_; }
+    /// @brief Moving particles stopped at a wall face so far (SimulationSetup::walls); 0 in a healthy run.
+    std::int64_t wallCrossings() const { return wallCrossings_; }
     Totals totals() const;
+
+    /// @brief The state carried between steps (io/checkpoint.hpp writes it with the particle store).
+    CarriedState carriedState() const;
+    /// @brief Continues from a checkpointed state: replaces the store (its fields, order and ids) and the carried state.
+    /// The simulation must have been built from the same setup (same passes, so the same live fields); the next step()
+    /// then does exactly what the checkpointed run's next step did.
+    /// @throws InvalidArgument if the store's fields (names, kinds) differ from this simulation's live fields, or the
+    /// search order does not fit the store
+    void restore(Particles<Dim, Real> particles, const CarriedState& state);
 
 private:
     void evaluate();
     Integrand<Real> integrand();
     void wrapPositions();
+    void guardWalls(bool count);
     void checkFinite() const;
     void sortStore();
 
@@ -167,6 +229,8 @@ private:
     void checkPositions() const;
     [[noreturn]] void throwNonFinite(std::size_t i) const;
     void checkEnergy(const Scan& before, const Scan& after) const;
+    double meanNeighbours() const;
+    void checkNeighbours() const;
     std::string likelyCause() const;
     std::string describeParticle(std::int64_t id) const; // " (h = ..., |v| = ..., c = ..., |a| = ...)"
     std::string at() const;                              // "step N (t = ...)"
@@ -178,7 +242,9 @@ private:
     double time_ = 0;
     std::int64_t steps_ = 0;
     std::int64_t evaluations_ = 0;
+    std::int64_t wallCrossings_ = 0;
     bool ratesCurrent_ = false;
+    std::vector<std::uint32_t> restoredOrder_; // after restore(): the order the next re-sort applies (then cleared)
     // Health: the scan of the current state (valid while scanCurrent_); the stable-step estimates of the initial state
     // and the latest one before the step under way, and its dt (they explain a failure); the first step (the reference
     // of a collapse).
@@ -187,6 +253,7 @@ private:
     StepLimit firstLimit_, stepLimit_;
     double stepDt_ = 0;
     double firstDt_ = 0;
+    double initialNeighbours_ = 0; // mean neighbour count of the moving particles at t = 0
 };
 
 } // namespace sph

@@ -80,6 +80,12 @@ public:
     std::size_t rejectedSteps() const { return rejected_; }
     /// @brief Leap-frog keeps values at half steps: forget that history (after the caller changes the state).
     void reset() { started_ = false; }
+    /// @brief Whether leap-frog has taken its first step (its values are then at half steps).
+    bool started() const { return started_; }
+    /// @brief Restores the state carried between steps (a checkpoint): started(), suggestedDt(), rejectedSteps().
+    void restore(bool started, double suggested, std::size_t rejected) {
+        started_ = started, suggested_ = suggested, rejected_ = rejected;
+    }
 
 private:
     using Buffer = AlignedVector<Real>;

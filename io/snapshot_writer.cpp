@@ -12,6 +12,8 @@
 #include <system_error>
 #include <type_traits>
 
+#include "io/atomic_file.hpp"
+
 namespace sph {
 namespace {
 
@@ -83,6 +85,7 @@ public:
     ~Handle() { reset(); }
 
     hid_t get() const { return id_; }
+    hid_t release() { return std::exchange(id_, H5I_INVALID_HID); }
     void reset() {
         if (id_ >= 0) Close(id_);
         id_ = H5I_INVALID_HID;
@@ -398,6 +401,35 @@ struct SnapshotWriter<Dim, Real>::State {
     std::vector<SnapshotRecord> snapshots;
     std::vector<Real> buffer;           // particle-major copy of a vector/tensor field, reused between fields
     std::vector<std::int64_t> vertices; // 0..N-1 for a new /xdmf/polyvertex_N
+    bool atomic = true;
+
+    // Runs change() on the file (through `file`). Atomic: on a copy of the file, a temporary beside it that is then
+    // closed, flushed to disk and renamed over it (io/atomic_file.hpp), so the file on disk is always one whole version
+    // and `file` is closed between changes; in place: on the open file, flushed after.
+    template <class Change>
+    void modify(const std::string& what, Change&& change) {
+        if (!atomic) {
+            change();
+            checkOk(H5Fflush(file.get(), H5F_SCOPE_LOCAL), h5, "cannot flush after " + what);
+            return;
+        }
+        writeAtomically(h5, [&](const fs::path& tmp) {
+            std::error_code ec;
+            fs::copy_file(h5, tmp, fs::copy_options::overwrite_existing, ec);
+            if (ec)
+                throw Error("snapshot file '" + h5.string() + "': cannot copy it to the temporary '" + tmp.string() +
+                            "': " + ec.message());
+            file = FileHandle(checkId(H5Fopen(tmp.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), h5,
+                                      "cannot open the temporary copy '" + tmp.string() + "'"));
+            try {
+                change();
+            } catch (...) {
+                file.reset();
+                throw;
+            }
+            if (H5Fclose(file.release()) < 0) fail(h5, "cannot close the temporary after " + what + " (disk full?)");
+        });
+    }
 
     void writeXdmf() const { replaceFile(xmf, xdmfText(h5.filename().string(), Dim, sizeof(Real), snapshots)); }
 
@@ -463,9 +495,10 @@ struct SnapshotWriter<Dim, Real>::State {
 };
 
 template <int Dim, class Real>
-SnapshotWriter<Dim, Real>::SnapshotWriter(std::filesystem::path h5file, RunInfo info)
+SnapshotWriter<Dim, Real>::SnapshotWriter(std::filesystem::path h5file, RunInfo info, bool atomic)
     : state_(std::make_unique<State>()) {
     State& s = *state_;
+    s.atomic = atomic;
     if (h5file.filename().empty() || h5file.extension() == ".xmf")
         throw InvalidArgument("SnapshotWriter: '" + h5file.string() +
                               "' is not a usable HDF5 file name (needs a file name, not ending in .xmf)");
@@ -496,11 +529,12 @@ SnapshotWriter<Dim, Real>::SnapshotWriter(std::filesystem::path h5file, RunInfo 
 
     silenceHdf5();
     const fs::path& f = s.h5;
+    auto create = [&](const fs::path& target) {
     PlistHandle fcpl(checkId(H5Pcreate(H5P_FILE_CREATE), f, "cannot create the file"));
     checkOk(H5Pset_attr_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), f,
             "cannot create the file");
-    s.file = FileHandle(
-        checkId(H5Fcreate(f.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), f, "cannot create (truncate) the file"));
+    s.file = FileHandle(checkId(H5Fcreate(target.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), f,
+                                "cannot create (truncate) the file"));
     const hid_t root = s.file.get();
     writeStringAttribute(root, "scene", info.scene, f);
     writeStringAttribute(root, "kernel", info.kernel, f);
@@ -514,7 +548,17 @@ SnapshotWriter<Dim, Real>::SnapshotWriter(std::filesystem::path h5file, RunInfo 
         GroupHandle created(checkId(H5Gcreate2(root, group, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), f,
                                     std::string("cannot create group '") + group + "'"));
     }
-    checkOk(H5Fflush(root, H5F_SCOPE_LOCAL), f, "cannot flush");
+    };
+    if (atomic) {
+        // Created under a temporary name: an existing file of that name stays whole until the new one replaces it.
+        writeAtomically(f, [&](const fs::path& tmp) {
+            create(tmp);
+            if (H5Fclose(s.file.release()) < 0) fail(f, "cannot close the new file (disk full?)");
+        });
+    } else {
+        create(f);
+        checkOk(H5Fflush(s.file.get(), H5F_SCOPE_LOCAL), f, "cannot flush");
+    }
     s.writeXdmf();
 }
 
@@ -555,13 +599,14 @@ void SnapshotWriter<Dim, Real>::write(const Particles<Dim, Real>& p, double time
             add(name);
 
     silenceHdf5();
-    try {
-        s.writeGroup(p, rec);
-    } catch (...) {
-        H5Ldelete(s.file.get(), rec.group.c_str(), H5P_DEFAULT); // best effort: leave no half snapshot behind
-        throw;
-    }
-    checkOk(H5Fflush(s.file.get(), H5F_SCOPE_LOCAL), s.h5, "cannot flush after writing '" + rec.group + "'");
+    s.modify("writing '" + rec.group + "'", [&] {
+        try {
+            s.writeGroup(p, rec);
+        } catch (...) {
+            H5Ldelete(s.file.get(), rec.group.c_str(), H5P_DEFAULT); // best effort: leave no half snapshot behind
+            throw;
+        }
+    });
     s.snapshots.push_back(std::move(rec));
     s.writeXdmf();
 }
@@ -597,6 +642,7 @@ void SnapshotWriter<Dim, Real>::writeProfile(std::string_view group,
     silenceHdf5();
     const fs::path& f = s.h5;
     const std::string path = rec.group + "/" + name;
+    s.modify("writing '" + path + "'", [&] {
     const htri_t exists = H5Lexists(s.file.get(), path.c_str(), H5P_DEFAULT);
     checkOk(static_cast<herr_t>(exists), f, "cannot look up '" + path + "'");
     if (exists > 0) throw InvalidArgument("SnapshotWriter::writeProfile: '" + path + "' exists already");
@@ -613,7 +659,7 @@ void SnapshotWriter<Dim, Real>::writeProfile(std::string_view group,
         H5Ldelete(s.file.get(), path.c_str(), H5P_DEFAULT); // best effort: leave no half profile behind
         throw;
     }
-    checkOk(H5Fflush(s.file.get(), H5F_SCOPE_LOCAL), f, "cannot flush after writing '" + path + "'");
+    });
 }
 
 template <int Dim, class Real>
@@ -628,13 +674,14 @@ void SnapshotWriter<Dim, Real>::writeSnapshotAttribute(std::string_view name, st
     silenceHdf5();
     const fs::path& f = s.h5;
     const std::string& groupName = s.snapshots.back().group;
+    s.modify("writing attribute '" + attr + "'", [&] {
     GroupHandle group(
         checkId(H5Gopen2(s.file.get(), groupName.c_str(), H5P_DEFAULT), f, "cannot open '" + groupName + "'"));
     const htri_t exists = H5Aexists(group.get(), attr.c_str());
     checkOk(static_cast<herr_t>(exists), f, "cannot look up attribute '" + attr + "'");
     if (exists > 0) checkOk(H5Adelete(group.get(), attr.c_str()), f, "cannot replace attribute '" + attr + "'");
     writeNumberAttribute(group.get(), attr, H5T_STD_I64LE, H5T_NATIVE_INT64, value, f);
-    checkOk(H5Fflush(s.file.get(), H5F_SCOPE_LOCAL), f, "cannot flush after writing attribute '" + attr + "'");
+    });
 }
 
 template <int Dim, class Real>

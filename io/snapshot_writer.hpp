@@ -33,10 +33,13 @@
 ///   always there. Dataset names are the field names; `id` and names starting with `xdmf_` are reserved.
 /// - Snapshot groups track link creation order, so the reader restores the fields in the order they were written.
 /// - Creating a writer over an existing file truncates it (the old snapshots are gone), and replaces the `.xmf`.
-/// - The file is flushed (H5Fflush) after every snapshot, so a crash loses at most the snapshot in progress.
-///   (Plain HDF5, not SWMR: a crash in the middle of a write can in rare cases damage metadata written earlier.)
-/// - While the writer holds the file, HDF5's file locking (1.10.7+) keeps other processes from opening it; set
-///   HDF5_USE_FILE_LOCKING=FALSE in the reader's environment to look at a running simulation.
+/// - Atomic (the default): every change is written to a temporary copy `<file>.tmp.<pid>` that is flushed to disk and
+///   renamed over the file, so a crash or kill at any moment leaves the last complete version; the file is closed
+///   between changes, so other processes can read it while the run goes on.
+/// - In place (atomic = false): the file stays open and is flushed (H5Fflush) after every snapshot, so a crash loses
+///   at most the snapshot in progress (plain HDF5, not SWMR: a crash in the middle of a write can in rare cases damage
+///   metadata written earlier). While the writer holds the file, HDF5's file locking (1.10.7+) keeps other processes
+///   from opening it; set HDF5_USE_FILE_LOCKING=FALSE in the reader's environment to look at a running simulation.
 ///
 /// XDMF sidecar (`run.xmf`: the HDF5 file name with the extension replaced by `.xmf`)
 /// - XDMF 3 syntax, read by ParaView's "XDMF Reader" (Xdmf2) and "Xdmf3 Reader": a Temporal collection holding one
@@ -90,7 +93,11 @@ public:
     /// @throws InvalidArgument if an extra attribute name is empty, duplicated or one of the reserved names
     /// (scene, kernel, dimension, sph_version), or h5file ends in ".xmf".
     /// @throws Error if a directory or the file cannot be created.
-    SnapshotWriter(std::filesystem::path h5file, RunInfo info);
+    /// @param atomic every change (creation, each snapshot, profile, attribute) is made on a temporary copy of the file
+    /// that is flushed to disk and renamed over it (io/atomic_file.hpp), so a run killed mid-write leaves the previous
+    /// version whole, and the file is closed between changes (readers may open it). Each change copies the whole file:
+    /// for very large runs pass false to append in place (flushed after each change).
+    SnapshotWriter(std::filesystem::path h5file, RunInfo info, bool atomic = true);
     ~SnapshotWriter();
     SnapshotWriter(SnapshotWriter&&) noexcept;
     SnapshotWriter& operator=(SnapshotWriter&&) noexcept;

@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include "physics/force_bodies.hpp"
+
 namespace sph {
 
 std::vector<FieldUse> SummationDensity::fields() const {
@@ -81,23 +83,7 @@ std::vector<FieldUse> ContinuityDensity::fields() const {
 
 template <int Dim, class Real>
 void ContinuityDensity::run(const PassContext<Dim, Real>& ctx) const {
-    auto& p = ctx.particles;
-    struct Body {
-        const Real* m;
-        const Real* rho;
-        std::array<const Real*, Dim> v;
-        Real* drho;
-        bool weighted;
-        Real begin(std::size_t) const { return Real(0); }
-        void pair(std::size_t i, std::size_t j, const PairGeometry<Dim, Real>& g, Real& acc) const {
-            Real vdotg = 0;
-            for (int d = 0; d < Dim; ++d)
-                vdotg += (v[d][i] - v[d][j]) * g.gradW[d];
-            acc += (weighted ? m[j] / rho[j] : m[j]) * vdotg;
-        }
-        void end(std::size_t i, Real acc) const { drho[i] = weighted ? rho[i] * acc : acc; }
-    } body{p.data(field::mass), p.data(field::density), std::as_const(p).vector(field::velocity),
-           p.data(field::density_rate), form == ContinuityForm::RhoWeighted};
+    auto body = makeContinuityBody(*this, ctx.particles);
     runPairPass(ctx, body);
 }
 

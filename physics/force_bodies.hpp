@@ -7,6 +7,7 @@
 #include <cmath>
 #include <utility>
 
+#include "physics/density.hpp"
 #include "physics/energy.hpp"
 #include "physics/gradient_correction.hpp"
 #include "physics/momentum.hpp"
@@ -24,6 +25,32 @@ inline PairGeometry<Dim, Real> correctedGeometry(const std::array<const Real*, D
     return c;
 }
 
+/// @brief The pair body of the continuity pass (density.hpp): drho_i/dt = sum_j m_j v_ij . grad W ("mass"), or
+/// rho_i sum_j m_j / rho_j v_ij . grad W ("rho_weighted").
+template <int Dim, class Real>
+struct ContinuityBody {
+    const Real* m;
+    const Real* rho;
+    std::array<const Real*, Dim> v;
+    Real* drho;
+    bool weighted;
+    Real begin(std::size_t) const { return Real(0); }
+    void pair(std::size_t i, std::size_t j, const PairGeometry<Dim, Real>& g, Real& acc) const {
+        Real vdotg = 0;
+        for (int d = 0; d < Dim; ++d)
+            vdotg += (v[d][i] - v[d][j]) * g.gradW[d];
+        acc += (weighted ? m[j] / rho[j] : m[j]) * vdotg;
+    }
+    void end(std::size_t i, Real acc) const { drho[i] = weighted ? rho[i] * acc : acc; }
+};
+
+/// @brief A ContinuityBody reading the particles' fields.
+template <int Dim, class Real>
+ContinuityBody<Dim, Real> makeContinuityBody(const ContinuityDensity& c, Particles<Dim, Real>& p) {
+    return {p.data(field::mass), p.data(field::density), std::as_const(p).vector(field::velocity),
+            p.data(field::density_rate), c.form == ContinuityForm::RhoWeighted};
+}
+
 template <int Dim, class Real>
 struct MomentumBody {
     struct Acc {
@@ -35,6 +62,7 @@ struct MomentumBody {
     const Real* w;
     const Real* c;
     std::array<const Real*, Dim> v;
+    std::array<const Real*, Dim> vv; // v_j of the Morris term: `viscous_velocity` where walls set it, else v
     std::array<const Real*, Dim * Dim> eps;
     std::array<Real*, Dim> acc;
     std::array<const Real*, Dim * Dim> L; // gradient_correction, when corrected
@@ -65,7 +93,7 @@ struct MomentumBody {
         if (viscous && morris) {
             const Real K = morrisCoefficient(i, j, geo);
             for (int d = 0; d < Dim; ++d)
-                a.a[d] += m[j] * K * (v[d][i] - v[d][j]);
+                a.a[d] += m[j] * K * (v[d][i] - vv[d][j]);
         } else if (viscous) {
             for (int x = 0; x < Dim; ++x) {
                 Real s = 0;
@@ -106,7 +134,10 @@ MomentumBody<Dim, Real> makeMomentumBody(const Momentum& mom, Particles<Dim, Rea
         b.v = p.vector(field::velocity);
         b.pi = *mom.artificialViscosity;
     }
-    if (b.viscous && b.morris) b.v = p.vector(field::velocity);
+    if (b.viscous && b.morris) {
+        b.v = p.vector(field::velocity);
+        b.vv = p.hasField(field::viscous_velocity) ? p.vector(field::viscous_velocity) : b.v;
+    }
     if (b.viscous && !b.morris)
         for (int k = 0; k < Dim * Dim; ++k)
             b.eps[k] = p.data(field::strain_rate, k);
@@ -235,6 +266,26 @@ struct MomentumEnergyBody {
     void end(std::size_t i, const Acc& acc) const {
         momentum.end(i, acc.a);
         energy.end(i, acc.de);
+    }
+};
+
+/// @brief Continuity and momentum in one walk over the pairs (continuity_momentum.hpp, the generic path).
+template <int Dim, class Real>
+struct ContinuityMomentumBody {
+    ContinuityBody<Dim, Real> continuity;
+    MomentumBody<Dim, Real> momentum;
+    struct Acc {
+        Real drho;
+        typename MomentumBody<Dim, Real>::Acc a;
+    };
+    Acc begin(std::size_t i) const { return {continuity.begin(i), momentum.begin(i)}; }
+    void pair(std::size_t i, std::size_t j, const PairGeometry<Dim, Real>& g, Acc& acc) const {
+        continuity.pair(i, j, g, acc.drho);
+        momentum.pair(i, j, g, acc.a);
+    }
+    void end(std::size_t i, const Acc& acc) const {
+        continuity.end(i, acc.drho);
+        momentum.end(i, acc.a);
     }
 };
 

@@ -1,6 +1,8 @@
 #pragma once
 /// @file
 /// @brief What a pass is handed each time it runs, and how it declares the fields it reads and writes.
+#include <algorithm>
+#include <cstddef>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -29,6 +31,10 @@ struct PassContext {
     const Box<Dim, Real>& box;
     KernelType kernel;
     HSymmetrisation hsym;
+    /// The particles [0, fluidCount) move; the rest are fixed wall particles (SimulationSetup::boundaryCount).
+    std::size_t fluidCount = static_cast<std::size_t>(-1);
+
+    std::size_t movingCount() const { return std::min(fluidCount, particles.size()); }
 
     PairLoopInput<Dim, Real> pairInput() const {
         return {particles.size(), std::as_const(particles).positions(), particles.data(field::smoothing_length),

@@ -176,6 +176,12 @@ std::string suggestion(std::string_view given, const std::vector<std::string_vie
 }
 
 // Where a table sits, for messages: "at the top level", "in [scene]", "in passes[2]".
+// "line N: " for a node read from the file (loadScene turns it into "file:N: "); "" for one set by --set.
+std::string lineOf(const toml::node* n) {
+    const bool fromFile = n && n->source().path && n->source().begin.line > 0; // --set values have no path
+    return fromFile ? "line " + std::to_string(n->source().begin.line) + ": " : "";
+}
+
 std::string where(const std::string& path) {
     if (path.empty()) return "at the top level";
     if (path.find_first_of(".[") == std::string::npos) return "in [" + path + "]";
@@ -205,7 +211,8 @@ enum class Kind {
     Verification,
     Riemann,
     RiemannState,
-    Health
+    Health,
+    Box
 };
 
 constexpr std::string_view kPassTypes[] = {"summation_density",
@@ -221,9 +228,18 @@ constexpr std::string_view kPassTypes[] = {"summation_density",
                                            "xsph",
                                            "elastic_stress",
                                            "stress_momentum",
-                                           "particle_shifting"};
+                                           "particle_shifting",
+                                           "wall_pressure",
+                                           "density_diffusion",
+                                           "repulsive_wall",
+                                           "gradh_density",
+                                           "smoothed_pressure",
+                                           "viscosity_switch",
+                                           "gas_force"};
 constexpr std::string_view kEosTypes[] = {"ideal_gas", "tait", "isothermal"};
-constexpr std::string_view kGenerators[] = {"lattice", "random"};
+constexpr std::string_view kGenerators[] = {"lattice", "random", "container"};
+// boundary = true is "dynamic"; in BoundaryKind's order.
+constexpr std::string_view kBoundaryKinds[] = {"none", "dynamic", "dummy", "repulsive"};
 // In HSymmetrisation's order ("none": the unsymmetrised gather form, for demonstrating its momentum error).
 constexpr std::string_view kHsymNames[] = {"arithmetic_mean", "harmonic_mean", "min", "max", "averaged_kernel", "none"};
 
@@ -251,13 +267,16 @@ std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
     case Kind::TimeStep:
         return {"mode", "dt", "cfl", "force", "viscous", "dt_min", "dt_max"};
     case Kind::Output:
-        return {"every", "interval", "fields", "file"};
+        return {"every", "interval", "fields", "file", "checkpoint_every", "atomic"};
     case Kind::Particles: {
         std::vector<std::string_view> keys{"generator", "lo", "hi"};
-        if (stringAt(t, "generator", "lattice") == "random")
+        const std::string_view generator = stringAt(t, "generator", "lattice");
+        if (generator == "random")
             keys.insert(keys.end(), {"count", "seed"});
+        else if (generator == "container")
+            keys.insert(keys.end(), {"spacing", "layers", "walls"});
         else
-            keys.insert(keys.end(), {"spacing", "offset", "jitter", "seed"});
+            keys.insert(keys.end(), {"boxes", "spacing", "offset", "jitter", "seed", "hydrostatic"});
         keys.insert(keys.end(), {"density", "mass", "velocity", "velocity_perturbation", "velocity_field",
                                  "internal_energy", "pressure", "energy_deposit", "smoothing_length",
                                  "smoothing_length_factor", "boundary"});
@@ -293,6 +312,15 @@ std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
         if (type == "elastic_stress") return {"type", "shear_modulus", "corrected_gradient"};
         if (type == "stress_momentum")
             return {"type", "artificial_viscosity", "artificial_stress", "corrected_gradient", "body_force"};
+        if (type == "wall_pressure") return {"type", "slip"};
+        if (type == "density_diffusion") return {"type", "delta", "form"};
+        if (type == "repulsive_wall") return {"type", "strength", "range", "exponents"};
+        if (type == "gradh_density") return {"type", "eta", "tolerance", "max_iterations"};
+        if (type == "smoothed_pressure") return {"type", "gamma"};
+        if (type == "viscosity_switch") return {"type", "alpha_min", "alpha_max", "decay", "balsara"};
+        if (type == "gas_force")
+            return {"type", "alpha", "beta", "viscosity_switch", "conductivity", "conductivity_signal", "formulation",
+                    "gamma"};
         return {"type"};
     }
     case Kind::ArtificialViscosity:
@@ -308,7 +336,9 @@ std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
     case Kind::RiemannState:
         return {"density", "velocity", "pressure"};
     case Kind::Health:
-        return {"energy_jump", "dt_collapse"};
+        return {"energy_jump", "dt_collapse", "fail_on_wall_crossing", "neighbour_explosion", "neighbour_collapse"};
+    case Kind::Box:
+        return {"lo", "hi"};
     case Kind::None:
         return {};
     }
@@ -339,6 +369,10 @@ std::optional<Kind> childKind(Kind parent, std::string_view key, bool* array = n
         if (key == "velocity_perturbation") return Kind::VelocityPerturbation;
         if (key == "velocity_field") return Kind::VelocityField;
         if (key == "energy_deposit") return Kind::EnergyDeposit;
+        if (key == "boxes") {
+            if (array) *array = true;
+            return Kind::Box;
+        }
         return std::nullopt;
     case Kind::Pass:
         if (key == "artificial_viscosity") return Kind::ArtificialViscosity;
@@ -358,7 +392,7 @@ std::optional<Kind> childKind(Kind parent, std::string_view key, bool* array = n
 
 [[noreturn]] void unknownKey(std::string_view key, const std::string& tablePath,
                              const std::vector<std::string_view>& allowed, const toml::table& t, Kind kind) {
-    std::string msg = "unknown key '" + std::string(key) + "' " + where(tablePath);
+    std::string msg = lineOf(t.get(key)) + "unknown key '" + std::string(key) + "' " + where(tablePath);
     if (kind == Kind::Pass || (kind == Kind::Particles && t.get("generator"))) {
         const char* discriminator = kind == Kind::Pass ? "type" : "generator";
         if (const toml::node* d = t.get(discriminator))
@@ -393,13 +427,13 @@ public:
     /// "<path> = <value>: <what>"
     [[noreturn]] void fail(std::string_view k, const std::string& what) const {
         const toml::node* n = find(k);
-        throw InvalidArgument(key(k) + (n ? " = " + formatNode(*n) : std::string()) + ": " + what);
+        throw InvalidArgument(lineOf(n ? n : &t_) + key(k) + (n ? " = " + formatNode(*n) : std::string()) + ": " + what);
     }
     void check(std::string_view k, bool ok, const std::string& what) const {
         if (!ok) fail(k, what);
     }
     [[noreturn]] void missing(std::string_view k, const std::string& what) const {
-        throw InvalidArgument("missing required key '" + key(k) + "' (" + what + ")");
+        throw InvalidArgument(lineOf(&t_) + "missing required key '" + key(k) + "' (" + what + ")");
     }
 
     static std::optional<double> asNumber(const toml::node& n) {
@@ -540,10 +574,24 @@ struct EnergyDeposit {
     std::vector<double> centre;
 };
 
+enum class BoundaryKind { None, Dynamic, Dummy, Repulsive };
+
+// generator = "container": wall particles around the box [lo, hi] (its inner faces), `layers` deep, on the faces
+// listed (walled[2 d] = lo side of axis d, walled[2 d + 1] = hi side).
+struct Container {
+    std::vector<double> lo, hi;
+    std::vector<bool> walled;
+    std::int64_t layers = 0;
+};
+
 struct Block {
     std::string path; // "particles[k]"
     bool random = false;
-    bool boundary = false; // fixed boundary particles (SimulationSetup::boundaryCount)
+    bool boundary = false; // fixed boundary particles in the store (SimulationSetup::boundaryCount)
+    BoundaryKind wall = BoundaryKind::None;
+    std::optional<Container> container;
+    std::vector<std::pair<std::vector<double>, std::vector<double>>> boxes; // lattice: a union of boxes (lo, hi)
+    bool hydrostatic = false; // lattice: the density of a fluid at rest under the momentum pass's gravity
     std::vector<double> lo, hi;
     double spacing = 0;
     double offset = 0.5;
@@ -558,7 +606,7 @@ struct Block {
     std::optional<EnergyDeposit> energyDeposit;
     std::optional<double> internalEnergy; // already converted from pressure when pressure was given
     std::optional<double> h, hFactor;
-    std::vector<std::int64_t> cells; // lattice: count per axis
+    std::vector<std::int64_t> cells; // lattice: count per axis (of the bounding box, from lo)
     std::int64_t total = 0;
 };
 
@@ -579,6 +627,10 @@ struct Spec {
     std::vector<Pass> passes;
     std::optional<double> idealGamma; // gamma of the first ideal-gas equation_of_state pass
     std::optional<EquationOfState> firstEos;
+    std::vector<std::size_t> autoC0;   // equation_of_state passes with c0 = "auto"
+    std::array<double, 3> gravity{0, 0, 0}; // body_force of the first momentum pass
+    bool failOnWallCrossing = false;
+    bool gravitySet = false;
     bool anyEnergy = false;           // a block sets internal_energy or pressure
     std::vector<Block> blocks;
 };
@@ -708,6 +760,8 @@ void parseTimeStep(const toml::table& root, Spec& s) {
     }
     ts.cfl = r.number("cfl", ts.cfl);
     positive(r, "cfl", ts.cfl);
+    // Courant-Friedrichs-Lewy: an explicit step must not carry a signal beyond one smoothing length (C < 1).
+    r.check("cfl", ts.cfl < 1, "must be < 1 (the CFL condition of an explicit step; 0.1-0.4 is usual)");
     ts.force = r.number("force", ts.force);
     positive(r, "force", ts.force);
     ts.viscous = r.number("viscous", ts.viscous);
@@ -728,6 +782,11 @@ void parseHealth(const toml::table& root, Spec& s) {
     nonNegative(r, "energy_jump", h.energyJump);
     h.dtCollapse = r.number("dt_collapse", h.dtCollapse);
     r.check("dt_collapse", h.dtCollapse >= 0 && h.dtCollapse < 1, "must be in [0, 1) (0 = off)");
+    h.neighbourExplosion = r.number("neighbour_explosion", h.neighbourExplosion);
+    r.check("neighbour_explosion", h.neighbourExplosion == 0 || h.neighbourExplosion > 1, "must be > 1 (0 = off)");
+    h.neighbourCollapse = r.number("neighbour_collapse", h.neighbourCollapse);
+    r.check("neighbour_collapse", h.neighbourCollapse >= 0 && h.neighbourCollapse < 1, "must be in [0, 1) (0 = off)");
+    s.failOnWallCrossing = r.optBoolean("fail_on_wall_crossing").value_or(false);
 }
 
 void parseOutput(const toml::table& root, Spec& s) {
@@ -751,6 +810,10 @@ void parseOutput(const toml::table& root, Spec& s) {
     r.check("file", !o.file.empty() && file.is_relative() && file.has_filename(),
             "must be a relative file name (it is placed inside the --out directory)");
     r.check("file", file.extension() != ".xmf", "must not end in .xmf (the XDMF sidecar gets that name)");
+    r.check("file", file != "checkpoint.h5", "must not be checkpoint.h5 (the checkpoint's name)");
+    o.checkpointEvery = r.integer("checkpoint_every", 0);
+    r.check("checkpoint_every", o.checkpointEvery >= 0, "must be >= 0 (steps between checkpoints; 0 = none)");
+    o.atomic = r.optBoolean("atomic").value_or(true);
 }
 
 // ---- passes ------------------------------------------------------------------------------------------------------
@@ -771,24 +834,25 @@ std::optional<ArtificialViscosity> parseViscosity(const Reader& pass) {
 Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
     const toml::node* typeNode = t.get("type");
     const std::vector<std::string_view> types(std::begin(kPassTypes), std::end(kPassTypes));
-    if (!typeNode) throw InvalidArgument("missing required key '" + path + ".type' (one of " + joinNames(types) + ")");
+    if (!typeNode)
+        throw InvalidArgument(lineOf(&t) + "missing required key '" + path + ".type' (one of " + joinNames(types) + ")");
     if (!typeNode->as_string())
-        throw InvalidArgument(path + ".type = " + formatNode(*typeNode) + ": expected a string, one of " +
-                              joinNames(types));
+        throw InvalidArgument(lineOf(typeNode) + path + ".type = " + formatNode(*typeNode) +
+                              ": expected a string, one of " + joinNames(types));
     const std::string type = typeNode->as_string()->get();
     if (std::ranges::find(types, type) == types.end())
-        throw InvalidArgument(path + ".type = \"" + type + "\": must be one of " + joinNames(types) +
+        throw InvalidArgument(lineOf(typeNode) + path + ".type = \"" + type + "\": must be one of " + joinNames(types) +
                               suggestion(type, types));
     if (type == "equation_of_state") { // the eos decides the allowed keys: check it before them
         const std::string_view eos = stringAt(t, "eos", "ideal_gas");
         const toml::node* eosNode = t.get("eos");
         if (eosNode && !eosNode->as_string())
-            throw InvalidArgument(path + ".eos = " + formatNode(*eosNode) +
+            throw InvalidArgument(lineOf(eosNode) + path + ".eos = " + formatNode(*eosNode) +
                                   ": expected a string, one of ideal_gas, "
                                   "tait, isothermal");
         const std::vector<std::string_view> eosTypes(std::begin(kEosTypes), std::end(kEosTypes));
         if (std::ranges::find(eosTypes, eos) == eosTypes.end())
-            throw InvalidArgument(path + ".eos = \"" + std::string(eos) + "\": must be one of " + joinNames(eosTypes) +
+            throw InvalidArgument(lineOf(eosNode) + path + ".eos = \"" + std::string(eos) + "\": must be one of " + joinNames(eosTypes) +
                                   suggestion(eos, eosTypes));
     }
     const Reader r(t, path, Kind::Pass);
@@ -853,6 +917,83 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
             }
         return p;
     }
+    if (type == "wall_pressure") { // gravity and the equation of state are filled in by completePasses
+        constexpr std::string_view slips[] = {"no_slip", "free_slip"};
+        WallPressure p;
+        p.slip = r.choice("slip", slips, "no_slip") == 0 ? WallSlip::NoSlip : WallSlip::FreeSlip;
+        return p;
+    }
+    if (type == "density_diffusion") { // c0, rho0, gamma and gravity are filled in by completePasses
+        constexpr std::string_view forms[] = {"fourtakas", "molteni"};
+        DensityDiffusion p;
+        p.form = r.choice("form", forms, "fourtakas") == 0 ? DiffusionForm::Fourtakas : DiffusionForm::Molteni;
+        p.delta = r.number("delta", p.delta);
+        nonNegative(r, "delta", p.delta);
+        return p;
+    }
+    if (type == "repulsive_wall") { // the points (and the default range) come from the boundary = "repulsive" blocks
+        RepulsiveWall p;
+        p.strength = r.requiredNumber("strength", "D, a squared speed: Liu & Liu take 5 g H for a dam break");
+        positive(r, "strength", p.strength);
+        p.range = r.number("range", 0.0);
+        if (r.has("range")) positive(r, "range", p.range);
+        if (const auto e = r.optNumbers("exponents", 2, "n1 and n2")) {
+            r.check("exponents", (*e)[0] == std::floor((*e)[0]) && (*e)[1] == std::floor((*e)[1]) && (*e)[1] > 0 &&
+                                     (*e)[0] > (*e)[1] && (*e)[0] <= 64,
+                    "must be two whole numbers n1 > n2 > 0 (Monaghan: [12, 4])");
+            p.n1 = static_cast<int>((*e)[0]);
+            p.n2 = static_cast<int>((*e)[1]);
+        }
+        return p;
+    }
+    if (type == "gradh_density") {
+        GradhDensity p;
+        p.eta = r.number("eta", p.eta);
+        positive(r, "eta", p.eta);
+        p.tolerance = r.number("tolerance", p.tolerance);
+        r.check("tolerance", p.tolerance > 0 && p.tolerance < 0.1, "must be in (0, 0.1) (1e-6 by default)");
+        const double it = r.number("max_iterations", p.maxIterations);
+        r.check("max_iterations", it >= 1 && it <= 1000 && it == std::floor(it), "must be a whole number in [1, 1000]");
+        p.maxIterations = static_cast<int>(it);
+        return p;
+    }
+    if (type == "smoothed_pressure") {
+        SmoothedPressure p;
+        p.gamma = r.number("gamma", 1.4);
+        r.check("gamma", p.gamma > 1 && std::isfinite(p.gamma), "the ideal gas needs gamma > 1 (and finite)");
+        if (!s.idealGamma) s.idealGamma = p.gamma;
+        return p;
+    }
+    if (type == "viscosity_switch") {
+        ViscositySwitch p;
+        p.alphaMin = r.number("alpha_min", p.alphaMin);
+        nonNegative(r, "alpha_min", p.alphaMin);
+        p.alphaMax = r.number("alpha_max", p.alphaMax);
+        r.check("alpha_max", p.alphaMax > p.alphaMin, "must be > alpha_min");
+        p.decay = r.number("decay", p.decay);
+        positive(r, "decay", p.decay);
+        p.balsara = r.optBoolean("balsara").value_or(p.balsara);
+        return p;
+    }
+    if (type == "gas_force") {
+        constexpr std::string_view signals[] = {"pressure", "velocity"};
+        constexpr std::string_view formulations[] = {"density_energy", "pressure_energy"};
+        GasForce p;
+        p.alpha = r.number("alpha", p.alpha);
+        nonNegative(r, "alpha", p.alpha);
+        p.beta = r.number("beta", p.beta);
+        nonNegative(r, "beta", p.beta);
+        p.alphaFromSwitch = r.optBoolean("viscosity_switch").value_or(false);
+        p.conductivity = r.number("conductivity", p.conductivity);
+        nonNegative(r, "conductivity", p.conductivity);
+        p.signal = r.choice("conductivity_signal", signals, "pressure") == 0 ? ConductivitySignal::Pressure
+                                                                             : ConductivitySignal::Velocity;
+        p.formulation = r.choice("formulation", formulations, "density_energy") == 0 ? GasFormulation::DensityEnergy
+                                                                                      : GasFormulation::PressureEnergy;
+        p.gamma = r.number("gamma", s.idealGamma.value_or(1.4));
+        r.check("gamma", p.gamma > 1 && std::isfinite(p.gamma), "the ideal gas needs gamma > 1 (and finite)");
+        return p;
+    }
     if (type == "continuity_density") {
         constexpr std::string_view forms[] = {"mass", "rho_weighted"};
         ContinuityDensity p;
@@ -873,8 +1014,16 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
             r.check("gamma", p.gamma >= 1 && std::isfinite(p.gamma), "Tait needs gamma >= 1 (7 for water)");
             p.rho0 = r.number("rho0", 1.0);
             positive(r, "rho0", p.rho0);
-            p.c0 = r.number("c0", 1.0);
-            positive(r, "c0", p.c0);
+            if (const toml::node* c0 = r.find("c0"); c0 && c0->as_string()) {
+                r.check("c0", c0->as_string()->get() == "auto",
+                        "must be a number or \"auto\" (10 x the largest expected speed, from gravity and the fluid's "
+                        "height or the initial velocity)");
+                p.c0 = std::numeric_limits<double>::quiet_NaN(); // resolved once the particles are known
+                s.autoC0.push_back(s.passes.size());
+            } else {
+                p.c0 = r.number("c0", 1.0);
+                positive(r, "c0", p.c0);
+            }
             break;
         case EosType::Isothermal:
             p.c0 = r.number("c0", 1.0);
@@ -907,6 +1056,7 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
                     p.bodyForce[d] = (*g)[d];
                 }
             }
+            if (!s.gravitySet) s.gravity = p.bodyForce, s.gravitySet = true;
             return p;
         }
         Energy p;
@@ -957,6 +1107,43 @@ void parsePasses(const toml::table& root, Spec& s) {
 
 // ---- particle blocks ---------------------------------------------------------------------------------------------
 
+// Whether the lattice point x belongs to the block: outside the container's inside (a wall), or inside one of the
+// boxes (half-open [lo, hi), so boxes sharing a face share no point).
+bool keepPoint(const Block& b, const double* x, int dim) {
+    if (b.container) {
+        for (std::size_t d = 0; d < static_cast<std::size_t>(dim); ++d)
+            if (x[d] < b.container->lo[d] || x[d] > b.container->hi[d]) return true;
+        return false;
+    }
+    if (b.boxes.empty()) return true;
+    for (const auto& [lo, hi] : b.boxes) {
+        bool inside = true;
+        for (std::size_t d = 0; d < static_cast<std::size_t>(dim) && inside; ++d)
+            inside = x[d] >= lo[d] && x[d] < hi[d];
+        if (inside) return true;
+    }
+    return false;
+}
+
+// Calls f(x) for every lattice point of the block that keepPoint keeps, axis 0 fastest (jitter not applied).
+template <class F>
+void forLattice(const Block& b, int dim, F&& f) {
+    std::array<std::int64_t, 3> k{0, 0, 0};
+    std::int64_t cells = 1;
+    for (std::int64_t c : b.cells)
+        cells *= c;
+    double x[3] = {0, 0, 0};
+    for (std::int64_t q = 0; q < cells; ++q) {
+        for (std::size_t d = 0; d < static_cast<std::size_t>(dim); ++d)
+            x[d] = b.lo[d] + (static_cast<double>(k[d]) + b.offset) * b.spacing;
+        if (keepPoint(b, x, dim)) f(x);
+        for (std::size_t d = 0; d < static_cast<std::size_t>(dim); ++d) {
+            if (++k[d] < b.cells[d]) break;
+            k[d] = 0;
+        }
+    }
+}
+
 Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
     Block b;
     b.path = path;
@@ -964,22 +1151,42 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
         const toml::node* g = t.get("generator");
         const std::vector<std::string_view> gens(std::begin(kGenerators), std::end(kGenerators));
         if (g && (!g->as_string() || std::ranges::find(gens, g->as_string()->get()) == gens.end()))
-            throw InvalidArgument(path + ".generator = " + formatNode(*g) + ": must be one of " + joinNames(gens) +
+            throw InvalidArgument(lineOf(g) + path + ".generator = " + formatNode(*g) + ": must be one of " + joinNames(gens) +
                                   (g->as_string() ? suggestion(g->as_string()->get(), gens) : ""));
     }
     const Reader r(t, path, Kind::Particles);
     const std::size_t dim = static_cast<std::size_t>(s.header.dimension);
-    b.random = r.choice("generator", kGenerators, "lattice") == 1;
-    const auto lo = r.optNumbers("lo", dim, kDimWhat);
-    const auto hi = r.optNumbers("hi", dim, kDimWhat);
-    if (!lo) r.missing("lo", "lower corner of the block, an array of " + std::to_string(dim) + " number(s)");
-    if (!hi) r.missing("hi", "upper corner of the block, an array of " + std::to_string(dim) + " number(s)");
-    b.lo = *lo;
-    b.hi = *hi;
-    for (std::size_t d = 0; d < dim; ++d)
-        r.check("hi", std::isfinite(b.lo[d]) && std::isfinite(b.hi[d]) && b.lo[d] < b.hi[d],
-                "must exceed " + path + ".lo on every axis, both finite (axis " + std::to_string(d) +
-                    ": lo = " + formatNumber(b.lo[d]) + ", hi = " + formatNumber(b.hi[d]) + ")");
+    const std::size_t generator = r.choice("generator", kGenerators, "lattice");
+    b.random = generator == 1;
+    auto corners = [&](const Reader& q, std::vector<double>& lo, std::vector<double>& hi, const std::string& what) {
+        const auto l = q.optNumbers("lo", dim, kDimWhat);
+        const auto h = q.optNumbers("hi", dim, kDimWhat);
+        if (!l) q.missing("lo", "lower corner of the " + what + ", an array of " + std::to_string(dim) + " number(s)");
+        if (!h) q.missing("hi", "upper corner of the " + what + ", an array of " + std::to_string(dim) + " number(s)");
+        lo = *l, hi = *h;
+        for (std::size_t d = 0; d < dim; ++d)
+            q.check("hi", std::isfinite(lo[d]) && std::isfinite(hi[d]) && lo[d] < hi[d],
+                    "must exceed " + q.path() + ".lo on every axis, both finite (axis " + std::to_string(d) +
+                        ": lo = " + formatNumber(lo[d]) + ", hi = " + formatNumber(hi[d]) + ")");
+    };
+    if (const toml::node* boxes = r.find("boxes")) { // a union of boxes on one lattice
+        r.check("boxes", !r.has("lo") && !r.has("hi"), "give either boxes or lo and hi, not both");
+        const toml::array* a = boxes->as_array();
+        if (!a || a->empty() || !a->is_array_of_tables())
+            r.fail("boxes", "expected an array of tables {lo = [...], hi = [...]}, at least one");
+        for (std::size_t k = 0; k < a->size(); ++k) {
+            const Reader q(*(*a)[k].as_table(), joinIndex(r.key("boxes"), k), Kind::Box);
+            std::vector<double> lo, hi;
+            corners(q, lo, hi, "box");
+            b.boxes.emplace_back(lo, hi);
+        }
+        b.lo = b.boxes[0].first, b.hi = b.boxes[0].second; // the bounding box: the lattice's extent
+        for (const auto& [lo, hi] : b.boxes)
+            for (std::size_t d = 0; d < dim; ++d)
+                b.lo[d] = std::min(b.lo[d], lo[d]), b.hi[d] = std::max(b.hi[d], hi[d]);
+    } else {
+        corners(r, b.lo, b.hi, generator == 2 ? "container's inside (the walls' inner faces)" : "block");
+    }
     const std::int64_t seed = r.integer("seed", 1);
     r.check("seed", seed >= 0, "must be >= 0");
     b.seed = static_cast<std::uint64_t>(seed);
@@ -998,10 +1205,57 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
     } else {
         b.spacing = r.requiredNumber("spacing", "the lattice spacing");
         positive(r, "spacing", b.spacing);
+        if (generator == 2) {
+            Container c;
+            c.lo = b.lo, c.hi = b.hi;
+            for (std::size_t d = 0; d < dim; ++d) {
+                const double n = (c.hi[d] - c.lo[d]) / b.spacing;
+                r.check("spacing", std::abs(n - std::round(n)) <= 1e-6 * std::max(1.0, n),
+                        "must divide the container's inside into whole cells (axis " + std::to_string(d) + ": (hi - lo) / "
+                        "spacing = " + formatNumber(n) + "), so the fluid lattice and the walls line up");
+            }
+            constexpr std::string_view faces[] = {"x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"};
+            const std::vector<std::string_view> allowedFaces(std::begin(faces), std::begin(faces) + 2 * dim);
+            // By default every face is a wall but the top: the face against gravity (the first momentum pass's
+            // body_force, its largest component); without gravity every face.
+            c.walled.assign(2 * dim, true);
+            std::size_t up = dim;
+            for (std::size_t d = 0; d < dim; ++d)
+                if (s.gravity[d] != 0 && (up == dim || std::abs(s.gravity[d]) > std::abs(s.gravity[up]))) up = d;
+            if (up < dim) c.walled[2 * up + (s.gravity[up] < 0 ? 1 : 0)] = false;
+            if (const auto w = r.optStrings("walls")) {
+                c.walled.assign(2 * dim, false);
+                for (const auto& f : *w) {
+                    const auto it = std::ranges::find(allowedFaces, f);
+                    if (it == allowedFaces.end())
+                        r.fail("walls", "'" + f + "' is not a face; allowed: " + joinNames(allowedFaces) +
+                                            suggestion(f, allowedFaces));
+                    c.walled[static_cast<std::size_t>(it - allowedFaces.begin())] = true;
+                }
+            }
+            b.container = c;
+        }
         b.offset = r.number("offset", 0.5);
         r.check("offset", b.offset >= 0 && b.offset <= 1, "must be in [0, 1] (0.5 = cell-centred)");
         b.jitter = r.number("jitter", 0.0);
         r.check("jitter", b.jitter >= 0 && b.jitter < 0.5, "must be in [0, 0.5) (a fraction of the spacing)");
+        if (b.container) { // the lattice covers the walls: the inside grown by `layers` cells on each walled face
+            Container& c = *b.container;
+            const std::optional<double> h = r.optNumber("smoothing_length");
+            const std::optional<double> hf = r.optNumber("smoothing_length_factor");
+            const double hh = h ? *h : hf ? *hf * b.spacing : 0;
+            const double kappa = visitKernel<1>(s.kernel, [](auto k) { return double(decltype(k)::kappa); });
+            // The kernel support kappa h of the fluid beside the wall must lie inside the wall: ceil(kappa h / dx).
+            const std::int64_t support = hh > 0 ? static_cast<std::int64_t>(std::ceil(kappa * hh / b.spacing - 1e-9)) : 3;
+            c.layers = r.integer("layers", support);
+            r.check("layers", c.layers >= 1 && c.layers <= 64,
+                    "must be in [1, 64] (default ceil(kappa h / spacing) = " + std::to_string(support) +
+                        ", the kernel support of the fluid beside the wall)");
+            for (std::size_t d = 0; d < dim; ++d) {
+                if (c.walled[2 * d]) b.lo[d] -= static_cast<double>(c.layers) * b.spacing;
+                if (c.walled[2 * d + 1]) b.hi[d] += static_cast<double>(c.layers) * b.spacing;
+            }
+        }
         b.total = 1;
         for (std::size_t d = 0; d < dim; ++d) {
             const double cells = std::round((b.hi[d] - b.lo[d]) / b.spacing);
@@ -1017,9 +1271,32 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
             b.total *= b.cells.back();
         }
         spacing = b.spacing;
+        if (b.container || !b.boxes.empty()) { // count the lattice points kept
+            std::int64_t kept = 0;
+            forLattice(b, static_cast<int>(dim), [&](const double*) { ++kept; });
+            r.check(b.container ? "walls" : "boxes", kept > 0, "leaves no particles");
+            b.total = kept;
+        }
     }
 
-    b.boundary = r.optBoolean("boundary").value_or(false);
+    if (const toml::node* kind = r.find("boundary"); kind && kind->as_boolean()) {
+        b.wall = kind->as_boolean()->get() ? BoundaryKind::Dynamic : BoundaryKind::None;
+    } else if (kind) {
+        if (!kind->as_string()) r.fail("boundary", "expected true, false or one of " + joinNames({"dynamic", "dummy", "repulsive"}));
+        b.wall = static_cast<BoundaryKind>(r.choice("boundary", kBoundaryKinds, "none"));
+    } else if (b.container) {
+        b.wall = BoundaryKind::Dummy;
+    }
+    if (b.container)
+        r.check("boundary", b.wall != BoundaryKind::None, "a container is made of wall particles: dynamic, dummy or repulsive");
+    b.boundary = b.wall == BoundaryKind::Dynamic || b.wall == BoundaryKind::Dummy;
+    b.hydrostatic = r.optBoolean("hydrostatic").value_or(false);
+    if (b.hydrostatic) {
+        r.check("hydrostatic", !b.boundary && b.wall == BoundaryKind::None, "is for fluid blocks, not walls");
+        if (!s.firstEos || s.firstEos->type != EosType::Tait)
+            r.fail("hydrostatic", "the hydrostatic density inverts the Tait equation: put an equation_of_state pass with "
+                                  "eos = \"tait\" among the passes");
+    }
     b.density = r.requiredNumber("density", "the initial density");
     positive(r, "density", b.density);
     b.mass = r.optNumber("mass");
@@ -1062,6 +1339,8 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
                 fr->fail("pressure", "setting the vortex's pressure through the density (rho = density + p / c0^2) "
                                      "needs a first equation_of_state pass with eos = \"tait\" or \"isothermal\"");
             f.pressureC0 = s.firstEos->c0;
+            if (!(f.pressureC0 > 0))
+                fr->fail("pressure", "needs a numeric c0 in the equation_of_state pass (not \"auto\")");
         }
         b.velocityField = f;
     }
@@ -1160,6 +1439,118 @@ void parseVerification(const toml::table& root, Spec& s) {
     s.header.verification.riemann = v;
 }
 
+// What the passes take from the rest of the scene: c0 = "auto" of a Tait equation of state (10 x the largest expected
+// speed: sqrt(2 g H) of the fluid's height H under gravity, or the fastest initial velocity), the equation of state
+// and gravity of the wall and diffusion passes, the wall points' spacing as the repulsive range; and the checks that
+// every wall block has its pass and every wall pass its blocks.
+void completePasses(Spec& s) {
+    const std::size_t dim = static_cast<std::size_t>(s.header.dimension);
+    auto has = [&](BoundaryKind k) { return std::ranges::any_of(s.blocks, [&](const Block& b) { return b.wall == k; }); };
+    auto firstBlock = [&](BoundaryKind k) { return *std::ranges::find_if(s.blocks, [&](const Block& b) { return b.wall == k; }); };
+    if (!s.autoC0.empty()) {
+        double g = 0;
+        for (std::size_t d = 0; d < dim; ++d)
+            g += s.gravity[d] * s.gravity[d];
+        g = std::sqrt(g);
+        double top = -kInf, bottom = kInf, vmax = 0;
+        for (const Block& b : s.blocks) {
+            if (b.wall != BoundaryKind::None) continue;
+            for (int c = 0; c < (1 << dim); ++c) { // the block's corners along -g
+                double up = 0;
+                for (std::size_t d = 0; d < dim; ++d)
+                    up -= (g > 0 ? s.gravity[d] / g : 0) * ((c >> d) & 1 ? b.hi[d] : b.lo[d]);
+                top = std::max(top, up), bottom = std::min(bottom, up);
+            }
+            double v2 = 0;
+            for (double v : b.velocity)
+                v2 += v * v;
+            vmax = std::max(vmax, std::sqrt(v2) + (b.perturbation ? std::abs(b.perturbation->amplitude) : 0) +
+                                      (b.velocityField ? std::abs(b.velocityField->amplitude) : 0));
+        }
+        const double height = top > bottom ? top - bottom : 0;
+        const double speed = std::max(std::sqrt(2 * g * height), vmax);
+        for (std::size_t k : s.autoC0) {
+            if (!(speed > 0))
+                throw InvalidArgument(joinIndex("passes", k) + ".c0 = \"auto\": no speed to scale it from: the fluid has "
+                                      "no height under gravity (a momentum body_force) and no initial velocity; give c0 "
+                                      "as a number (10 x the largest speed you expect)");
+            std::get<EquationOfState>(s.passes[k]).c0 = 10 * speed;
+        }
+        if (s.firstEos && std::isnan(s.firstEos->c0)) s.firstEos->c0 = 10 * speed;
+    }
+    for (std::size_t k = 0; k < s.passes.size(); ++k) {
+        const std::string path = joinIndex("passes", k);
+        if (auto* w = std::get_if<WallPressure>(&s.passes[k])) {
+            if (!s.firstEos || s.firstEos->type != EosType::Tait)
+                throw InvalidArgument(path + " (wall_pressure): the wall density inverts the Tait equation of state; "
+                                             "put an equation_of_state pass with eos = \"tait\" before it");
+            w->eos = *s.firstEos;
+            w->gravity = s.gravity;
+            w->viscous = std::ranges::any_of(s.passes, [](const Pass& q) {
+                const auto* m = std::get_if<Momentum>(&q);
+                return m && m->viscosity > 0 && m->viscousForm == ViscousForm::Morris;
+            });
+            if (!has(BoundaryKind::Dummy))
+                throw InvalidArgument(path + " (wall_pressure): no particle block has boundary = \"dummy\" (or is a "
+                                             "container): the pass has no wall particles to set");
+        }
+        if (auto* dd = std::get_if<DensityDiffusion>(&s.passes[k])) {
+            if (!s.firstEos || s.firstEos->type != EosType::Tait)
+                throw InvalidArgument(path + " (density_diffusion): it scales with the Tait c0 (and the fourtakas form "
+                                             "uses its rho0 and gamma); put an equation_of_state pass with eos = "
+                                             "\"tait\" among the passes");
+            dd->c0 = s.firstEos->c0, dd->rho0 = s.firstEos->rho0, dd->gamma = s.firstEos->gamma;
+            dd->gravity = s.gravity;
+            const bool continuity = std::ranges::any_of(s.passes.begin(), s.passes.begin() + static_cast<std::ptrdiff_t>(k),
+                                                        [](const Pass& q) { return std::holds_alternative<ContinuityDensity>(q); });
+            if (!continuity)
+                throw InvalidArgument(path + " (density_diffusion): it adds to the continuity equation's density_rate; "
+                                             "put a continuity_density pass before it");
+        }
+        if (auto* rw = std::get_if<RepulsiveWall>(&s.passes[k])) {
+            if (!has(BoundaryKind::Repulsive))
+                throw InvalidArgument(path + " (repulsive_wall): no particle block has boundary = \"repulsive\": the "
+                                             "pass has no wall points");
+            if (!(rw->range > 0)) rw->range = firstBlock(BoundaryKind::Repulsive).spacing;
+            if (!(rw->range > 0))
+                throw InvalidArgument(path + ".range: the repulsive wall block is not a lattice; give range (r0)");
+        }
+    }
+    // Order: the wall pressure between the equation of state and the momentum pass; the repulsive force after the
+    // momentum pass (which resets the acceleration it adds to).
+    auto indexOf = [&](auto pred) {
+        for (std::size_t k = 0; k < s.passes.size(); ++k)
+            if (pred(s.passes[k])) return static_cast<std::ptrdiff_t>(k);
+        return std::ptrdiff_t{-1};
+    };
+    const auto isMomentum = [](const Pass& q) { return std::holds_alternative<Momentum>(q) || std::holds_alternative<StressMomentum>(q); };
+    const std::ptrdiff_t eos = indexOf([](const Pass& q) { return std::holds_alternative<EquationOfState>(q); });
+    const std::ptrdiff_t momentum = indexOf(isMomentum);
+    const std::ptrdiff_t wall = indexOf([](const Pass& q) { return std::holds_alternative<WallPressure>(q); });
+    const std::ptrdiff_t repulsive = indexOf([](const Pass& q) { return std::holds_alternative<RepulsiveWall>(q); });
+    if (wall >= 0 && (wall < eos || (momentum >= 0 && wall > momentum)))
+        throw InvalidArgument(joinIndex("passes", static_cast<std::size_t>(wall)) +
+                              " (wall_pressure): it overwrites the walls' pressure from the fluid's, so it must come "
+                              "after the equation_of_state pass and before the momentum pass");
+    if (repulsive >= 0 && (momentum < 0 || repulsive < momentum))
+        throw InvalidArgument(joinIndex("passes", static_cast<std::size_t>(repulsive)) +
+                              " (repulsive_wall): it adds to the acceleration that a momentum pass computes; put it "
+                              "after the momentum pass");
+    auto needPass = [&](BoundaryKind k, std::string_view pass, const char* what) {
+        if (!has(k)) return;
+        const bool found = std::ranges::any_of(s.passes, [&](const Pass& q) { return passName(q) == pass; });
+        if (!found)
+            throw InvalidArgument(firstBlock(k).path + ".boundary = \"" + std::string(kBoundaryKinds[static_cast<int>(k)]) +
+                                  "\": " + what + "; add a pass with type = \"" + std::string(pass) + "\"");
+    };
+    needPass(BoundaryKind::Dummy, "wall_pressure", "dummy wall particles take their pressure from the wall_pressure pass");
+    needPass(BoundaryKind::Repulsive, "repulsive_wall", "repulsive wall points act through the repulsive_wall pass");
+    if (has(BoundaryKind::Dummy) && has(BoundaryKind::Dynamic))
+        throw InvalidArgument(firstBlock(BoundaryKind::Dynamic).path +
+                              ".boundary = \"dynamic\": the wall_pressure pass sets every fixed boundary particle, so "
+                              "dynamic and dummy walls cannot be mixed in one scene; make this block \"dummy\" too");
+}
+
 Spec parseSpec(const toml::table& root, std::string_view defaultName) {
     Spec s;
     const Reader top(root, "", Kind::Root); // unknown top-level tables
@@ -1173,6 +1564,7 @@ Spec parseSpec(const toml::table& root, std::string_view defaultName) {
     parseOutput(root, s);
     parsePasses(root, s); // before the particles: a pressure is converted with the ideal-gas gamma
     parseBlocks(root, s);
+    completePasses(s);
     parseVerification(root, s);
     return s;
 }
@@ -1254,8 +1646,22 @@ void depositEnergy(const Block& b, const EnergyDeposit& d, Particles<Dim>& p, st
         e[first + q] += d.energy * w[q] / sum;
 }
 
+// The Tait density of a fluid at rest under gravity g below the block's top face: p = rho0 (g . x - min_c g . c) over
+// the corners c of the block's bounding box (the face farthest against g), rho = rho0 (1 + p / B)^(1/gamma).
+struct Hydrostatic {
+    double rho0 = 1, invB = 0, invGamma = 1, top = 0;
+    std::array<double, 3> g{0, 0, 0};
+    double density(const double* x, int dim) const {
+        double gx = 0;
+        for (std::size_t d = 0; d < static_cast<std::size_t>(dim); ++d)
+            gx += g[d] * x[d];
+        return rho0 * std::pow(1 + rho0 * (gx - top) * invB, invGamma);
+    }
+};
+
 template <int Dim>
-void generate(const Block& b, std::size_t blockIndex, Particles<Dim>& p, std::size_t first, bool energy) {
+void generate(const Block& b, std::size_t blockIndex, Particles<Dim>& p, std::size_t first, bool energy,
+              const std::array<double, 3>& gravity, const std::optional<EquationOfState>& eos) {
     SplitMix64 rng{b.seed ^ (0xD1B54A32D192ED03ull * (blockIndex + 1))};
     auto x = p.positions();
     auto v = p.vector(field::velocity);
@@ -1263,7 +1669,23 @@ void generate(const Block& b, std::size_t blockIndex, Particles<Dim>& p, std::si
     double* rho = p.data(field::density);
     double* h = p.data(field::smoothing_length);
     double* e = energy ? p.data(field::internal_energy) : nullptr;
-    std::array<std::int64_t, 3> k{0, 0, 0};
+    Hydrostatic hs;
+    if (b.hydrostatic) {
+        hs.rho0 = eos->rho0, hs.invB = eos->gamma / (eos->c0 * eos->c0 * eos->rho0), hs.invGamma = 1 / eos->gamma;
+        hs.g = gravity;
+        hs.top = kInf;
+        for (int c = 0; c < (1 << Dim); ++c) {
+            double gc = 0;
+            for (std::size_t d = 0; d < static_cast<std::size_t>(Dim); ++d)
+                gc += gravity[d] * ((c >> d) & 1 ? b.hi[d] : b.lo[d]);
+            hs.top = std::min(hs.top, gc);
+        }
+    }
+    std::vector<std::array<double, 3>> lattice; // the kept lattice points, in order
+    if (!b.random) {
+        lattice.reserve(static_cast<std::size_t>(b.total));
+        forLattice(b, Dim, [&](const double* q) { lattice.push_back({q[0], q[1], q[2]}); });
+    }
     for (std::int64_t q = 0; q < b.total; ++q) {
         const std::size_t i = first + static_cast<std::size_t>(q);
         for (int d = 0; d < Dim; ++d) {
@@ -1271,17 +1693,18 @@ void generate(const Block& b, std::size_t blockIndex, Particles<Dim>& p, std::si
             if (b.random) {
                 x[d][i] = b.lo[dd] + rng.uniform() * (b.hi[dd] - b.lo[dd]);
             } else {
-                x[d][i] = b.lo[dd] + (static_cast<double>(k[dd]) + b.offset) * b.spacing;
+                x[d][i] = lattice[static_cast<std::size_t>(q)][dd];
                 if (b.jitter > 0) x[d][i] += b.jitter * b.spacing * (2 * rng.uniform() - 1);
             }
         }
-        if (!b.random) // next lattice index, axis 0 fastest
-            for (std::size_t d = 0; d < static_cast<std::size_t>(Dim); ++d) {
-                if (++k[d] < b.cells[d]) break;
-                k[d] = 0;
-            }
         m[i] = *b.mass;
         rho[i] = b.density;
+        if (b.hydrostatic) {
+            double xi[3] = {0, 0, 0};
+            for (int d = 0; d < Dim; ++d)
+                xi[d] = x[d][i];
+            rho[i] = hs.density(xi, Dim);
+        }
         h[i] = *b.h;
         if (e) e[i] = b.internalEnergy.value_or(0.0);
         double phase = 0, norm = 0;
@@ -1466,6 +1889,12 @@ Scene loadScene(const std::filesystem::path& path, std::span<const std::string> 
     try {
         return finishScene(std::move(table), path.stem().string(), overrides);
     } catch (const InvalidArgument& e) {
+        // "line N: ..." from a value of the file becomes "file:N: ..." (the compilers' form, which editors follow).
+        const std::string_view what = e.what();
+        if (what.starts_with("line ")) {
+            const std::size_t colon = what.find(':');
+            throw InvalidArgument(path.string() + ":" + std::string(what.substr(5, colon - 5)) + std::string(what.substr(colon)));
+        }
         throw InvalidArgument(path.string() + ": " + e.what());
     }
 }
@@ -1492,6 +1921,13 @@ SimulationSetup<Dim> buildSetup(const Scene& scene) {
     setup.adaptive = spec.adaptive;
     setup.timestep = spec.timestep;
     setup.health = spec.health;
+    setup.walls.failOnCrossing = spec.failOnWallCrossing;
+    for (const Block& b : spec.blocks) // the containers' inner faces: the last line of defence
+        if (b.container)
+            for (std::size_t d = 0; d < static_cast<std::size_t>(Dim); ++d) {
+                if (b.container->walled[2 * d]) setup.walls.lo[d] = std::max(setup.walls.lo[d], b.container->lo[d]);
+                if (b.container->walled[2 * d + 1]) setup.walls.hi[d] = std::min(setup.walls.hi[d], b.container->hi[d]);
+            }
     if (spec.hasDomain) {
         std::array<double, Dim> lo{}, hi{};
         std::array<bool, Dim> periodic{};
@@ -1503,9 +1939,29 @@ SimulationSetup<Dim> buildSetup(const Scene& scene) {
         setup.box = Box<Dim>::make(lo, hi, periodic);
     }
 
+    // Repulsive wall points are geometry of the repulsive_wall passes, not particles.
+    auto points = std::make_shared<std::vector<std::array<double, 3>>>();
+    for (std::size_t k = 0; k < spec.blocks.size(); ++k) {
+        const Block& b = spec.blocks[k];
+        if (b.wall != BoundaryKind::Repulsive) continue;
+        Particles<Dim> q(static_cast<std::size_t>(b.total));
+        for (const char* f : {"mass", "density", "smoothing_length"})
+            q.addField(f, FieldKind::Scalar);
+        q.addField(field::velocity, FieldKind::Vector);
+        generate<Dim>(b, k, q, 0, false, spec.gravity, spec.firstEos);
+        for (std::size_t i = 0; i < q.size(); ++i) {
+            std::array<double, 3> x{0, 0, 0};
+            for (int d = 0; d < Dim; ++d)
+                x[static_cast<std::size_t>(d)] = q.data(field::position, d)[i];
+            points->push_back(x);
+        }
+    }
+    for (auto& pass : setup.passes)
+        if (auto* rw = std::get_if<RepulsiveWall>(&pass)) rw->points = points;
+
     std::size_t total = 0;
     for (const Block& b : spec.blocks)
-        total += static_cast<std::size_t>(b.total);
+        if (b.wall != BoundaryKind::Repulsive) total += static_cast<std::size_t>(b.total);
     Particles<Dim> p(total);
     p.addField(field::mass, FieldKind::Scalar);
     p.addField(field::density, FieldKind::Scalar);
@@ -1517,14 +1973,14 @@ SimulationSetup<Dim> buildSetup(const Scene& scene) {
     std::vector<std::size_t> blockOrder;
     for (int pass = 0; pass < 2; ++pass)
         for (std::size_t k = 0; k < spec.blocks.size(); ++k)
-            if (spec.blocks[k].boundary == (pass == 1)) {
+            if (spec.blocks[k].wall != BoundaryKind::Repulsive && spec.blocks[k].boundary == (pass == 1)) {
                 blockOrder.push_back(k);
                 if (pass == 1) setup.boundaryCount += static_cast<std::size_t>(spec.blocks[k].total);
             }
     std::size_t first = 0;
     for (const std::size_t k : blockOrder) {
         const Block& b = spec.blocks[k];
-        generate<Dim>(b, k, p, first, energy);
+        generate<Dim>(b, k, p, first, energy, spec.gravity, spec.firstEos);
         // A periodic axis wraps the particles (the simulation does); a bounded one must hold them.
         if (spec.hasDomain) {
             const auto x = p.positions();

@@ -26,6 +26,8 @@ struct OutputSettings {
     double interval = 0;             ///< simulated time between snapshots (0 with every = 0: first and last only)
     std::vector<std::string> fields; ///< fields to write; empty = every live field
     std::string file = "run.h5";     ///< HDF5 file, relative to the output directory
+    std::int64_t checkpointEvery = 0; ///< steps between checkpoints (`checkpoint.h5`, sph run --restart; 0 = none)
+    bool atomic = true; ///< rewrite the snapshot file through a temporary + rename (a kill mid-write loses nothing)
 };
 
 /// @brief An exact Riemann solution to write beside each snapshot ([verification].riemann): left state for

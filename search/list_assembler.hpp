@@ -21,6 +21,7 @@ public:
     std::size_t size() const { return size_; }
     const std::uint32_t* data() const { return data_.data(); }
     void clear() { size_ = 0; }
+    std::size_t capacityBytes() const { return data_.capacity() * sizeof(std::uint32_t); }
     void push_back(std::uint32_t j) {
         reserveMore(1);
         data_[size_++] = j;
@@ -99,6 +100,14 @@ public:
                 }
             }
         }
+    }
+
+    /// @brief Bytes held by the per-thread buffers and the row starts.
+    std::size_t memoryBytes() const {
+        std::size_t bytes = starts_.capacity() * sizeof(std::size_t);
+        for (const auto& b : buffers_)
+            bytes += b.capacityBytes();
+        return bytes;
     }
 
 private:

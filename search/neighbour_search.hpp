@@ -54,6 +54,14 @@ public:
         return {};
     }
 
+    /// @brief The sorted-cell search behind this one (nullptr for the other variants), for its row visitor.
+    const SortedCellSearch<Dim, Real>* sortedCells() const { return std::get_if<SortedCellSearch<Dim, Real>>(&impl_); }
+    /// @brief Bytes the search holds (sorted-cell variant; 0 for the others, which are not counted).
+    std::size_t memoryBytes() const {
+        const auto* s = sortedCells();
+        return s ? s->memoryBytes() : 0;
+    }
+
 private:
     using Impl = std::variant<AllPairsSearch<Dim, Real>, LinkedListSearch<Dim, Real>, SortedCellSearch<Dim, Real>,
                               KdTreeSearch<Dim, Real>, VerletListSearch<Dim, Real>>;

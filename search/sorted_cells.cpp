@@ -107,9 +107,56 @@ void SortedCellSearch<Dim, Real>::neighbours(NeighbourList& out, ListKind kind) 
 }
 
 template <int Dim, class Real>
-template <bool Uniform, ScanIsa Isa>
-void SortedCellSearch<Dim, Real>::fill(NeighbourList& out, ListKind kind) {
-    const bool rowMajor = cellOrder_ == CellOrder::RowMajor;
+void SortedCellSearch<Dim, Real>::rangesOf(const std::array<std::int64_t, Dim>& ci, CellCache& cache) const {
+    const std::size_t* cellStart = cellStart_.data();
+    const CellGrid<Dim, Real>& grid = grid_;
+    cache.count = 0;
+    cache.total = 0;
+    auto add = [&](std::size_t b, std::size_t e) {
+        if (e > b) {
+            cache.ranges[cache.count++] = {b, e};
+            cache.total += e - b;
+        }
+    };
+    if (cellOrder_ == CellOrder::RowMajor) {
+        // Cells adjacent along axis 0 are adjacent in memory: one or two ranges per row of cells.
+        typename CellGrid<Dim, Real>::Coordinates a0{};
+        const int n0 = grid.neighbourCoordinates(ci[0], 0, a0);
+        std::array<typename CellGrid<Dim, Real>::Coordinates, Dim> nb{};
+        std::array<int, Dim> nn{};
+        for (int d = 1; d < Dim; ++d)
+            nn[d] = grid.neighbourCoordinates(ci[d], d, nb[d]);
+        std::array<int, Dim> idx{};
+        for (;;) {
+            std::array<std::int64_t, Dim> c{};
+            for (int d = 1; d < Dim; ++d)
+                c[d] = nb[d][static_cast<std::size_t>(idx[d])];
+            for (int k = 0; k < n0;) {
+                int e = k;
+                while (e + 1 < n0 && a0[static_cast<std::size_t>(e + 1)] == a0[static_cast<std::size_t>(e)] + 1)
+                    ++e;
+                c[0] = a0[static_cast<std::size_t>(k)];
+                const std::size_t first = grid.linear(c);
+                const std::size_t last =
+                    first + static_cast<std::size_t>(a0[static_cast<std::size_t>(e)] - a0[static_cast<std::size_t>(k)]);
+                add(cellStart[first], cellStart[last + 1]);
+                k = e + 1;
+            }
+            int d = 1;
+            while (d < Dim && ++idx[d] == nn[d])
+                idx[d++] = 0;
+            if (d >= Dim) break;
+        }
+    } else {
+        grid.forEachNeighbourCell(ci, [&](std::size_t cell) {
+            const std::uint32_t r = rank_[cell];
+            add(cellStart[r], cellStart[r + 1]);
+        });
+    }
+}
+
+template <int Dim, class Real>
+ScanQuery<Dim, Real> SortedCellSearch<Dim, Real>::baseQuery(ListKind kind) const {
     ScanQuery<Dim, Real> base{};
     for (int d = 0; d < Dim; ++d) {
         base.xs[d] = xs_[d].data();
@@ -119,88 +166,95 @@ void SortedCellSearch<Dim, Real>::fill(NeighbourList& out, ListKind kind) {
     base.rs = rs_.data();
     base.order = identity_ ? nullptr : order_.data();
     base.half = kind == ListKind::Half;
-    const std::size_t* cellStart = cellStart_.data();
-    const CellGrid<Dim, Real>& grid = grid_;
+    return base;
+}
 
+// The hits of sorted particle s, written at w (room for cache.total + 16 needed after rangesOf); returns the end.
+template <int Dim, class Real>
+template <bool Uniform, ScanIsa Isa>
+std::uint32_t* SortedCellSearch<Dim, Real>::scanRow(const ScanQuery<Dim, Real>& base, std::size_t s, CellCache& cache,
+                                                    RowBuffer& buf) const {
+    ScanQuery<Dim, Real> q = base;
+    std::array<std::int64_t, Dim> ci{};
+    for (int d = 0; d < Dim; ++d) {
+        q.xi[d] = base.xs[d][s];
+        ci[d] = grid_.coordinate(q.xi[d], d);
+    }
+    q.ri = base.rs[s];
+    q.self = identity_ ? static_cast<std::uint32_t>(s) : order_[s];
+    const std::size_t cell = grid_.linear(ci);
+    if (cell != cache.cell) {
+        rangesOf(ci, cache);
+        cache.cell = cell;
+    }
+    std::uint32_t* w = buf.reserveMore(cache.total + 16);
+    if constexpr (Isa == ScanIsa::Avx512)
+        w = scanCandidatesAvx512<Dim, Real, Uniform>(q, cache.ranges, cache.count, w);
+    else if constexpr (Isa == ScanIsa::Avx2)
+        w = scanCandidatesAvx2<Dim, Real, Uniform>(q, cache.ranges, cache.count, w);
+    else
+        w = scanCandidatesScalar<Dim, Real, Uniform>(q, cache.ranges, cache.count, w);
+    return w;
+}
+
+template <int Dim, class Real>
+template <bool Uniform, ScanIsa Isa>
+void SortedCellSearch<Dim, Real>::fill(NeighbourList& out, ListKind kind) {
+    const ScanQuery<Dim, Real> base = baseQuery(kind);
     // Consecutive sorted particles share their cell, so each thread caches the candidate ranges of the last cell.
-    struct CellCache {
-        std::size_t cell = SIZE_MAX;
-        int count = 0;
-        std::size_t total = 0;
-        CandidateRange ranges[27]; // 3^(Dim-1) rows x 2 (periodic wrap), or 3^Dim Morton cells
-    };
-    auto rangesOf = [&](const std::array<std::int64_t, Dim>& ci, CellCache& cache) {
-        cache.count = 0;
-        cache.total = 0;
-        auto add = [&](std::size_t b, std::size_t e) {
-            if (e > b) {
-                cache.ranges[cache.count++] = {b, e};
-                cache.total += e - b;
-            }
-        };
-        if (rowMajor) {
-            // Cells adjacent along axis 0 are adjacent in memory: one or two ranges per row of cells.
-            typename CellGrid<Dim, Real>::Coordinates a0{};
-            const int n0 = grid.neighbourCoordinates(ci[0], 0, a0);
-            std::array<typename CellGrid<Dim, Real>::Coordinates, Dim> nb{};
-            std::array<int, Dim> nn{};
-            for (int d = 1; d < Dim; ++d)
-                nn[d] = grid.neighbourCoordinates(ci[d], d, nb[d]);
-            std::array<int, Dim> idx{};
-            for (;;) {
-                std::array<std::int64_t, Dim> c{};
-                for (int d = 1; d < Dim; ++d)
-                    c[d] = nb[d][static_cast<std::size_t>(idx[d])];
-                for (int k = 0; k < n0;) {
-                    int e = k;
-                    while (e + 1 < n0 && a0[static_cast<std::size_t>(e + 1)] == a0[static_cast<std::size_t>(e)] + 1)
-                        ++e;
-                    c[0] = a0[static_cast<std::size_t>(k)];
-                    const std::size_t first = grid.linear(c);
-                    const std::size_t last = first + static_cast<std::size_t>(a0[static_cast<std::size_t>(e)] -
-                                                                              a0[static_cast<std::size_t>(k)]);
-                    add(cellStart[first], cellStart[last + 1]);
-                    k = e + 1;
-                }
-                int d = 1;
-                while (d < Dim && ++idx[d] == nn[d])
-                    idx[d++] = 0;
-                if (d >= Dim) break;
-            }
-        } else {
-            grid.forEachNeighbourCell(ci, [&](std::size_t cell) {
-                const std::uint32_t r = rank_[cell];
-                add(cellStart[r], cellStart[r + 1]);
-            });
-        }
-    };
-
     assembler_.assembleWithState(
         n_, out, kind, [] { return CellCache{}; },
         [&](std::size_t s, RowBuffer& buf, CellCache& cache) {
-            ScanQuery<Dim, Real> q = base;
-            std::array<std::int64_t, Dim> ci{};
-            for (int d = 0; d < Dim; ++d) {
-                q.xi[d] = base.xs[d][s];
-                ci[d] = grid.coordinate(q.xi[d], d);
-            }
-            q.ri = base.rs[s];
-            q.self = identity_ ? static_cast<std::uint32_t>(s) : order_[s];
-            const std::size_t cell = grid.linear(ci);
-            if (cell != cache.cell) {
-                rangesOf(ci, cache);
-                cache.cell = cell;
-            }
-            std::uint32_t* w = buf.reserveMore(cache.total + 16);
-            if constexpr (Isa == ScanIsa::Avx512)
-                w = scanCandidatesAvx512<Dim, Real, Uniform>(q, cache.ranges, cache.count, w);
-            else if constexpr (Isa == ScanIsa::Avx2)
-                w = scanCandidatesAvx2<Dim, Real, Uniform>(q, cache.ranges, cache.count, w);
-            else
-                w = scanCandidatesScalar<Dim, Real, Uniform>(q, cache.ranges, cache.count, w);
-            buf.commit(w);
+            buf.commit(scanRow<Uniform, Isa>(base, s, cache, buf));
         },
         identity_ ? nullptr : order_.data());
+}
+
+template <int Dim, class Real>
+std::size_t SortedCellSearch<Dim, Real>::forEachRow(RowVisitor visit, void* context) const {
+    const ScanIsa isa = scanIsa();
+    if (uniform_) {
+        if (isa == ScanIsa::Avx512) return visitRows<true, ScanIsa::Avx512>(visit, context);
+        if (isa == ScanIsa::Avx2) return visitRows<true, ScanIsa::Avx2>(visit, context);
+        return visitRows<true, ScanIsa::Portable>(visit, context);
+    }
+    if (isa == ScanIsa::Avx512) return visitRows<false, ScanIsa::Avx512>(visit, context);
+    if (isa == ScanIsa::Avx2) return visitRows<false, ScanIsa::Avx2>(visit, context);
+    return visitRows<false, ScanIsa::Portable>(visit, context);
+}
+
+// Rows in sorted order, in chunks of consecutive particles (which share cells, so the range cache works), handed
+// out dynamically: each row is the one the list would hold, whatever thread scans it.
+template <int Dim, class Real>
+template <bool Uniform, ScanIsa Isa>
+std::size_t SortedCellSearch<Dim, Real>::visitRows(RowVisitor visit, void* context) const {
+    const ScanQuery<Dim, Real> base = baseQuery(ListKind::Full);
+    const auto n = static_cast<std::int64_t>(n_);
+    std::size_t pairs = 0;
+#pragma omp parallel reduction(+ : pairs)
+    {
+        RowBuffer buf;
+        CellCache cache;
+#pragma omp for schedule(dynamic, 256)
+        for (std::int64_t ss = 0; ss < n; ++ss) {
+            const auto s = static_cast<std::size_t>(ss);
+            buf.clear();
+            buf.commit(scanRow<Uniform, Isa>(base, s, cache, buf));
+            visit(context, identity_ ? s : order_[s], buf.data(), buf.size());
+            pairs += buf.size();
+        }
+    }
+    return pairs;
+}
+
+template <int Dim, class Real>
+std::size_t SortedCellSearch<Dim, Real>::memoryBytes() const {
+    std::size_t bytes = rank_.capacity() * sizeof(std::uint32_t) + cellStart_.capacity() * sizeof(std::size_t) +
+                        order_.capacity() * sizeof(std::uint32_t) + cellKey_.capacity() * sizeof(std::uint32_t) +
+                        rs_.capacity() * sizeof(Real) + assembler_.memoryBytes();
+    for (const auto& x : xs_)
+        bytes += x.capacity() * sizeof(Real);
+    return bytes;
 }
 
 template class SortedCellSearch<1, double>;

@@ -9,6 +9,7 @@
 /// particles contiguous in the store too, after which the pair loops read near-sequential memory and the next
 /// build finds the identity. See also: Ihmsen et al. 2011 (compact hashing / Z-order), GROMACS nbnxm.
 #include <cstdint>
+#include <cstddef>
 #include <span>
 #include <vector>
 
@@ -42,9 +43,31 @@ public:
     bool inputWasSorted() const { return identity_; }
     CellOrder cellOrder() const { return cellOrder_; }
 
+    /// @brief Receives one row of the full list: particle i (store index) and its neighbours idx[0 .. count).
+    using RowVisitor = void (*)(void* context, std::size_t i, const std::uint32_t* idx, std::size_t count);
+    /// @brief Hands every row of the full list to visit, in parallel, without storing the list: the rows are those
+    /// neighbours() would store, in the same order (so a pass gives the same bits either way). visit must be safe to
+    /// call concurrently for different rows. Returns the number of pairs (entries of the full list).
+    std::size_t forEachRow(RowVisitor visit, void* context) const;
+
+    /// @brief Bytes held by the search (sorted copies, cells, permutation, list-assembly buffers).
+    std::size_t memoryBytes() const;
+
 private:
+    struct CellCache {
+        std::size_t cell = SIZE_MAX;
+        int count = 0;
+        std::size_t total = 0;
+        CandidateRange ranges[27]; // 3^(Dim-1) rows x 2 (periodic wrap), or 3^Dim Morton cells
+    };
     template <bool Uniform, ScanIsa Isa>
     void fill(NeighbourList& out, ListKind kind);
+    template <bool Uniform, ScanIsa Isa>
+    std::size_t visitRows(RowVisitor visit, void* context) const;
+    template <bool Uniform, ScanIsa Isa>
+    std::uint32_t* scanRow(const ScanQuery<Dim, Real>& base, std::size_t s, CellCache& cache, RowBuffer& buf) const;
+    void rangesOf(const std::array<std::int64_t, Dim>& ci, CellCache& cache) const;
+    ScanQuery<Dim, Real> baseQuery(ListKind kind) const;
 
     CellOrder cellOrder_;
     Box<Dim, Real> box_ = Box<Dim, Real>::unbounded();

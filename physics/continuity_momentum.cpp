@@ -1,0 +1,232 @@
+#include "physics/continuity_momentum.hpp"
+
+#include <immintrin.h>
+
+#include <array>
+#include <atomic>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <utility>
+
+#include "physics/force_bodies.hpp"
+
+namespace sph {
+
+// The 64-byte vectors below never cross a call boundary of this file (everything is inlined into the row functions),
+// so GCC's note that passing them changes the ABI without AVX-512 does not apply.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+namespace portable {
+// Plain GCC vectors: the compiler lowers them to SSE2 (or whatever the build targets); gathers and sqrt lane by lane.
+template <class Real>
+struct Isa {
+    static constexpr int W = 64 / static_cast<int>(sizeof(Real));
+    typedef Real N __attribute__((vector_size(64)));
+    static N sqrt(N x) {
+        N r;
+        for (int l = 0; l < W; ++l)
+            r[l] = std::sqrt(x[l]);
+        return r;
+    }
+    static N gather(const Real* base, const std::uint32_t* idx) {
+        N r;
+        for (int l = 0; l < W; ++l)
+            r[l] = base[idx[l]];
+        return r;
+    }
+};
+#include "physics/continuity_momentum_rows.inc"
+} // namespace portable
+
+// Everything between push_options and pop_options is compiled for AVX-512 (as in search/candidate_scan.cpp); only the
+// row functions, with plain pointers in and out, are called from outside.
+#pragma GCC push_options
+#pragma GCC target("avx512f,avx512vl,avx512dq,avx512bw")
+namespace avx512 {
+template <class Real>
+struct Isa;
+template <>
+struct Isa<double> {
+    static constexpr int W = 8;
+    typedef double N __attribute__((vector_size(64)));
+    static N sqrt(N x) { return _mm512_maskz_sqrt_pd(__mmask8(0xFF), x); }
+    static N gather(const double* base, const std::uint32_t* idx) {
+        const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx));
+        return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), __mmask8(0xFF), j, base, 8);
+    }
+};
+template <>
+struct Isa<float> {
+    static constexpr int W = 16;
+    typedef float N __attribute__((vector_size(64)));
+    static N sqrt(N x) { return _mm512_maskz_sqrt_ps(__mmask16(0xFFFF), x); }
+    static N gather(const float* base, const std::uint32_t* idx) {
+        return _mm512_mask_i32gather_ps(_mm512_setzero_ps(), __mmask16(0xFFFF), _mm512_loadu_si512(idx), base, 4);
+    }
+};
+#include "physics/continuity_momentum_rows.inc"
+template <int Dim, class Real>
+ContinuityMomentumRow<Dim, Real> pick(KernelType k, const ContinuityMomentumArgs<Dim, Real>& a) {
+    return k == KernelType::WendlandC2 ? pickRow<WendlandC2<Dim>>(a) : nullptr;
+}
+} // namespace avx512
+#pragma GCC pop_options
+
+#pragma GCC diagnostic pop
+
+namespace {
+
+std::atomic<bool>& portableForced() {
+    static std::atomic<bool> forced = [] {
+        const char* v = std::getenv("SPH_PAIR_ISA");
+        return v && std::string(v) == "portable";
+    }();
+    return forced;
+}
+
+bool useAvx512() {
+    static const bool cpu = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                            __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw");
+    return cpu && !portableForced().load(std::memory_order_relaxed);
+}
+
+template <class Real>
+bool allEqual(const Real* x, std::size_t n) {
+    bool same = true;
+    for (std::size_t i = 1; i < n; ++i)
+        same &= x[i] == x[0];
+    return same;
+}
+
+} // namespace
+
+template <int Dim, class Real>
+ContinuityMomentumRow<Dim, Real> continuityMomentumRow(KernelType k, const ContinuityMomentumArgs<Dim, Real>& a) {
+    if (useAvx512()) return avx512::pick<Dim, Real>(k, a);
+    return k == KernelType::WendlandC2 ? portable::pickRow<WendlandC2<Dim>>(a) : nullptr;
+}
+
+void forcePortablePairKernel(bool on) {
+    portableForced().store(on, std::memory_order_relaxed);
+}
+
+bool fastContinuityMomentum(const ContinuityDensity&, const Momentum& m, KernelType k, HSymmetrisation s) {
+    return k == KernelType::WendlandC2 && s == HSymmetrisation::ArithmeticMean && m.viscosity == 0 &&
+           !m.correctedGradient;
+}
+
+namespace {
+
+template <int Dim, class Real>
+ContinuityMomentumArgs<Dim, Real> fastArgs(const ContinuityDensity& c, const Momentum& m,
+                                           const PassContext<Dim, Real>& ctx, Real* q) {
+    if (!fastContinuityMomentum(c, m, ctx.kernel, ctx.hsym))
+        throw InvalidArgument("continuity + momentum: the fast row kernel needs the Wendland C2 kernel, "
+                              "h_symmetrisation arithmetic_mean, no viscosity and no corrected gradient");
+    auto& p = ctx.particles;
+    const auto& cp = std::as_const(p);
+    ContinuityMomentumArgs<Dim, Real> a;
+    a.x = cp.positions();
+    a.v = cp.vector(field::velocity);
+    a.h = cp.data(field::smoothing_length);
+    a.m = cp.data(field::mass);
+    a.rho = cp.data(field::density);
+    a.c = m.artificialViscosity ? cp.data(field::sound_speed) : a.rho; // read only with viscosity
+    // The pressure factor of pressure_factors.hpp (the same expressions, so the same bits), filled by the caller.
+    const Real* pr = cp.data(field::pressure);
+    const bool symmetric = m.form == PressureForm::Symmetric;
+    const auto n = static_cast<std::int64_t>(p.size());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+        const Real inv = Real(1) / a.rho[i];
+        q[i] = symmetric ? pr[i] * inv * inv : pr[i];
+    }
+    a.q = q;
+    a.uniformH = allEqual(a.h, p.size());
+    a.uniformMass = allEqual(a.m, p.size());
+    a.drho = p.data(field::density_rate);
+    a.acc = p.vector(field::acceleration);
+    for (int d = 0; d < Dim; ++d) {
+        a.g[d] = Real(m.bodyForce[static_cast<std::size_t>(d)]);
+        a.periodic[d] = ctx.box.periodic[d];
+        a.length[d] = ctx.box.periodic[d] ? ctx.box.length(d) : Real(0);
+    }
+    if (m.artificialViscosity) {
+        a.av = true;
+        a.alpha = Real(m.artificialViscosity->alpha);
+        a.beta = Real(m.artificialViscosity->beta);
+        a.eta = Real(m.artificialViscosity->eta);
+    }
+    a.symmetric = m.form == PressureForm::Symmetric;
+    a.weighted = c.form == ContinuityForm::RhoWeighted;
+    return a;
+}
+
+} // namespace
+
+template <int Dim, class Real>
+void runContinuityAndMomentum(const ContinuityDensity& c, const Momentum& m, const PassContext<Dim, Real>& ctx,
+                              bool allowFast) {
+    auto& p = ctx.particles;
+    if (!(allowFast && fastContinuityMomentum(c, m, ctx.kernel, ctx.hsym))) {
+        const PressureFactors<Real> factors(p, m.form);
+        ContinuityMomentumBody<Dim, Real> body{makeContinuityBody(c, p), makeMomentumBody(m, p, factors)};
+        runPairPass(ctx, body);
+        return;
+    }
+    const std::unique_ptr<Real[]> q(new Real[p.size()]); // no zero-fill: every entry is written
+    const auto a = fastArgs(c, m, ctx, q.get());
+    const auto row = continuityMomentumRow<Dim, Real>(ctx.kernel, a);
+    const NeighbourList& list = ctx.neighbours;
+    if (list.kind != ListKind::Full)
+        throw InvalidArgument("pair passes need a full neighbour list (each particle owns its accumulator)");
+    if (list.particleCount() != p.size())
+        throw InvalidState("continuity + momentum: the neighbour list has " + std::to_string(list.particleCount()) +
+                           " rows for " + std::to_string(p.size()) + " particles; rebuild it after resizing");
+    const std::size_t* offsets = list.offsets.data();
+    const std::uint32_t* indices = list.indices.data();
+    const auto n = static_cast<std::int64_t>(p.size());
+#pragma omp parallel for schedule(dynamic, 256)
+    for (std::int64_t ii = 0; ii < n; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        row(a, i, indices + offsets[i], offsets[i + 1] - offsets[i]);
+    }
+}
+
+template <int Dim, class Real>
+std::size_t runContinuityAndMomentumOverCells(const ContinuityDensity& c, const Momentum& m,
+                                              const PassContext<Dim, Real>& ctx,
+                                              const SortedCellSearch<Dim, Real>& search) {
+    struct Pack {
+        ContinuityMomentumArgs<Dim, Real> args;
+        ContinuityMomentumRow<Dim, Real> row;
+    } pack{};
+    const std::unique_ptr<Real[]> q(new Real[ctx.particles.size()]); // no zero-fill: every entry is written
+    pack.args = fastArgs(c, m, ctx, q.get());
+    pack.row = continuityMomentumRow<Dim, Real>(ctx.kernel, pack.args);
+    return search.forEachRow(
+        [](void* context, std::size_t i, const std::uint32_t* idx, std::size_t count) {
+            const auto* k = static_cast<const Pack*>(context);
+            k->row(k->args, i, idx, count);
+        },
+        &pack);
+}
+
+template ContinuityMomentumRow<3, float> continuityMomentumRow<3, float>(KernelType,
+                                                                         const ContinuityMomentumArgs<3, float>&);
+#define SPH_CM_INSTANTIATE(DIM)                                                                                        \
+    template ContinuityMomentumRow<DIM, double> continuityMomentumRow<DIM, double>(                                    \
+        KernelType, const ContinuityMomentumArgs<DIM, double>&);                                                       \
+    template void runContinuityAndMomentum<DIM, double>(const ContinuityDensity&, const Momentum&,                     \
+                                                        const PassContext<DIM, double>&, bool);                        \
+    template std::size_t runContinuityAndMomentumOverCells<DIM, double>(const ContinuityDensity&, const Momentum&,     \
+                                                                        const PassContext<DIM, double>&,               \
+                                                                        const SortedCellSearch<DIM, double>&)
+SPH_CM_INSTANTIATE(1);
+SPH_CM_INSTANTIATE(2);
+SPH_CM_INSTANTIATE(3);
+
+} // namespace sph

@@ -1,0 +1,79 @@
+#pragma once
+/// @file
+/// @brief Continuity density and momentum in one walk over the pairs (the weakly compressible pipeline
+/// continuity_density, equation_of_state, momentum): geometry and kernel once per pair, and for the common case a
+/// vectorised row kernel.
+///
+/// Two paths:
+/// - the generic one: the bodies of the two passes (force_bodies.hpp) in one runPairPass, bit-identical to running
+///   the passes in turn (every combination of forms, viscosity, corrected gradient, kernel and h rule);
+/// - the fast one (fastContinuityMomentum() says when): the Wendland C2 kernel, h_ij = (h_i + h_j)/2, pressure and
+///   artificial viscosity without a physical viscosity or gradient correction. Each row is cut into chunks of one
+///   512-bit register (8 doubles or 16 floats), the neighbours' fields gathered, and each lane sums its own share of
+///   the row; the lanes are added in lane order at the end of the row. Per pair it saves what the generic path
+///   spends on divisions: (1/r) dW/dr in closed form (no dW/dr / r), 1/h and sigma/h^d once per row when all h are
+///   equal, the pressure factor p/rho^2 in one array (1/rho only for the average form). The sums run in
+///   another order and a few products are rounded differently, so the two paths agree to round-off
+///   (tests/physics/continuity_momentum_test.cpp). The same source is compiled for AVX-512 and for any x86-64 (chosen
+///   at run time); without FMA contraction both give the same bits, and the rows do not depend on the thread count.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "physics/density.hpp"
+#include "physics/momentum.hpp"
+#include "physics/pass_context.hpp"
+#include "search/sorted_cells.hpp"
+
+namespace sph {
+
+/// @brief What the fast row kernel reads and writes (plain pointers, so no vector type crosses an ABI boundary).
+template <int Dim, class Real>
+struct ContinuityMomentumArgs {
+    std::array<const Real*, Dim> x, v;
+    const Real *h, *m, *rho, *c;    // c is read only with artificial viscosity
+    const Real* q;                  // pressure factor: p / rho^2 (symmetric form) or p (average form)
+    Real* drho;                     // density_rate
+    std::array<Real*, Dim> acc;     // acceleration
+    std::array<Real, Dim> g{};      // body force
+    std::array<Real, Dim> length{}; // box lengths of the periodic axes (0 elsewhere)
+    std::array<bool, Dim> periodic{};
+    Real alpha = 0, beta = 0, eta = 0; // artificial viscosity
+    bool av = false, symmetric = true, weighted = false;
+    bool uniformH = false, uniformMass = false; // every particle has the same h / the same mass (then not gathered)
+};
+
+/// @brief Row kernel: writes drho[i] and acc[.][i] from the neighbours idx[0 .. count).
+template <int Dim, class Real>
+using ContinuityMomentumRow = void (*)(const ContinuityMomentumArgs<Dim, Real>&, std::size_t i,
+                                       const std::uint32_t* idx, std::size_t count);
+
+/// @brief The fast row kernel for kernel type k (nullptr unless k is Wendland C2), for the best ISA the CPU
+/// has (AVX-512 or portable; the environment variable SPH_PAIR_ISA = portable forces the portable one).
+template <int Dim, class Real>
+ContinuityMomentumRow<Dim, Real> continuityMomentumRow(KernelType k, const ContinuityMomentumArgs<Dim, Real>& a);
+
+/// @brief Forces the portable row kernel even where AVX-512 is available (tests compare the two this way).
+void forcePortablePairKernel(bool on);
+
+/// @brief Whether the fast path handles this combination.
+bool fastContinuityMomentum(const ContinuityDensity& c, const Momentum& m, KernelType k, HSymmetrisation s);
+
+/// @brief Runs a continuity and a momentum pass in one loop over the pairs (the fast path when it applies).
+/// The caller runs whatever lies between them in the pipeline (the equation of state) first: it must neither read
+/// density_rate nor write what continuity reads.
+template <int Dim, class Real>
+void runContinuityAndMomentum(const ContinuityDensity& c, const Momentum& m, const PassContext<Dim, Real>& ctx,
+                              bool allowFast = true);
+
+/// @brief The fast path without a stored neighbour list: the rows come straight from the sorted-cell search
+/// (SortedCellSearch::forEachRow, the rows neighbours() would store, in the same order), so the result has the same
+/// bits as runContinuityAndMomentum over the list, and the list's memory (4 bytes per pair, twice while it is
+/// assembled) is never spent. ctx.neighbours is not read. Returns the number of pairs visited.
+/// @throws InvalidArgument unless fastContinuityMomentum() holds
+template <int Dim, class Real>
+std::size_t runContinuityAndMomentumOverCells(const ContinuityDensity& c, const Momentum& m,
+                                              const PassContext<Dim, Real>& ctx,
+                                              const SortedCellSearch<Dim, Real>& search);
+
+} // namespace sph

@@ -1,0 +1,37 @@
+#pragma once
+/// @file
+/// @brief Repulsive boundary particles: Monaghan's (1994) Lennard-Jones-like wall force, Liu & Liu (2003, sec. 4.4.5,
+/// eq. 4.93)'s type I virtual particles. A wall point w within r0 of a fluid particle i pushes it away along their
+/// line with the acceleration
+///   PB_iw = D [ (r0/r)^n1 - (r0/r)^n2 ] x_iw / r^2,   r = |x_iw| < r0 (else 0),   n1 = 12, n2 = 4,
+/// D of the order of the square of the largest speed (Liu & Liu take D = 5 g H for a dam break). The wall points are
+/// geometry only: they are not in the particle store, take no part in any other pass (so the fluid beside them keeps
+/// the density deficiency of a free edge) and never move. Run it after the momentum pass: it adds to acceleration.
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "physics/pass_context.hpp"
+
+namespace sph {
+
+struct RepulsiveWall {
+    static constexpr std::string_view name = "repulsive_wall";
+    double strength = 1;  ///< D, a squared speed
+    double range = 0;     ///< r0: the wall acts within it (the initial particle spacing, usually)
+    int n1 = 12, n2 = 4;  ///< the exponents, n1 > n2
+    /// The wall points (first Dim coordinates used). Shared, so copies of the pass share one search grid.
+    std::shared_ptr<const std::vector<std::array<double, 3>>> points;
+
+    std::vector<FieldUse> fields() const;
+    /// @throws InvalidArgument for a non-positive strength or range, n1 <= n2, or no points
+    void validate() const;
+    template <int Dim, class Real>
+    void run(const PassContext<Dim, Real>& ctx) const;
+
+private:
+    struct Grid;
+    mutable std::shared_ptr<Grid> grid_; // built on the first run (it needs the box for periodic images)
+};
+
+} // namespace sph

@@ -1,0 +1,281 @@
+// Continuity + momentum in one loop over the pairs (physics/continuity_momentum.hpp), checked against the two passes
+// run in turn, on a small 3-D dam break (bench/dam_break_3d.hpp: fluid column, three layers of wall particles) with a
+// random velocity field and a perturbed density, so that every term (pressure, artificial viscosity on approaching
+// pairs, continuity) is active:
+//   - the generic fused loop (the passes' own bodies) gives the same bits as the separate passes;
+//   - the fast row kernel agrees with them to round-off, row by row, within the bound derived below; with one h and
+//     one mass, with varying h and mass (other code paths), and with a periodic axis (minimum image);
+//   - the fast kernel gives the same bits on AVX-512 and on the portable path, for 1 and 2 threads, and with the rows
+//     taken straight from the sorted-cell search instead of a stored list;
+//   - the engine runs the fused loop for continuity, equation of state, momentum, and the state after a few steps
+//     agrees with separate loops (fusePasses = false) to round-off.
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "bench/dam_break_3d.hpp"
+#include "physics/continuity_momentum.hpp"
+#include "physics/force_bodies.hpp"
+#include "search/neighbour_search.hpp"
+
+namespace sph {
+namespace {
+
+struct State {
+    Particles<3> p{0};
+    Box<3> box = Box<3>::unbounded();
+    NeighbourList list;
+    ContinuityDensity continuity;
+    EquationOfState eos;
+    Momentum momentum;
+    std::unique_ptr<NeighbourSearch<3>> search; // built on the state, for the rows without a stored list
+};
+
+enum class Variant { Uniform, VaryingHAndMass, Periodic };
+
+State makeState(Variant variant) {
+    State s;
+    auto setup = bench::damBreak3d(1500); // 9 x 18 x 9 fluid particles and about 9500 wall particles
+    s.p = std::move(setup.particles);
+    s.box = setup.box;
+    s.continuity = std::get<ContinuityDensity>(setup.passes[0]);
+    s.eos = std::get<EquationOfState>(setup.passes[1]);
+    s.momentum = std::get<Momentum>(setup.passes[2]);
+    if (variant == Variant::Periodic) s.box.periodic[2] = true;
+    for (const auto& pass : setup.passes)
+        for (const auto& f : std::visit([](const auto& q) { return q.fields(); }, pass))
+            s.p.addField(f.name, f.kind);
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const std::size_t n = s.p.size();
+    const double h0 = s.p.data(field::smoothing_length)[0], m0 = s.p.data(field::mass)[0];
+    for (std::size_t i = 0; i < n; ++i) {
+        for (int d = 0; d < 3; ++d)
+            s.p.data(field::velocity, d)[i] = 0.5 * u(rng); // m/s, a few % of c0 = 28 m/s
+        s.p.data(field::density)[i] *= 1 + 0.01 * u(rng);
+        if (variant == Variant::VaryingHAndMass) {
+            s.p.data(field::smoothing_length)[i] = h0 * (1 + 0.05 * u(rng));
+            s.p.data(field::mass)[i] = m0 * (1 + 0.05 * u(rng));
+        }
+    }
+    AlignedVector<double> radius(n);
+    double rmax = 0;
+    for (std::size_t i = 0; i < n; ++i)
+        rmax = std::max(rmax, radius[i] = 2 * s.p.data(field::smoothing_length)[i]);
+    NeighbourSearch<3> search(SearchType::SortedCells);
+    search.build(PointSet<3, double>::of(s.p, radius), s.box);
+    search.neighbours(s.list, ListKind::Full);
+    s.search = std::make_unique<NeighbourSearch<3>>(std::move(search));
+    return s;
+}
+
+PassContext<3, double> context(State& s) {
+    return {s.p, s.list, s.box, KernelType::WendlandC2, HSymmetrisation::ArithmeticMean};
+}
+
+struct Rates {
+    std::vector<double> drho, a[3];
+};
+
+Rates rates(const State& s) {
+    Rates r;
+    const std::size_t n = s.p.size();
+    r.drho.assign(s.p.data(field::density_rate), s.p.data(field::density_rate) + n);
+    for (int d = 0; d < 3; ++d)
+        r.a[d].assign(s.p.data(field::acceleration, d), s.p.data(field::acceleration, d) + n);
+    return r;
+}
+
+Rates separate(State& s) {
+    const auto ctx = context(s);
+    s.eos.run(ctx);
+    s.continuity.run(ctx);
+    s.momentum.run(ctx);
+    return rates(s);
+}
+
+Rates fused(State& s, bool fast) {
+    const auto ctx = context(s);
+    s.eos.run(ctx);
+    runContinuityAndMomentum(s.continuity, s.momentum, ctx, fast);
+    return rates(s);
+}
+
+// Per row, the sum of the magnitudes of its terms: M_c = sum_j |m_j v_ij . grad W_ij| and
+// M_a = sum_j m_j |P_ij + Pi_ij| |grad W_ij|, and the row length.
+struct Magnitudes {
+    std::vector<double> c, a;
+};
+
+Magnitudes magnitudes(State& s) {
+    const auto ctx = context(s);
+    const PressureFactors<double> factors(s.p, s.momentum.form);
+    auto momentum = makeMomentumBody(s.momentum, s.p, factors);
+    const std::size_t n = s.p.size();
+    Magnitudes out{std::vector<double>(n), std::vector<double>(n)};
+    struct Body {
+        const MomentumBody<3, double>* mom;
+        const double* m;
+        std::array<const double*, 3> v;
+        Magnitudes* out;
+        struct Acc {
+            double c = 0, a = 0;
+        };
+        Acc begin(std::size_t) const { return {}; }
+        void pair(std::size_t i, std::size_t j, const PairGeometry<3, double>& g, Acc& acc) const {
+            double vdotg = 0, g2 = 0;
+            for (int d = 0; d < 3; ++d) {
+                vdotg += (v[d][i] - v[d][j]) * g.gradW[d];
+                g2 += g.gradW[d] * g.gradW[d];
+            }
+            acc.c += std::abs(m[j] * vdotg);
+            MomentumBody<3, double>::Acc one{};
+            mom->pairWith(i, j, g, one); // -m_j (P + Pi) grad W: its norm is m_j |P + Pi| |grad W|
+            acc.a += std::sqrt(one.a[0] * one.a[0] + one.a[1] * one.a[1] + one.a[2] * one.a[2]);
+        }
+        void end(std::size_t i, const Acc& acc) const { out->c[i] = acc.c, out->a[i] = acc.a; }
+    } body{&momentum, s.p.data(field::mass), std::as_const(s.p).vector(field::velocity), &out};
+    runPairPass(ctx, body);
+    return out;
+}
+
+void expectSameBits(const Rates& x, const Rates& y) {
+    ASSERT_EQ(x.drho.size(), y.drho.size());
+    for (std::size_t i = 0; i < x.drho.size(); ++i) {
+        ASSERT_EQ(x.drho[i], y.drho[i]) << "particle " << i;
+        for (int d = 0; d < 3; ++d)
+            ASSERT_EQ(x.a[d][i], y.a[d][i]) << "particle " << i << " axis " << d;
+    }
+}
+
+// Round-off bound of the fast kernel against the separate passes, row i of n_i terms with magnitudes summing to M_i:
+// each ordering of a recursive sum errs by at most (n_i - 1) eps M_i (Higham 2002, eq. 4.4), two orderings twice that;
+// the terms themselves differ by a few roundings (the closed-form (1/r) dW/dr, p/rho^2 from the gathered p and rho,
+// about 10 operations in all): 10 eps M_i. Together (2 n_i + 10) eps M_i.
+void expectRoundOff(State& s, const Rates& fast, const Rates& ref) {
+    const Magnitudes mag = magnitudes(s);
+    constexpr double eps = std::numeric_limits<double>::epsilon();
+    double worst = 0; // largest error as a fraction of its bound, reported
+    for (std::size_t i = 0; i < ref.drho.size(); ++i) {
+        const double bound = (2.0 * double(s.list.count(i)) + 10) * eps;
+        const double ec = std::abs(fast.drho[i] - ref.drho[i]);
+        ASSERT_LE(ec, bound * mag.c[i]) << "density rate of particle " << i;
+        if (mag.c[i] > 0) worst = std::max(worst, ec / (bound * mag.c[i]));
+        for (int d = 0; d < 3; ++d) {
+            // the body force is added after the sum, in both
+            const double ea = std::abs(fast.a[d][i] - ref.a[d][i]);
+            ASSERT_LE(ea, bound * mag.a[i] + 4 * eps * 9.81) << "acceleration of particle " << i << " axis " << d;
+            if (mag.a[i] > 0) worst = std::max(worst, ea / (bound * mag.a[i]));
+        }
+    }
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", worst);
+    ::testing::Test::RecordProperty("worst_error_over_bound", buf);
+}
+
+void checkVariant(Variant variant) {
+    State s = makeState(variant);
+    const Rates ref = separate(s);
+    expectSameBits(fused(s, false), ref);
+    forcePortablePairKernel(false);
+    const Rates fast = fused(s, true);
+    expectRoundOff(s, fast, ref);
+    forcePortablePairKernel(true);
+    const Rates portable = fused(s, true);
+    forcePortablePairKernel(false);
+    expectSameBits(portable, fast);
+    // Without a stored list: the rows straight from the search, the same bits.
+    {
+        const auto ctx = context(s);
+        s.eos.run(ctx);
+        const std::size_t pairs =
+            runContinuityAndMomentumOverCells(s.continuity, s.momentum, ctx, *s.search->sortedCells());
+        EXPECT_EQ(pairs, s.list.pairCount());
+        expectSameBits(rates(s), fast);
+    }
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    const Rates one = fused(s, true);
+    omp_set_num_threads(threads);
+    expectSameBits(one, fast);
+}
+
+TEST(ContinuityMomentum, FastKernelMatchesSeparatePassesOneHOneMass) {
+    checkVariant(Variant::Uniform);
+}
+TEST(ContinuityMomentum, FastKernelMatchesSeparatePassesVaryingHAndMass) {
+    checkVariant(Variant::VaryingHAndMass);
+}
+TEST(ContinuityMomentum, FastKernelMatchesSeparatePassesPeriodicAxis) {
+    checkVariant(Variant::Periodic);
+}
+
+TEST(ContinuityMomentum, FastPathOnlyWhereItApplies) {
+    Momentum m;
+    const ContinuityDensity c;
+    EXPECT_TRUE(fastContinuityMomentum(c, m, KernelType::WendlandC2, HSymmetrisation::ArithmeticMean));
+    EXPECT_FALSE(fastContinuityMomentum(c, m, KernelType::QuinticSpline, HSymmetrisation::ArithmeticMean));
+    EXPECT_FALSE(fastContinuityMomentum(c, m, KernelType::WendlandC2, HSymmetrisation::HarmonicMean));
+    m.viscosity = 1e-3;
+    EXPECT_FALSE(fastContinuityMomentum(c, m, KernelType::WendlandC2, HSymmetrisation::ArithmeticMean));
+}
+
+// The engine fuses continuity, equation of state, momentum (here without storing a neighbour list); after 5 steps of
+// the dam break the state agrees with separate loops. The rates differ by round-off (bound above); the leap-frog
+// carries that forward over 5 steps of a stable run (CFL 0.3) without amplifying it. Measured: 1.1e-16 (density),
+// 2.6e-17 (position), 3.7e-15 (velocity) of the largest value; 1e-12 leaves a factor ~300 for other compilers and
+// instruction sets and is still far below any physical change (the particles move ~1e-3 dx per step).
+TEST(ContinuityMomentum, EngineFusedStepsMatchSeparateLoops) {
+    auto run = [](bool fuse) {
+        auto setup = bench::damBreak3d(1500);
+        setup.fusePasses = fuse;
+        Simulation<3> sim(std::move(setup));
+        for (int k = 0; k < 5; ++k)
+            sim.step();
+        return sim.particles();
+    };
+    const auto a = run(true), b = run(false);
+    ASSERT_EQ(a.size(), b.size());
+    double scaleX = 0, scaleV = 1e-300, scaleRho = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        scaleRho = std::max(scaleRho, std::abs(b.data(field::density)[i]));
+        for (int d = 0; d < 3; ++d) {
+            scaleX = std::max(scaleX, std::abs(b.data(field::position, d)[i]));
+            scaleV = std::max(scaleV, std::abs(b.data(field::velocity, d)[i]));
+        }
+    }
+    double worstRho = 0, worstX = 0, worstV = 0; // largest differences relative to their scales, reported
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        worstRho = std::max(worstRho, std::abs(a.data(field::density)[i] - b.data(field::density)[i]) / scaleRho);
+        for (int d = 0; d < 3; ++d) {
+            worstX = std::max(worstX, std::abs(a.data(field::position, d)[i] - b.data(field::position, d)[i]) / scaleX);
+            worstV = std::max(worstV, std::abs(a.data(field::velocity, d)[i] - b.data(field::velocity, d)[i]) / scaleV);
+        }
+    }
+    auto g3 = [](double v) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.3g", v);
+        return std::string(buf);
+    };
+    RecordProperty("worst_relative_density", g3(worstRho));
+    RecordProperty("worst_relative_position", g3(worstX));
+    RecordProperty("worst_relative_velocity", g3(worstV));
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_NEAR(a.data(field::density)[i], b.data(field::density)[i], 1e-12 * scaleRho) << i;
+        for (int d = 0; d < 3; ++d) {
+            EXPECT_NEAR(a.data(field::position, d)[i], b.data(field::position, d)[i], 1e-12 * scaleX) << i;
+            EXPECT_NEAR(a.data(field::velocity, d)[i], b.data(field::velocity, d)[i], 1e-12 * scaleV) << i;
+        }
+    }
+}
+
+} // namespace
+} // namespace sph

@@ -1,0 +1,245 @@
+// Modern gas dynamics (grad-h SPH, viscosity switch, artificial conductivity, pressure-energy form) on Sod's tube
+// and Toro's tests 2-5 against the exact Riemann solution (physics/exact_riemann). The set-ups are in
+// tests/support/gas_tube.hpp: equal-mass particles, cubic spline, h from rho h = eta m with eta = 1.0 (on a lattice
+// the cubic spline's density is then exact; eta = 1.2 leaves a bias of 1.8e-3 in rho, the whole error budget),
+// velocity Verlet with CFL 0.3.
+//
+// The run times (release, 2 threads, OMP_WAIT_POLICY=PASSIVE as ctest sets it, on the shared 2-core machine):
+// SodMeetsTheIssueTargets about 7 s, the others 1-2 s each.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "../support/gas_tube.hpp"
+#include "../support/profile.hpp"
+#include "core/error.hpp"
+#include "scenes/scene.hpp"
+
+using namespace sph;
+
+namespace {
+
+const ExactRiemann kSod({1.0, 0.0, 1.0}, {0.125, 0.0, 0.1}, 1.4);
+
+test::GasScheme bestScheme() {
+    test::GasScheme s;
+    s.eta = 1.0;
+    s.viscositySwitch = true;
+    return s;
+}
+
+test::GasErrors sod(int nRight, const test::GasScheme& scheme, double* energyDrift = nullptr) {
+    Simulation<1> sim(test::sodGas(nRight, scheme));
+    const double e0 = sim.totals().energy();
+    test::runTo(sim, 0.2);
+    if (energyDrift) *energyDrift = std::abs(sim.totals().energy() - e0) / e0;
+    return test::gasErrors(sim, kSod, -0.4, 0.4);
+}
+
+void report(const char* what, std::size_t n, const test::GasErrors& e) {
+    std::printf("[ measured ] %s, %zu particles: mean |rho - exact| %.3e, |u - exact| %.3e, |p - exact| %.3e\n", what,
+                n, e.rho, e.u, e.p);
+}
+
+} // namespace
+
+// The issue's targets: mean |rho - rho_exact| over -0.4 < x < 0.4 at t = 0.2 at most 2.0e-3 (720 particles),
+// 1.0e-3 (1440) and 5.5e-4 (2880), for the best scheme: grad-h with the Morris & Monaghan switch.
+// Measured: rho 1.676e-3, 8.442e-4, 4.248e-4; u 3.026e-3, 1.596e-3, 8.349e-4; p 1.984e-3, 9.976e-4, 5.000e-4.
+// The u and p bounds are those measurements + 10 % (a regression bound: the scheme is deterministic and the
+// same for any thread count, so only a compiler's rounding can move them). The error of a solution with
+// discontinuities converges at first order in the L1 norm: 4x the particles must divide it by about 4 (measured
+// 3.95); >= 3.5 is asserted.
+TEST(GasDynamics, SodMeetsTheIssueTargets) {
+    const int counts[] = {80, 160, 320};
+    const double rhoTarget[] = {2.0e-3, 1.0e-3, 5.5e-4};
+    const double uBound[] = {3.33e-3, 1.76e-3, 9.2e-4};
+    const double pBound[] = {2.19e-3, 1.10e-3, 5.5e-4};
+    double rho[3];
+    for (int k = 0; k < 3; ++k) {
+        const auto e = sod(counts[k], bestScheme());
+        report("grad-h + switch", static_cast<std::size_t>(9 * counts[k]), e);
+        rho[k] = e.rho;
+        EXPECT_LE(e.rho, rhoTarget[k]) << 9 * counts[k] << " particles";
+        EXPECT_LE(e.u, uBound[k]) << 9 * counts[k] << " particles";
+        EXPECT_LE(e.p, pBound[k]) << 9 * counts[k] << " particles";
+    }
+    EXPECT_GE(rho[0] / rho[2], 3.5);
+}
+
+// What each piece adds, at 720 particles (measured, rho / u / p):
+//   grad-h, constant alpha = 1            1.726e-3 / 3.254e-3 / 2.066e-3
+//   + viscosity switch                    1.676e-3 / 3.026e-3 / 1.984e-3
+//   + conductivity alpha_u = 1            1.889e-3 / 2.884e-3 / 1.725e-3
+//   pressure-energy form + switch         1.755e-3 / 3.009e-3 / 2.007e-3
+// The conductivity smooths the pressure blip at the contact (p error -13 %) but widens the contact in density
+// (+13 %); the switch lowers every error by 3-7 %. Asserted: the switch lowers the density error, the
+// conductivity lowers the pressure error by more than 5 %, and every variant stays within the 720 target.
+TEST(GasDynamics, SodSwitchAndConductivityEffects) {
+    test::GasScheme constant = bestScheme();
+    constant.viscositySwitch = false;
+    test::GasScheme conduct = bestScheme();
+    conduct.conductivity = 1.0;
+    test::GasScheme pe = bestScheme();
+    pe.pressureEnergy = true;
+    const auto eConstant = sod(80, constant), eSwitch = sod(80, bestScheme()), eConduct = sod(80, conduct),
+               ePe = sod(80, pe);
+    report("grad-h, alpha = 1", 720, eConstant);
+    report("grad-h + switch", 720, eSwitch);
+    report("grad-h + switch + conductivity", 720, eConduct);
+    report("pressure-energy + switch", 720, ePe);
+    EXPECT_LT(eSwitch.rho, eConstant.rho);
+    EXPECT_LT(eConduct.p, 0.95 * eSwitch.p);
+    for (const auto* e : {&eConstant, &eSwitch, &eConduct, &ePe})
+        EXPECT_LE(e->rho, 2.0e-3);
+}
+
+// Against the textbook scheme on the same tube (summation density, h = 2 dx following the density as
+// h0 (rho0/rho), Monaghan viscosity alpha = 1, beta = 2 with eta = 0.1, leap-frog at the same CFL 0.3; h = 2 dx
+// keeps its lattice density exact too): measured rho / u / p 2.071e-3 / 5.808e-3 / 2.394e-3 at 720 particles
+// (1.053e-3 / 2.917e-3 / 1.222e-3 at 1440, 5.275e-4 / 1.462e-3 / 6.062e-4 at 2880; with h = 1.2 dx it stalls at
+// 3.1e-3 in rho). The modern scheme's density error is 0.81 of it, its velocity error 0.52, its pressure error
+// 0.83: asserted < 0.9, < 0.6 and < 0.9.
+TEST(GasDynamics, SodBeatsTheTextbookScheme) {
+    test::GasScheme wide = bestScheme();
+    wide.eta = 2.0; // h = 2 dx initially, walls sized for it
+    SimulationSetup<1> setup = test::sodGas(80, wide);
+    const ArtificialViscosity av{1.0, 2.0, 0.1};
+    setup.passes = {SummationDensity{}, SmoothingLengthUpdate{}, EquationOfState{EosType::IdealGas, 1.4},
+                    Momentum{PressureForm::Symmetric, av, 0.0, {0, 0, 0}},
+                    Energy{PressureForm::Symmetric, av, 0.0, std::nullopt}};
+    setup.integrator = IntegratorType::LeapFrog;
+    Simulation<1> textbook(std::move(setup));
+    test::runTo(textbook, 0.2);
+    const auto old = test::gasErrors(textbook, kSod, -0.4, 0.4);
+    const auto modern = sod(80, bestScheme());
+    report("textbook, h = 2 dx", 720, old);
+    EXPECT_LT(modern.rho, 0.9 * old.rho);
+    EXPECT_LT(modern.u, 0.6 * old.u);
+    EXPECT_LT(modern.p, 0.9 * old.p);
+}
+
+// Grad-h SPH conserves energy to the integrator's error (Springel & Hernquist 2002): the pair terms of gas_force
+// are antisymmetric and its heating is the work of its forces. Measured relative drift of E = K + U over the Sod
+// run: 1.1e-7 (720 particles), 2.9e-6 (2880); bound 1e-5. (The walls stay at rest: no work is done on them.)
+TEST(GasDynamics, GradhConservesTotalEnergy) {
+    double drift = 1;
+    sod(80, bestScheme(), &drift);
+    EXPECT_LT(drift, 1e-5);
+}
+
+namespace {
+
+struct Toro {
+    const char* name;
+    GasState left, right;
+    double end, xl, xr;
+    bool walls;
+    double rhoBound, uBound, pBound; // measured mean errors + 25 %
+};
+
+// Toro (2009), table 4.1, tests 2-5, diaphragm at x = 0; dx = 1/400 on every side (equal masses, the densities
+// being (nearly) equal). Tubes at rest are closed by walls; flowing ones have free ends far enough out that the
+// edge disturbances (moving at u +- c) do not reach -0.4 < x < 0.4 by the end time (test 5: 1.5 and 0.8 out).
+// Measured (rho / u / p mean errors): 123 problem 3.24e-3 / 3.68e-3 / 1.44e-3; left blast 4.25e-2 / 0.124 / 6.10;
+// right blast 3.81e-2 / 2.73e-2 / 0.656; colliding shocks 5.80e-2 / 2.49e-2 / 5.06.
+const Toro kToro[] = {
+    {"123 problem", {1, -2, 0.4}, {1, 2, 0.4}, 0.15, -0.5, 0.5, false, 4.05e-3, 4.6e-3, 1.8e-3},
+    {"left blast wave", {1, 0, 1000}, {1, 0, 0.01}, 0.012, -0.5, 0.5, true, 5.3e-2, 0.155, 7.63},
+    {"right blast wave", {1, 0, 0.01}, {1, 0, 100}, 0.035, -0.5, 0.5, true, 4.8e-2, 3.42e-2, 0.82},
+    {"colliding shocks",
+     {5.99924, 19.5975, 460.894},
+     {5.99242, -6.19633, 46.0950},
+     0.035,
+     -1.5,
+     0.8,
+     false,
+     7.25e-2,
+     3.11e-2,
+     6.33},
+};
+
+Simulation<1> toro(const Toro& t) {
+    const double dx = 1.0 / 400;
+    const int nl = static_cast<int>(std::lround(-t.xl / dx)), nr = static_cast<int>(std::lround(t.xr / dx));
+    // Equal masses: the spacing follows the density, dx_side = m / rho_side with m = rho_L dx.
+    const int nr8 = static_cast<int>(std::lround(nr * t.right.rho / t.left.rho));
+    Simulation<1> sim(test::gasTube(t.left, t.right, t.xl, t.xr, nl, nr8, bestScheme(), t.walls));
+    test::runTo(sim, t.end);
+    return sim;
+}
+
+} // namespace
+
+// Every test runs without a negative (or zero) density or pressure anywhere, and matches the exact solution to the
+// measured mean errors (+ 25 %, a regression bound).
+TEST(GasDynamics, ToroTestsStayPositiveAndMatchTheExactSolution) {
+    for (const Toro& t : kToro) {
+        Simulation<1> sim = toro(t);
+        const auto e = test::gasErrors(sim, ExactRiemann(t.left, t.right, 1.4), -0.4, 0.4);
+        report(t.name, sim.particles().size(), e);
+        EXPECT_GT(e.minRho, 0) << t.name;
+        EXPECT_GT(e.minP, 0) << t.name;
+        EXPECT_LE(e.rho, t.rhoBound) << t.name;
+        EXPECT_LE(e.u, t.uBound) << t.name;
+        EXPECT_LE(e.p, t.pBound) << t.name;
+    }
+}
+
+// The strong blast (Toro's test 3, pressure ratio 1e5): the shock, where the density first rises through the mean
+// of the pre-shock 1 and the post-shock 5.99 from the right, lies within 2h of the exact position 23.52 t = 0.282
+// (h = 1/400, the pre-shock smoothing length). Measured offset: under 1e-3.
+TEST(GasDynamics, StrongBlastShockWithinTwoSmoothingLengths) {
+    const Toro& t = kToro[1];
+    Simulation<1> sim = toro(t);
+    const ExactRiemann exact(t.left, t.right, 1.4);
+    const auto rho = test::profile(sim, "density");
+    const double shock = test::crossingFromRight(rho, 0.5 * (exact.rhoStarRight() + t.right.rho), 0.0, 0.45);
+    std::printf("[ measured ] left blast wave: shock at %.5f, exact %.5f\n", shock, exact.rightHeadSpeed() * t.end);
+    EXPECT_NEAR(shock, exact.rightHeadSpeed() * t.end, 2 * (1.0 / 400));
+}
+
+// scenes/sod_gradh.toml is the test's 720-particle tube: run from the scene file it gives the same errors (to the
+// last digit printed, 1.676e-3 / 3.026e-3 / 1.984e-3; the scene's walls are the same six layers), and a bad
+// gas_force key is named in the error.
+TEST(GasDynamics, SodGradhSceneIsTheTestSetup) {
+    const auto scene = std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / "sod_gradh.toml";
+    Simulation<1> sim(buildSetup<1>(loadScene(scene)));
+    EXPECT_EQ(sim.particles().size(), 732u);
+    test::runTo(sim, 0.2);
+    const auto e = test::gasErrors(sim, kSod, -0.4, 0.4);
+    const auto expected = sod(80, bestScheme());
+    EXPECT_NEAR(e.rho, expected.rho, 1e-3 * expected.rho);
+    EXPECT_NEAR(e.u, expected.u, 1e-3 * expected.u);
+    try {
+        const std::vector<std::string> bad{"passes.3.formulation=pressure"};
+        (void)loadScene(scene, bad);
+        FAIL() << "expected an error";
+    } catch (const InvalidArgument& err) {
+        EXPECT_NE(std::string(err.what()).find("formulation"), std::string::npos) << err.what();
+    }
+}
+
+// A gas_force pass without the passes it needs is an error that names the missing pass.
+TEST(GasDynamics, MissingPassesAreNamed) {
+    SimulationSetup<1> setup = test::sodGas(10, bestScheme());
+    setup.passes.erase(setup.passes.begin()); // no gradh_density
+    setup.passes.insert(setup.passes.begin(), SummationDensity{});
+    try {
+        Simulation<1> sim(std::move(setup));
+        FAIL() << "expected an error";
+    } catch (const InvalidArgument& e) {
+        EXPECT_NE(std::string(e.what()).find("add a gradh_density pass before it"), std::string::npos) << e.what();
+    }
+    SimulationSetup<1> noSwitch = test::sodGas(10, bestScheme());
+    noSwitch.passes.erase(noSwitch.passes.begin() + 2); // the viscosity_switch
+    try {
+        Simulation<1> sim(std::move(noSwitch));
+        FAIL() << "expected an error";
+    } catch (const InvalidArgument& e) {
+        EXPECT_NE(std::string(e.what()).find("add a viscosity_switch pass before it"), std::string::npos) << e.what();
+    }
+}
