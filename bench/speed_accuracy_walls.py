@@ -64,11 +64,11 @@ def run(sph, scene_file, sets, out, threads):
     c1 = os.times()
     if r.returncode != 0:
         sys.exit("speed_accuracy_walls: %s failed:\n%s" % (" ".join(cmd), r.stderr[-2000:]))
-    m = re.search(r"steps to t = \S+ in (\S+) \((\S+) writing", r.stdout + r.stderr)
+    m = re.search(r"steps to t = \S+ in (.+?) \((.+?) writing", r.stdout + r.stderr)
 
     def seconds(s):
         total = 0.0
-        for value, unit in re.findall(r"([0-9.]+)(ms|h|m|s)", s):
+        for value, unit in re.findall(r"([0-9.]+)\s*(ms|h|m|s)", s):
             total += float(value) * {"ms": 1e-3, "s": 1, "m": 60, "h": 3600}[unit]
         return total
 
@@ -118,7 +118,7 @@ def main():
                 out = os.path.join(args.out, "dam_break_%s_%d" % (kernel, n))
                 sets = ["scene.end_time=%r" % (3.0 / math.sqrt(2 * 9.81 / A)), "output.interval=0.004",
                         "kernel.type=" + kernel, "particles.0.spacing=%r" % dx, "particles.1.spacing=%r" % dx,
-                        "particles.1.hi=[%r, %r]" % (cells * dx, 3 * A),
+                        "particles.1.hi=[%r, %r]" % (cells * dx, 3 * A), "domain.lo=[-0.03, -0.03]",
                         "particles.0.smoothing_length_factor=%r" % hf, "particles.1.smoothing_length_factor=%r" % hf]
                 loop, cpu, wall = run(args.sph, os.path.join(ROOT, "scenes", "dam_break_2d.toml"), sets, out, args.threads)
                 r = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "dam_break_front.py"), out],

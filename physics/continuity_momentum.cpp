@@ -174,7 +174,7 @@ void runContinuityAndMomentum(const ContinuityDensity& c, const Momentum& m, con
     if (!(allowFast && fastContinuityMomentum(c, m, ctx.kernel, ctx.hsym))) {
         const PressureFactors<Real> factors(p, m.form);
         ContinuityMomentumBody<Dim, Real> body{makeContinuityBody(c, p), makeMomentumBody(m, p, factors)};
-        runPairPass(ctx, body);
+        runPairPass(ctx, body, Rows::Moving);
         return;
     }
     const std::unique_ptr<Real[]> q(new Real[p.size()]); // no zero-fill: every entry is written
@@ -199,20 +199,33 @@ void runContinuityAndMomentum(const ContinuityDensity& c, const Momentum& m, con
 template <int Dim, class Real>
 std::size_t runContinuityAndMomentumOverCells(const ContinuityDensity& c, const Momentum& m,
                                               const PassContext<Dim, Real>& ctx,
-                                              const SortedCellSearch<Dim, Real>& search) {
+                                              const SortedCellSearch<Dim, Real>& search,
+                                              std::vector<std::size_t>* rowOffsets) {
     struct Pack {
         ContinuityMomentumArgs<Dim, Real> args;
         ContinuityMomentumRow<Dim, Real> row;
+        std::size_t* counts; // row i's length at counts[i + 1], or nullptr
     } pack{};
-    const std::unique_ptr<Real[]> q(new Real[ctx.particles.size()]); // no zero-fill: every entry is written
+    const std::size_t n = ctx.particles.size();
+    const std::unique_ptr<Real[]> q(new Real[n]); // no zero-fill: every entry is written
     pack.args = fastArgs(c, m, ctx, q.get());
     pack.row = continuityMomentumRow<Dim, Real>(ctx.kernel, pack.args);
-    return search.forEachRow(
+    if (rowOffsets) {
+        rowOffsets->resize(n + 1);
+        (*rowOffsets)[0] = 0;
+        pack.counts = rowOffsets->data();
+    }
+    const std::size_t pairs = search.forEachRow(
         [](void* context, std::size_t i, const std::uint32_t* idx, std::size_t count) {
             const auto* k = static_cast<const Pack*>(context);
             k->row(k->args, i, idx, count);
+            if (k->counts) k->counts[i + 1] = count;
         },
         &pack);
+    if (rowOffsets)
+        for (std::size_t i = 0; i < n; ++i)
+            (*rowOffsets)[i + 1] += (*rowOffsets)[i];
+    return pairs;
 }
 
 template ContinuityMomentumRow<3, float> continuityMomentumRow<3, float>(KernelType,
@@ -224,7 +237,7 @@ template ContinuityMomentumRow<3, float> continuityMomentumRow<3, float>(KernelT
                                                         const PassContext<DIM, double>&, bool);                        \
     template std::size_t runContinuityAndMomentumOverCells<DIM, double>(const ContinuityDensity&, const Momentum&,     \
                                                                         const PassContext<DIM, double>&,               \
-                                                                        const SortedCellSearch<DIM, double>&)
+                                                                        const SortedCellSearch<DIM, double>&, std::vector<std::size_t>*)
 SPH_CM_INSTANTIATE(1);
 SPH_CM_INSTANTIATE(2);
 SPH_CM_INSTANTIATE(3);

@@ -84,7 +84,7 @@ std::vector<FieldUse> ContinuityDensity::fields() const {
 template <int Dim, class Real>
 void ContinuityDensity::run(const PassContext<Dim, Real>& ctx) const {
     auto body = makeContinuityBody(*this, ctx.particles);
-    runPairPass(ctx, body);
+    runPairPass(ctx, body, Rows::Moving); // a fixed particle's density is not integrated
 }
 
 #define SPH_DENSITY_INSTANTIATE(DIM)                                                                                   \

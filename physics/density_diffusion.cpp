@@ -70,7 +70,7 @@ void DensityDiffusion::run(const PassContext<Dim, Real>& ctx) const {
               {}};
     for (int d = 0; d < Dim; ++d)
         body.g[d] = Real(gravity[static_cast<std::size_t>(d)]);
-    runPairPass(ctx, body);
+    runPairPass(ctx, body, Rows::Moving);
 }
 
 template void DensityDiffusion::run<1, double>(const PassContext<1, double>&) const;

@@ -26,7 +26,7 @@ void Energy::run(const PassContext<Dim, Real>& ctx) const {
     auto& p = ctx.particles;
     const PressureFactors<Real> factors(p, form);
     auto body = makeEnergyBody(*this, p, factors);
-    runPairPass(ctx, body);
+    runPairPass(ctx, body, Rows::Moving); // a fixed particle's energy is not integrated
 }
 
 template void Energy::run<1, double>(const PassContext<1, double>&) const;

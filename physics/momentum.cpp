@@ -27,7 +27,7 @@ void Momentum::run(const PassContext<Dim, Real>& ctx) const {
     auto& p = ctx.particles;
     const PressureFactors<Real> factors(p, form);
     auto body = makeMomentumBody(*this, p, factors);
-    runPairPass(ctx, body);
+    runPairPass(ctx, body, Rows::Moving); // fixed particles do not accelerate
 }
 
 template void Momentum::run<1, double>(const PassContext<1, double>&) const;

@@ -9,7 +9,7 @@ void runMomentumAndEnergy(const Momentum& m, const Energy& e, const PassContext<
     const PressureFactors<Real> factors(ctx.particles, m.form);
     MomentumEnergyBody<Dim, Real> body{makeMomentumBody(m, ctx.particles, factors),
                                        makeEnergyBody(e, ctx.particles, factors)};
-    runPairPass(ctx, body);
+    runPairPass(ctx, body, Rows::Moving);
 }
 
 template void runMomentumAndEnergy<1, double>(const Momentum&, const Energy&, const PassContext<1, double>&);

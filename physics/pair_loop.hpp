@@ -7,6 +7,7 @@
 /// particles and the walk over each particle's contiguous CSR slice; the pass bodies are inlined into it.
 /// Full neighbour lists give every particle its own accumulator: no atomics, and the same result for any number
 /// of threads (the summation order of a row never depends on the thread count).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -46,6 +47,9 @@ struct PairLoopInput {
     const Real* h;
     const NeighbourList* list;
     const Box<Dim, Real>* box;
+    /// Only the rows [0, rows) run (the moving particles, for a pass whose results at fixed wall particles nobody
+    /// reads); every neighbour of a row still counts. n when all.
+    std::size_t rows = static_cast<std::size_t>(-1);
 };
 
 template <class Real>
@@ -78,7 +82,7 @@ void runPairLoopImpl(HSymmetrisation s, const PairLoopInput<Dim, Real>& in, Pass
     const Real* __restrict h = in.h;
     const Box<Dim, Real> box = *in.box;
     const auto x = in.x;
-    const std::int64_t n = static_cast<std::int64_t>(in.n);
+    const std::int64_t n = static_cast<std::int64_t>(std::min(in.n, in.rows));
 #pragma omp parallel for schedule(dynamic, 256)
     for (std::int64_t ii = 0; ii < n; ++ii) {
         const auto i = static_cast<std::size_t>(ii);

@@ -42,10 +42,15 @@ struct PassContext {
     }
 };
 
+/// @brief Which rows a pair pass computes: every particle's, or only the moving particles' (for a rate that the fixed
+/// wall particles never use: their density, velocity and energy are not integrated). Walls stay neighbours either way.
+enum class Rows { All, Moving };
+
 /// @brief Runs a pair pass body with the context's kernel and h rule (the kernel is chosen once per call).
 template <int Dim, class Real, class Body>
-void runPairPass(const PassContext<Dim, Real>& ctx, Body& body) {
-    const auto in = ctx.pairInput();
+void runPairPass(const PassContext<Dim, Real>& ctx, Body& body, Rows rows = Rows::All) {
+    auto in = ctx.pairInput();
+    if (rows == Rows::Moving) in.rows = ctx.movingCount();
     visitKernel<Dim>(ctx.kernel, [&](auto kernel) { runPairLoop<decltype(kernel)>(ctx.hsym, in, body); });
 }
 

@@ -61,7 +61,7 @@ void WallPressure::run(const PassContext<Dim, Real>& ctx) const {
 #pragma omp parallel for schedule(static)
         for (std::int64_t ww = first; ww < last; ++ww) {
             const auto w = static_cast<std::size_t>(ww);
-            Real sumW = 0, sumP = 0, sumV[Dim] = {}, sumRhoX[Dim] = {};
+            Real sumW = 0, sumP = 0, sumV[Dim] = {}, sumRhoX[Dim] = {}, minP = 0;
             for (std::size_t k = offsets[w]; k < offsets[w + 1]; ++k) {
                 const std::size_t f = indices[k];
                 if (f >= nf) continue; // another wall particle
@@ -81,6 +81,7 @@ void WallPressure::run(const PassContext<Dim, Real>& ctx) const {
                 }
                 sumW += W;
                 sumP += pr[f] * W;
+                minP = std::min(minP, pr[f]);
                 for (int d = 0; d < Dim; ++d) {
                     sumV[d] += v[d][f] * W;
                     sumRhoX[d] += rho[f] * dx[d] * W;
@@ -93,9 +94,11 @@ void WallPressure::run(const PassContext<Dim, Real>& ctx) const {
                     hydro += g[d] * sumRhoX[d];
                 pw = (sumP + hydro) / sumW;
             }
-            // No tension at a wall (the extrapolated hydrostatic term goes negative above a free surface and would hold
-            // the fluid to the wall), unless asked; then a tension beyond -0.99 B (rho_w -> 0) is held there.
-            pw = std::max(pw, allowTension ? Real(-0.99) * B : Real(0));
+            // A wall pushes but never pulls, unless asked: p_w >= 0 (the extrapolated hydrostatic term goes negative
+            // above a free surface), and p_w >= -p_f for every fluid neighbour f, so that the pair's pressure term
+            // p_f / rho_f^2 + p_w / rho_w^2 is not negative (a film under tension would otherwise stick to the wall and
+            // be drawn into it). With tension allowed, a tension beyond -0.99 B (rho_w -> 0) is held there.
+            pw = allowTension ? std::max(pw, Real(-0.99) * B) : std::max(pw, -minP);
             const Real ratio = std::pow(pw / B + 1, 1 / gamma);
             pr[w] = pw;
             rho[w] = rho0 * ratio;

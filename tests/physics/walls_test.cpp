@@ -105,6 +105,39 @@ TEST(HydrostaticTank, PressureFollowsRhoGDepthAndNothingLeaks) {
     EXPECT_EQ(sim.wallCrossings(), 0);
 }
 
+TEST(HydrostaticTank, ThreeDimensionalTankIsHydrostaticToo) {
+    // hydrostatic_tank_3d.toml at 8^3 water particles (dx = 1/8; the scene ships 10^3), t = 0.5 s (11 acoustic
+    // crossings). Measured: mean pressure error 1.1 % of rho0 g H, max 2.6 %, |v| <= 0.034 m/s (at 10^3 and t = 1 s:
+    // 0.63 %, 1.4 %). Bounds: about twice those; and nothing leaves the tank.
+    const std::vector<std::string> sets{"particles.0.spacing=0.125", "particles.1.spacing=0.125",
+                                        "particles.1.hi=[1.0, 1.25, 1.0]"};
+    Simulation<3> sim(buildSetup<3>(loadScene(scenePath("hydrostatic_tank_3d.toml"), sets)));
+    while (sim.time() < 0.5 - 1e-12)
+        sim.step(0.5 - sim.time());
+    const auto& p = sim.particles();
+    const std::size_t fluid = p.size() - sim.setup().boundaryCount;
+    ASSERT_EQ(fluid, 512u);
+    double meanErr = 0, maxErr = 0, vmax = 0;
+    for (std::size_t i = 0; i < fluid; ++i) {
+        const double y = p.data(field::position, 1)[i];
+        const double err = std::abs(p.data(field::pressure)[i] - 1000 * 9.81 * (1 - y)) / (1000 * 9.81);
+        meanErr += err / static_cast<double>(fluid);
+        maxErr = std::max(maxErr, err);
+        double v2 = 0;
+        for (int d = 0; d < 3; ++d) {
+            const double x = p.data(field::position, d)[i];
+            v2 += p.data(field::velocity, d)[i] * p.data(field::velocity, d)[i];
+            EXPECT_GE(x, 0.0);
+            if (d != 1) EXPECT_LE(x, 1.0);
+        }
+        vmax = std::max(vmax, std::sqrt(v2));
+    }
+    EXPECT_LT(meanErr, 0.025);
+    EXPECT_LT(maxErr, 0.05);
+    EXPECT_LT(vmax, 0.07);
+    EXPECT_EQ(sim.wallCrossings(), 0);
+}
+
 TEST(ChannelFlow, PoiseuilleFromRestFollowsTheSeries) {
     // 40 rows across the channel (8 columns, periodic), quintic h = dx, dummy no-slip walls, Morris viscosity.
     // Measured: L2 error 0.35 % at t = 0.1 s rising to 0.73 % in the steady state (the peak velocity 0.6 % high);
