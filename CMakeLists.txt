@@ -101,6 +101,13 @@ if(SPH_FUZZ)
     include(cmake/SphFuzz.cmake)
 endif()
 
+# ---- API documentation: `cmake --build build --target docs` (Doxygen, when found) -> build-docs/api/html ------------
+find_package(Doxygen QUIET)
+if(DOXYGEN_FOUND AND PROJECT_IS_TOP_LEVEL)
+    add_custom_target(docs COMMAND Doxygen::doxygen ${CMAKE_CURRENT_SOURCE_DIR}/Doxyfile
+                      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} COMMENT "API documentation -> build-docs/api/html")
+endif()
+
 # ---- install: library, headers, the exported CMake package (find_package(sph)), the command, the scenes -------------
 if(SPH_INSTALL)
     include(cmake/SphInstall.cmake)

@@ -83,6 +83,13 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
     for (const auto& pass : setup_.passes)
         if (std::holds_alternative<ElasticStress>(pass))
             particles_.addField(field::deviatoric_stress, FieldKind::Tensor);
+    // Dummy walls hand the Morris viscous term their ghost velocity whenever a momentum pass has one.
+    const bool morris = std::ranges::any_of(setup_.passes, [](const Pass& q) {
+        const auto* m = std::get_if<Momentum>(&q);
+        return m && m->viscosity > 0 && m->viscousForm == ViscousForm::Morris;
+    });
+    for (auto& pass : setup_.passes)
+        if (auto* w = std::get_if<WallPressure>(&pass)) w->viscous = w->viscous || morris;
     if (setup_.boundaryCount > particles_.size())
         throw InvalidArgument("simulation: boundaryCount = " + std::to_string(setup_.boundaryCount) + " exceeds the " +
                               std::to_string(particles_.size()) + " particles");
@@ -174,10 +181,14 @@ void Simulation<Dim, Real>::evaluate() {
     const auto& passes = setup_.passes;
     const auto* sorted = impl_->search.sortedCells();
     if (setup_.fusePasses && sorted && listFreePipeline(passes, setup_.kernel, setup_.hsym)) {
-        impl_->list = NeighbourList{}; // no list: the rows come from the search (same rows, same bits)
+        // No stored pairs: the rows come from the search (the same rows, the same bits). The list keeps only its
+        // offsets (8 bytes per particle), so the row lengths stay checkable (checkNeighbours); no pass reads it.
+        if (!impl_->list.indices.empty()) impl_->list.indices = AlignedVector<std::uint32_t>{};
+        impl_->list.kind = ListKind::Full;
         std::get<EquationOfState>(passes[1]).run(ctx);
-        impl_->visitedPairs = runContinuityAndMomentumOverCells(std::get<ContinuityDensity>(passes[0]),
-                                                                std::get<Momentum>(passes[2]), ctx, *sorted);
+        impl_->visitedPairs =
+            runContinuityAndMomentumOverCells(std::get<ContinuityDensity>(passes[0]), std::get<Momentum>(passes[2]),
+                                              ctx, *sorted, &impl_->list.offsets);
         ++evaluations_;
         return;
     }
@@ -203,6 +214,14 @@ void Simulation<Dim, Real>::evaluate() {
             eos->run(ctx);
             runContinuityAndMomentum(*c, *cm, ctx);
             k += 2;
+            continue;
+        }
+        // continuity_density directly followed by momentum (the water pipelines: equation_of_state and wall_pressure
+        // before them, density_diffusion after): the same one walk over the pairs.
+        const auto* cm2 = c && k + 1 < passes.size() ? std::get_if<Momentum>(&passes[k + 1]) : nullptr;
+        if (setup_.fusePasses && cm2 && !(k + 2 < passes.size() && std::holds_alternative<Energy>(passes[k + 2]))) {
+            runContinuityAndMomentum(*c, *cm2, ctx);
+            k += 1;
             continue;
         }
         std::visit([&](const auto& p) { p.run(ctx); }, passes[k]);
@@ -651,11 +670,13 @@ void Simulation<Dim, Real>::checkNeighbours() const {
             throw HealthCheckFailed(
                 HealthCheckFailed::Cause::NeighbourCount,
                 at() + ": particle id " + std::to_string(id) + describeParticle(id) + " has " +
-                    std::to_string(list.count(i)) + " neighbours, " + formatValue(double(list.count(i)) / initialNeighbours_, 3) +
-                    "x the initial mean " + formatValue(initialNeighbours_, 4) + " (bound health.neighbour_explosion = " +
-                    formatValue(health.neighbourExplosion) +
+                    std::to_string(list.count(i)) + " neighbours, " +
+                    formatValue(double(list.count(i)) / initialNeighbours_, 3) + "x the initial mean " +
+                    formatValue(initialNeighbours_, 4) +
+                    " (bound health.neighbour_explosion = " + formatValue(health.neighbourExplosion) +
                     "): particles are piling up there (a pairing or compression blow-up) or its smoothing length ran "
-                    "away; " + likelyCause());
+                    "away; " +
+                    likelyCause());
         }
     }
     if (health.neighbourCollapse > 0) {
@@ -664,10 +685,12 @@ void Simulation<Dim, Real>::checkNeighbours() const {
             throw HealthCheckFailed(
                 HealthCheckFailed::Cause::NeighbourCount,
                 at() + ": the mean neighbour count fell to " + formatValue(mean, 4) + ", " +
-                    formatValue(mean / initialNeighbours_, 3) + " of the initial " + formatValue(initialNeighbours_, 4) +
+                    formatValue(mean / initialNeighbours_, 3) + " of the initial " +
+                    formatValue(initialNeighbours_, 4) +
                     " (bound health.neighbour_collapse = " + formatValue(health.neighbourCollapse) +
                     "): the smoothing lengths are shrinking away or the particles flying apart (check the "
-                    "smoothing_length pass and the boundaries); " + likelyCause());
+                    "smoothing_length pass and the boundaries); " +
+                    likelyCause());
     }
 }
 
@@ -747,7 +770,9 @@ void Simulation<Dim, Real>::restore(Particles<Dim, Real> particles, const Carrie
     auto describe = [](const Particles<Dim, Real>& p) {
         std::set<std::string> names;
         for (const auto& f : p.fieldNames())
-            names.insert(f + (p.kind(f) == FieldKind::Scalar ? "" : p.kind(f) == FieldKind::Vector ? " (vector)" : " (tensor)"));
+            names.insert(f + (p.kind(f) == FieldKind::Scalar   ? ""
+                              : p.kind(f) == FieldKind::Vector ? " (vector)"
+                                                               : " (tensor)"));
         return names;
     };
     const auto have = describe(particles_), got = describe(particles);

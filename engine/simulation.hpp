@@ -38,12 +38,14 @@ struct HealthChecks {
     double dtCollapse = 1e-6;
     /// A moving particle with more neighbours than this many times the initial mean count (over the moving particles)
     /// is an explosion of the neighbour count: particles piling onto one spot (a pairing or compression blow-up) or a
-    /// smoothing length running away. Shocks compress a few times (4x for gamma = 1.4 in 1-D; h following the density
-    /// keeps the count), far below 20. 0 = off.
-    double neighbourExplosion = 20;
+    /// smoothing length running away. Legitimate growth stays well below 100: a shock compresses a few times (4x for
+    /// gamma = 1.4 in 1-D); the evacuated centre of the Sedov blast at 24^3, whose h follows its falling density,
+    /// reaches 22x. 0 = off.
+    double neighbourExplosion = 100;
     /// The mean neighbour count of the moving particles falling below this fraction of its initial value is a
-    /// collapse: the smoothing lengths shrinking away or the particles flying apart. 0 = off.
-    double neighbourCollapse = 0.05;
+    /// collapse: the smoothing lengths shrinking away or the particles flying apart (e.g. 0.05: the Liu tube at 6x the
+    /// stable step, with the energy check off, falls to 0.033 by step 6). 0 = off (the default).
+    double neighbourCollapse = 0;
 
     /// @throws InvalidArgument for a negative bound or dtCollapse >= 1
     void validate() const;

@@ -27,8 +27,7 @@ void syncPath(const fs::path& path) {
     const int err = errno;
     ::close(fd);
     // Directories on some file systems refuse fsync (EINVAL): nothing to flush there.
-    if (rc != 0 && err != EINVAL)
-        throw Error("cannot flush '" + path.string() + "' to disk: " + std::strerror(err));
+    if (rc != 0 && err != EINVAL) throw Error("cannot flush '" + path.string() + "' to disk: " + std::strerror(err));
 }
 
 void writeAtomically(const fs::path& target, const std::function<void(const fs::path&)>& write) {
@@ -36,7 +35,8 @@ void writeAtomically(const fs::path& target, const std::function<void(const fs::
     std::error_code ec;
     if (!dir.empty()) {
         fs::create_directories(dir, ec);
-        if (ec) throw Error("'" + target.string() + "': cannot create directory '" + dir.string() + "': " + ec.message());
+        if (ec)
+            throw Error("'" + target.string() + "': cannot create directory '" + dir.string() + "': " + ec.message());
     }
     if (fs::is_directory(target, ec))
         throw Error("'" + target.string() + "' is a directory: cannot create a file of that name");

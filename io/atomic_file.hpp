@@ -14,7 +14,8 @@ std::filesystem::path temporaryPath(const std::filesystem::path& target);
 /// @brief Creates target's directory, calls write(temporary) to create the new file, fsyncs it, renames it over
 /// target and fsyncs the directory. On any failure the temporary is removed and target is unchanged.
 /// @throws Error naming the file and what failed (whatever write throws is passed on after the clean-up)
-void writeAtomically(const std::filesystem::path& target, const std::function<void(const std::filesystem::path&)>& write);
+void writeAtomically(const std::filesystem::path& target,
+                     const std::function<void(const std::filesystem::path&)>& write);
 
 /// @brief fsync(2) of a file or directory by path.
 /// @throws Error naming the path if it cannot be opened or synced (e.g. a full disk surfacing at the flush)

@@ -175,7 +175,8 @@ std::vector<std::string> datasetNames(hid_t group, const fs::path& file) {
     check(H5Gget_info(group, &info), file, "cannot list '/particles'", 0);
     std::vector<std::string> names;
     for (hsize_t i = 0; i < info.nlinks; ++i) {
-        const ssize_t length = H5Lget_name_by_idx(group, ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+        const ssize_t length =
+            H5Lget_name_by_idx(group, ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
         if (length < 0) fail(file, "cannot list '/particles' in creation order");
         std::string name(static_cast<std::size_t>(length) + 1, '\0');
         H5Lget_name_by_idx(group, ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, i, name.data(), name.size(), H5P_DEFAULT);
@@ -327,7 +328,8 @@ Checkpoint<Dim, Real> readCheckpoint(const fs::path& file) {
 }
 
 template <int Dim, class Real>
-CheckpointInfo restoreCheckpoint(const fs::path& file, Simulation<Dim, Real>& sim, const std::string& expectedIdentity) {
+CheckpointInfo restoreCheckpoint(const fs::path& file, Simulation<Dim, Real>& sim,
+                                 const std::string& expectedIdentity) {
     Checkpoint<Dim, Real> c = readCheckpoint<Dim, Real>(file);
     if (!expectedIdentity.empty() && c.info.sceneIdentity != expectedIdentity)
         throw InvalidArgument("checkpoint '" + file.string() + "' was written by scene '" + c.info.scene +
@@ -343,7 +345,7 @@ CheckpointInfo restoreCheckpoint(const fs::path& file, Simulation<Dim, Real>& si
 }
 
 #define SPH_CHECKPOINT(D)                                                                                              \
-    template void writeCheckpoint<D, double>(const fs::path&, const Simulation<D, double>&, const CheckpointInfo&);   \
+    template void writeCheckpoint<D, double>(const fs::path&, const Simulation<D, double>&, const CheckpointInfo&);    \
     template Checkpoint<D, double> readCheckpoint<D, double>(const fs::path&);                                         \
     template CheckpointInfo restoreCheckpoint<D, double>(const fs::path&, Simulation<D, double>&, const std::string&);
 SPH_CHECKPOINT(1)

@@ -53,6 +53,8 @@ template <int Dim, class Real = double>
 Checkpoint<Dim, Real> readCheckpoint(const std::filesystem::path& file);
 
 /// @brief Reads a checkpoint and restores sim from it (Simulation::restore).
+/// @param file the checkpoint
+/// @param sim a simulation built from the same scene (setup) as the checkpointed one
 /// @param expectedIdentity when not empty, the checkpoint's scene identity must equal it
 /// @throws InvalidArgument as readCheckpoint, for another scene (naming both), or from Simulation::restore
 template <int Dim, class Real>

@@ -530,24 +530,24 @@ SnapshotWriter<Dim, Real>::SnapshotWriter(std::filesystem::path h5file, RunInfo 
     silenceHdf5();
     const fs::path& f = s.h5;
     auto create = [&](const fs::path& target) {
-    PlistHandle fcpl(checkId(H5Pcreate(H5P_FILE_CREATE), f, "cannot create the file"));
-    checkOk(H5Pset_attr_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), f,
-            "cannot create the file");
-    s.file = FileHandle(checkId(H5Fcreate(target.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), f,
-                                "cannot create (truncate) the file"));
-    const hid_t root = s.file.get();
-    writeStringAttribute(root, "scene", info.scene, f);
-    writeStringAttribute(root, "kernel", info.kernel, f);
-    writeNumberAttribute(root, "dimension", H5T_STD_I32LE, H5T_NATIVE_INT, Dim, f);
-    writeStringAttribute(root, "sph_version", kSphVersion, f);
-    for (const auto& [name, value] : info.extra)
-        writeStringAttribute(root, name, value, f);
-    for (const auto& [name, value] : info.extraNumbers)
-        writeNumberAttribute(root, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, value, f);
-    for (const char* group : {kSnapshotsGroup, kXdmfGroup}) {
-        GroupHandle created(checkId(H5Gcreate2(root, group, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), f,
-                                    std::string("cannot create group '") + group + "'"));
-    }
+        PlistHandle fcpl(checkId(H5Pcreate(H5P_FILE_CREATE), f, "cannot create the file"));
+        checkOk(H5Pset_attr_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), f,
+                "cannot create the file");
+        s.file = FileHandle(checkId(H5Fcreate(target.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), f,
+                                    "cannot create (truncate) the file"));
+        const hid_t root = s.file.get();
+        writeStringAttribute(root, "scene", info.scene, f);
+        writeStringAttribute(root, "kernel", info.kernel, f);
+        writeNumberAttribute(root, "dimension", H5T_STD_I32LE, H5T_NATIVE_INT, Dim, f);
+        writeStringAttribute(root, "sph_version", kSphVersion, f);
+        for (const auto& [name, value] : info.extra)
+            writeStringAttribute(root, name, value, f);
+        for (const auto& [name, value] : info.extraNumbers)
+            writeNumberAttribute(root, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, value, f);
+        for (const char* group : {kSnapshotsGroup, kXdmfGroup}) {
+            GroupHandle created(checkId(H5Gcreate2(root, group, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), f,
+                                        std::string("cannot create group '") + group + "'"));
+        }
     };
     if (atomic) {
         // Created under a temporary name: an existing file of that name stays whole until the new one replaces it.
@@ -643,22 +643,23 @@ void SnapshotWriter<Dim, Real>::writeProfile(std::string_view group,
     const fs::path& f = s.h5;
     const std::string path = rec.group + "/" + name;
     s.modify("writing '" + path + "'", [&] {
-    const htri_t exists = H5Lexists(s.file.get(), path.c_str(), H5P_DEFAULT);
-    checkOk(static_cast<herr_t>(exists), f, "cannot look up '" + path + "'");
-    if (exists > 0) throw InvalidArgument("SnapshotWriter::writeProfile: '" + path + "' exists already");
-    try {
-        const std::string what = "cannot create group '" + path + "'";
-        PlistHandle gcpl(checkId(H5Pcreate(H5P_GROUP_CREATE), f, what));
-        checkOk(H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), f, what);
-        GroupHandle g(checkId(H5Gcreate2(s.file.get(), path.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), f, what));
-        for (const auto& [col, values] : columns) {
-            const std::array<hsize_t, 1> dims{static_cast<hsize_t>(values.size())};
-            writeDataset(g.get(), path, col, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dims, values.data(), f);
+        const htri_t exists = H5Lexists(s.file.get(), path.c_str(), H5P_DEFAULT);
+        checkOk(static_cast<herr_t>(exists), f, "cannot look up '" + path + "'");
+        if (exists > 0) throw InvalidArgument("SnapshotWriter::writeProfile: '" + path + "' exists already");
+        try {
+            const std::string what = "cannot create group '" + path + "'";
+            PlistHandle gcpl(checkId(H5Pcreate(H5P_GROUP_CREATE), f, what));
+            checkOk(H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), f, what);
+            GroupHandle g(
+                checkId(H5Gcreate2(s.file.get(), path.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), f, what));
+            for (const auto& [col, values] : columns) {
+                const std::array<hsize_t, 1> dims{static_cast<hsize_t>(values.size())};
+                writeDataset(g.get(), path, col, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dims, values.data(), f);
+            }
+        } catch (...) {
+            H5Ldelete(s.file.get(), path.c_str(), H5P_DEFAULT); // best effort: leave no half profile behind
+            throw;
         }
-    } catch (...) {
-        H5Ldelete(s.file.get(), path.c_str(), H5P_DEFAULT); // best effort: leave no half profile behind
-        throw;
-    }
     });
 }
 
@@ -675,12 +676,12 @@ void SnapshotWriter<Dim, Real>::writeSnapshotAttribute(std::string_view name, st
     const fs::path& f = s.h5;
     const std::string& groupName = s.snapshots.back().group;
     s.modify("writing attribute '" + attr + "'", [&] {
-    GroupHandle group(
-        checkId(H5Gopen2(s.file.get(), groupName.c_str(), H5P_DEFAULT), f, "cannot open '" + groupName + "'"));
-    const htri_t exists = H5Aexists(group.get(), attr.c_str());
-    checkOk(static_cast<herr_t>(exists), f, "cannot look up attribute '" + attr + "'");
-    if (exists > 0) checkOk(H5Adelete(group.get(), attr.c_str()), f, "cannot replace attribute '" + attr + "'");
-    writeNumberAttribute(group.get(), attr, H5T_STD_I64LE, H5T_NATIVE_INT64, value, f);
+        GroupHandle group(
+            checkId(H5Gopen2(s.file.get(), groupName.c_str(), H5P_DEFAULT), f, "cannot open '" + groupName + "'"));
+        const htri_t exists = H5Aexists(group.get(), attr.c_str());
+        checkOk(static_cast<herr_t>(exists), f, "cannot look up attribute '" + attr + "'");
+        if (exists > 0) checkOk(H5Adelete(group.get(), attr.c_str()), f, "cannot replace attribute '" + attr + "'");
+        writeNumberAttribute(group.get(), attr, H5T_STD_I64LE, H5T_NATIVE_INT64, value, f);
     });
 }
 

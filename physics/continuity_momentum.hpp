@@ -19,6 +19,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "physics/density.hpp"
 #include "physics/momentum.hpp"
@@ -69,11 +70,14 @@ void runContinuityAndMomentum(const ContinuityDensity& c, const Momentum& m, con
 /// @brief The fast path without a stored neighbour list: the rows come straight from the sorted-cell search
 /// (SortedCellSearch::forEachRow, the rows neighbours() would store, in the same order), so the result has the same
 /// bits as runContinuityAndMomentum over the list, and the list's memory (4 bytes per pair, twice while it is
-/// assembled) is never spent. ctx.neighbours is not read. Returns the number of pairs visited.
+/// assembled) is never spent. ctx.neighbours is not read. Returns the number of pairs visited; rowOffsets, when
+/// given, receives the CSR offsets the list would have (n + 1 entries, 8 bytes per particle), so row lengths can
+/// still be checked.
 /// @throws InvalidArgument unless fastContinuityMomentum() holds
 template <int Dim, class Real>
 std::size_t runContinuityAndMomentumOverCells(const ContinuityDensity& c, const Momentum& m,
                                               const PassContext<Dim, Real>& ctx,
-                                              const SortedCellSearch<Dim, Real>& search);
+                                              const SortedCellSearch<Dim, Real>& search,
+                                              std::vector<std::size_t>* rowOffsets = nullptr);
 
 } // namespace sph

@@ -427,7 +427,8 @@ public:
     /// "<path> = <value>: <what>"
     [[noreturn]] void fail(std::string_view k, const std::string& what) const {
         const toml::node* n = find(k);
-        throw InvalidArgument(lineOf(n ? n : &t_) + key(k) + (n ? " = " + formatNode(*n) : std::string()) + ": " + what);
+        throw InvalidArgument(lineOf(n ? n : &t_) + key(k) + (n ? " = " + formatNode(*n) : std::string()) + ": " +
+                              what);
     }
     void check(std::string_view k, bool ok, const std::string& what) const {
         if (!ok) fail(k, what);
@@ -835,7 +836,8 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
     const toml::node* typeNode = t.get("type");
     const std::vector<std::string_view> types(std::begin(kPassTypes), std::end(kPassTypes));
     if (!typeNode)
-        throw InvalidArgument(lineOf(&t) + "missing required key '" + path + ".type' (one of " + joinNames(types) + ")");
+        throw InvalidArgument(lineOf(&t) + "missing required key '" + path + ".type' (one of " + joinNames(types) +
+                              ")");
     if (!typeNode->as_string())
         throw InvalidArgument(lineOf(typeNode) + path + ".type = " + formatNode(*typeNode) +
                               ": expected a string, one of " + joinNames(types));
@@ -852,8 +854,8 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
                                   "tait, isothermal");
         const std::vector<std::string_view> eosTypes(std::begin(kEosTypes), std::end(kEosTypes));
         if (std::ranges::find(eosTypes, eos) == eosTypes.end())
-            throw InvalidArgument(lineOf(eosNode) + path + ".eos = \"" + std::string(eos) + "\": must be one of " + joinNames(eosTypes) +
-                                  suggestion(eos, eosTypes));
+            throw InvalidArgument(lineOf(eosNode) + path + ".eos = \"" + std::string(eos) + "\": must be one of " +
+                                  joinNames(eosTypes) + suggestion(eos, eosTypes));
     }
     const Reader r(t, path, Kind::Pass);
     const std::size_t dim = static_cast<std::size_t>(s.header.dimension);
@@ -1151,8 +1153,8 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
         const toml::node* g = t.get("generator");
         const std::vector<std::string_view> gens(std::begin(kGenerators), std::end(kGenerators));
         if (g && (!g->as_string() || std::ranges::find(gens, g->as_string()->get()) == gens.end()))
-            throw InvalidArgument(lineOf(g) + path + ".generator = " + formatNode(*g) + ": must be one of " + joinNames(gens) +
-                                  (g->as_string() ? suggestion(g->as_string()->get(), gens) : ""));
+            throw InvalidArgument(lineOf(g) + path + ".generator = " + formatNode(*g) + ": must be one of " +
+                                  joinNames(gens) + (g->as_string() ? suggestion(g->as_string()->get(), gens) : ""));
     }
     const Reader r(t, path, Kind::Particles);
     const std::size_t dim = static_cast<std::size_t>(s.header.dimension);
@@ -1486,10 +1488,6 @@ void completePasses(Spec& s) {
                                              "put an equation_of_state pass with eos = \"tait\" before it");
             w->eos = *s.firstEos;
             w->gravity = s.gravity;
-            w->viscous = std::ranges::any_of(s.passes, [](const Pass& q) {
-                const auto* m = std::get_if<Momentum>(&q);
-                return m && m->viscosity > 0 && m->viscousForm == ViscousForm::Morris;
-            });
             if (!has(BoundaryKind::Dummy))
                 throw InvalidArgument(path + " (wall_pressure): no particle block has boundary = \"dummy\" (or is a "
                                              "container): the pass has no wall particles to set");
@@ -1681,21 +1679,22 @@ void generate(const Block& b, std::size_t blockIndex, Particles<Dim>& p, std::si
             hs.top = std::min(hs.top, gc);
         }
     }
-    std::vector<std::array<double, 3>> lattice; // the kept lattice points, in order
-    if (!b.random) {
-        lattice.reserve(static_cast<std::size_t>(b.total));
-        forLattice(b, Dim, [&](const double* q) { lattice.push_back({q[0], q[1], q[2]}); });
+    if (!b.random) { // the kept lattice points, in order, straight into the store
+        std::size_t i = first;
+        forLattice(b, Dim, [&](const double* q) {
+            for (int d = 0; d < Dim; ++d)
+                x[d][i] = q[d];
+            ++i;
+        });
     }
     for (std::int64_t q = 0; q < b.total; ++q) {
         const std::size_t i = first + static_cast<std::size_t>(q);
         for (int d = 0; d < Dim; ++d) {
             const auto dd = static_cast<std::size_t>(d);
-            if (b.random) {
+            if (b.random)
                 x[d][i] = b.lo[dd] + rng.uniform() * (b.hi[dd] - b.lo[dd]);
-            } else {
-                x[d][i] = lattice[static_cast<std::size_t>(q)][dd];
-                if (b.jitter > 0) x[d][i] += b.jitter * b.spacing * (2 * rng.uniform() - 1);
-            }
+            else if (b.jitter > 0)
+                x[d][i] += b.jitter * b.spacing * (2 * rng.uniform() - 1);
         }
         m[i] = *b.mass;
         rho[i] = b.density;

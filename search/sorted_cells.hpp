@@ -8,8 +8,8 @@
 /// The permutation is exposed: applying it to the particle store (Particles::reorder(order())) makes a cell's
 /// particles contiguous in the store too, after which the pair loops read near-sequential memory and the next
 /// build finds the identity. See also: Ihmsen et al. 2011 (compact hashing / Z-order), GROMACS nbnxm.
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 

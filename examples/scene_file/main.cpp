@@ -14,10 +14,12 @@
 template <int Dim>
 int run(const sph::Scene& scene, const char* out) {
     sph::Simulation<Dim> sim(sph::buildSetup<Dim>(scene));
-    sph::SnapshotWriter<Dim, double> writer(out, sph::RunInfo{scene.name, std::string(sph::kernelName(sim.setup().kernel)), {}, {}});
+    sph::SnapshotWriter<Dim, double> writer(
+        out, sph::RunInfo{scene.name, std::string(sph::kernelName(sim.setup().kernel)), {}, {}});
     writer.write(sim.particles(), sim.time(), sim.stepCount());
     const sph::Totals before = sim.totals();
-    const std::int64_t steps = sph::runUntil(sim, scene.endTime, [](const sph::Simulation<Dim>&) {}, scene.maxSteps);
+    const std::int64_t steps = sph::runUntil(
+        sim, scene.endTime, [](const sph::Simulation<Dim>&) {}, scene.maxSteps);
     sim.synchronise(); // derived fields (density, pressure) at the positions written
     writer.write(sim.particles(), sim.time(), sim.stepCount());
     const sph::Totals after = sim.totals();

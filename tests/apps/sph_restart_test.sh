@@ -8,15 +8,16 @@ set -u
 sph=$1 src=$2 work=$3
 rm -rf "$work" && mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
-# Liu's tube at a tenth of its step: 400 steps, a few seconds, long enough to be interrupted part-way.
-slow=(--set time_step.dt=0.0005 --set output.interval=0.2) # snapshots at t = 0 and 0.2 only
+# Liu's tube at a fiftieth of its step: 2000 steps, 1-3 s on 2 cores, long enough to be interrupted part-way (at 400
+# steps a quiet machine finished before the signal came).
+slow=(--set time_step.dt=0.0001 --set output.interval=0.2) # snapshots at t = 0 and 0.2 only
 
 "$sph" run shock_tube_liu --out "$work/full" --quiet "${slow[@]}" || fail "the uninterrupted run exited $?"
 
 "$sph" run shock_tube_liu --out "$work/int" --quiet "${slow[@]}" 2>"$work/int.err" &
 pid=$!
 for _ in $(seq 1 200); do [ -s "$work/int/run.h5" ] && break; sleep 0.05; done
-sleep 0.3
+sleep 0.1
 kill -TERM $pid
 wait $pid
 rc=$?
@@ -44,17 +45,17 @@ with h5py.File(w + "/int/run.h5", "r") as f:
     s = f["snapshots"]
     assert s[sorted(s)[-1]].attrs["interrupted"] == 1
     stopped = int(s[sorted(s)[-1]].attrs["step"])
-assert 0 < stopped < 400, stopped                                   # interrupted part-way
+assert 0 < stopped < 2000, stopped                                   # interrupted part-way
 with h5py.File(w + "/int/checkpoint.h5", "r") as c:
     assert c.attrs["format"] == "sph checkpoint" and int(c.attrs["step"]) == stopped
 (restarted,) = glob.glob(w + "/int/run_from_step_%d.h5" % stopped)
 fa, a = last(w + "/full/run.h5")
 fb, b = last(restarted)
-assert a.attrs["step"] == b.attrs["step"] == 400 and a.attrs["time"] == b.attrs["time"]
+assert a.attrs["step"] == b.attrs["step"] == 2000 and a.attrs["time"] == b.attrs["time"]
 for name, data in a.items():
     if isinstance(data, h5py.Dataset):
         assert np.array_equal(data[...], b[name][...]), name       # bit for bit, every field
-print("interrupted at step", stopped, "; restarted to step 400: identical")
+print("interrupted at step", stopped, "; restarted to step 2000: identical")
 PY
 fi
 

@@ -1,8 +1,8 @@
 // Atomic output (io/atomic_file.hpp): a process SIGKILLed while it writes snapshots or checkpoints leaves the previous
 // version of the file readable and complete. A forked child writes in a loop as fast as it can; the parent kills it
-// at staggered moments while a write is under way (every write takes milliseconds; the kills come 0-9 ms after the
-// file first held 3 snapshots, or the first checkpoint existed) and then reads everything back: every snapshot the file lists, with every field holding exactly
-// the values written, and the XDMF naming only datasets that exist.
+// at staggered moments (0, 1, 2, ... ms after the file first held 3 snapshots, or the first checkpoint existed; at least
+// 4 kills and until one hit a write under way, its temporary left behind, at most 20) and then reads everything back: every snapshot the file
+// lists, with every field holding exactly the values written, and the XDMF naming only datasets that exist.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -84,17 +84,17 @@ void killWhileWriting(const fs::path& file, int delayMs, Ready ready, Write writ
 TEST(AtomicWrite, SnapshotFileKilledMidWriteKeepsEverySnapshotItListsComplete) {
     const fs::path dir = tempDir("snapshots");
     int midWrites = 0;
-    for (int delay = 0; delay < 10; delay += 3) {
+    for (int delay = 0; delay < 20 && !(delay >= 4 && midWrites > 0); ++delay) {
         const fs::path file = dir / ("run" + std::to_string(delay) + ".h5");
         bool midWrite = false;
         killWhileWriting(
             file, delay, [](const fs::path& f) { return snapshotCountInFile(f) >= 3; },
             [&] {
-            SnapshotWriter<3, double> writer(file, RunInfo{"atomic", "cubic_spline", {}, {}});
-            for (int k = 0;; ++k) {
-                writer.write(store(k), k, k);
-                writer.writeSnapshotAttribute("marker", k);
-            }
+                SnapshotWriter<3, double> writer(file, RunInfo{"atomic", "cubic_spline", {}, {}});
+                for (int k = 0;; ++k) {
+                    writer.write(store(k), k, k);
+                    writer.writeSnapshotAttribute("marker", k);
+                }
             },
             &midWrite);
         midWrites += midWrite;
@@ -133,14 +133,14 @@ TEST(AtomicWrite, CheckpointKilledMidWriteLeavesTheLastWholeOne) {
     // does not survive fork), and writing a checkpoint uses none.
     const Simulation<3> sim(buildSetup<3>(scene)); // 8000 particles: each checkpoint takes a few ms
     int midWrites = 0;
-    for (int delay = 0; delay < 10; delay += 3) {
+    for (int delay = 0; delay < 20 && !(delay >= 4 && midWrites > 0); ++delay) {
         const fs::path file = dir / ("checkpoint" + std::to_string(delay) + ".h5");
         bool midWrite = false;
         killWhileWriting(
             file, delay, [](const fs::path&) { return true; },
             [&] {
-            for (int k = 0;; ++k)
-                writeCheckpoint(file, sim, CheckpointInfo{"gas", "identity", std::to_string(k)});
+                for (int k = 0;; ++k)
+                    writeCheckpoint(file, sim, CheckpointInfo{"gas", "identity", std::to_string(k)});
             },
             &midWrite);
         midWrites += midWrite;

@@ -103,24 +103,21 @@ TEST_P(Restart, TwoNStepsEqualNStepsRestartedFromTheCheckpointForNMore) {
 
 INSTANTIATE_TEST_SUITE_P(
     Scenes, Restart,
-    ::testing::Values(RestartCase{"liu_tube_leap_frog", "shock_tube_liu.toml", {}, 10},
-                      RestartCase{"sod_adaptive_rk", "sod_shock_tube.toml", {"integrator.type=adaptive_rk"}, 8},
-                      RestartCase{"gas_3d_leap_frog_resort",
-                                  "gas_lattice_3d.toml",
-                                  {"particles.0.spacing=0.1", "search.reorder_every=3"},
-                                  6},
-                      RestartCase{"gas_3d_velocity_verlet_resort",
-                                  "gas_lattice_3d.toml",
-                                  {"particles.0.spacing=0.1", "search.reorder_every=3", "integrator.type=velocity_verlet"},
-                                  6},
-                      RestartCase{"taylor_green_shifting",
-                                  "taylor_green.toml",
-                                  {"particles.0.spacing=0.05", "passes.3.spacing=0.05"},
-                                  5},
-                      RestartCase{"sedov_kd_tree",
-                                  "sedov_3d.toml",
-                                  {"particles.0.spacing=0.125", "particles.0.energy_deposit.radius=0.24"},
-                                  4}),
+    ::testing::Values(
+        RestartCase{"liu_tube_leap_frog", "shock_tube_liu.toml", {}, 10},
+        RestartCase{"sod_adaptive_rk", "sod_shock_tube.toml", {"integrator.type=adaptive_rk"}, 8},
+        RestartCase{
+            "gas_3d_leap_frog_resort", "gas_lattice_3d.toml", {"particles.0.spacing=0.1", "search.reorder_every=3"}, 6},
+        RestartCase{"gas_3d_velocity_verlet_resort",
+                    "gas_lattice_3d.toml",
+                    {"particles.0.spacing=0.1", "search.reorder_every=3", "integrator.type=velocity_verlet"},
+                    6},
+        RestartCase{
+            "taylor_green_shifting", "taylor_green.toml", {"particles.0.spacing=0.05", "passes.3.spacing=0.05"}, 5},
+        RestartCase{"sedov_kd_tree",
+                    "sedov_3d.toml",
+                    {"particles.0.spacing=0.125", "particles.0.energy_deposit.radius=0.24"},
+                    4}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Checkpoint, RefusesAnotherScenesCheckpointNamingIt) {

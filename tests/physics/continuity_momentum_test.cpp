@@ -19,6 +19,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bench/dam_break_3d.hpp"
@@ -240,9 +241,11 @@ TEST(ContinuityMomentum, EngineFusedStepsMatchSeparateLoops) {
         Simulation<3> sim(std::move(setup));
         for (int k = 0; k < 5; ++k)
             sim.step();
-        return sim.particles();
+        return std::make_pair(sim.particles(), sim.pairCount());
     };
-    const auto a = run(true), b = run(false);
+    const auto [a, pairsFused] = run(true);
+    const auto [b, pairsSeparate] = run(false);
+    EXPECT_EQ(pairsFused, pairsSeparate); // the same rows, with or without a stored list
     ASSERT_EQ(a.size(), b.size());
     double scaleX = 0, scaleV = 1e-300, scaleRho = 0;
     for (std::size_t i = 0; i < a.size(); ++i) {

@@ -4,17 +4,21 @@
 // the cubic spline's density is then exact; eta = 1.2 leaves a bias of 1.8e-3 in rho, the whole error budget),
 // velocity Verlet with CFL 0.3.
 //
-// The run times (release, 2 threads, OMP_WAIT_POLICY=PASSIVE as ctest sets it, on the shared 2-core machine):
-// SodMeetsTheIssueTargets about 7 s, the others 1-2 s each.
+// Run times (release, on the shared 2-core machine at load 8): SodMeetsTheIssueTargets about 5 s, the Toro tests
+// about 4 s, the others under 2 s each.
 #include <gtest/gtest.h>
+#include <omp.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <numbers>
 #include <string>
 #include <vector>
 
 #include "../support/gas_tube.hpp"
 #include "../support/profile.hpp"
+#include "../support/sedov.hpp"
 #include "core/error.hpp"
 #include "scenes/scene.hpp"
 
@@ -23,6 +27,18 @@ using namespace sph;
 namespace {
 
 const ExactRiemann kSod({1.0, 0.0, 1.0}, {0.125, 0.0, 0.1}, 1.4);
+
+// The tubes run on one thread: below 4096 particles the gas passes' loops are serial anyway, and the thousands of
+// steps, each with a few parallel regions of the other passes and the search, took 10x longer on two threads of the
+// oversubscribed machine (62 s against 4.7 s). The results do not depend on the thread count
+// (ResultsDoNotDependOnTheThreadCount).
+struct OneThread {
+    int saved = omp_get_max_threads();
+    OneThread() { omp_set_num_threads(1); }
+    ~OneThread() { omp_set_num_threads(saved); }
+    OneThread(const OneThread&) = delete;
+    OneThread& operator=(const OneThread&) = delete;
+};
 
 test::GasScheme bestScheme() {
     test::GasScheme s;
@@ -54,6 +70,7 @@ void report(const char* what, std::size_t n, const test::GasErrors& e) {
 // discontinuities converges at first order in the L1 norm: 4x the particles must divide it by about 4 (measured
 // 3.95); >= 3.5 is asserted.
 TEST(GasDynamics, SodMeetsTheIssueTargets) {
+    const OneThread serial;
     const int counts[] = {80, 160, 320};
     const double rhoTarget[] = {2.0e-3, 1.0e-3, 5.5e-4};
     const double uBound[] = {3.33e-3, 1.76e-3, 9.2e-4};
@@ -79,6 +96,7 @@ TEST(GasDynamics, SodMeetsTheIssueTargets) {
 // (+13 %); the switch lowers every error by 3-7 %. Asserted: the switch lowers the density error, the
 // conductivity lowers the pressure error by more than 5 %, and every variant stays within the 720 target.
 TEST(GasDynamics, SodSwitchAndConductivityEffects) {
+    const OneThread serial;
     test::GasScheme constant = bestScheme();
     constant.viscositySwitch = false;
     test::GasScheme conduct = bestScheme();
@@ -104,6 +122,7 @@ TEST(GasDynamics, SodSwitchAndConductivityEffects) {
 // 3.1e-3 in rho). The modern scheme's density error is 0.81 of it, its velocity error 0.52, its pressure error
 // 0.83: asserted < 0.9, < 0.6 and < 0.9.
 TEST(GasDynamics, SodBeatsTheTextbookScheme) {
+    const OneThread serial;
     test::GasScheme wide = bestScheme();
     wide.eta = 2.0; // h = 2 dx initially, walls sized for it
     SimulationSetup<1> setup = test::sodGas(80, wide);
@@ -126,6 +145,7 @@ TEST(GasDynamics, SodBeatsTheTextbookScheme) {
 // are antisymmetric and its heating is the work of its forces. Measured relative drift of E = K + U over the Sod
 // run: 1.1e-7 (720 particles), 2.9e-6 (2880); bound 1e-5. (The walls stay at rest: no work is done on them.)
 TEST(GasDynamics, GradhConservesTotalEnergy) {
+    const OneThread serial;
     double drift = 1;
     sod(80, bestScheme(), &drift);
     EXPECT_LT(drift, 1e-5);
@@ -177,6 +197,7 @@ Simulation<1> toro(const Toro& t) {
 // Every test runs without a negative (or zero) density or pressure anywhere, and matches the exact solution to the
 // measured mean errors (+ 25 %, a regression bound).
 TEST(GasDynamics, ToroTestsStayPositiveAndMatchTheExactSolution) {
+    const OneThread serial;
     for (const Toro& t : kToro) {
         Simulation<1> sim = toro(t);
         const auto e = test::gasErrors(sim, ExactRiemann(t.left, t.right, 1.4), -0.4, 0.4);
@@ -193,6 +214,7 @@ TEST(GasDynamics, ToroTestsStayPositiveAndMatchTheExactSolution) {
 // of the pre-shock 1 and the post-shock 5.99 from the right, lies within 2h of the exact position 23.52 t = 0.282
 // (h = 1/400, the pre-shock smoothing length). Measured offset: under 1e-3.
 TEST(GasDynamics, StrongBlastShockWithinTwoSmoothingLengths) {
+    const OneThread serial;
     const Toro& t = kToro[1];
     Simulation<1> sim = toro(t);
     const ExactRiemann exact(t.left, t.right, 1.4);
@@ -206,6 +228,7 @@ TEST(GasDynamics, StrongBlastShockWithinTwoSmoothingLengths) {
 // last digit printed, 1.676e-3 / 3.026e-3 / 1.984e-3; the scene's walls are the same six layers), and a bad
 // gas_force key is named in the error.
 TEST(GasDynamics, SodGradhSceneIsTheTestSetup) {
+    const OneThread serial;
     const auto scene = std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / "sod_gradh.toml";
     Simulation<1> sim(buildSetup<1>(loadScene(scene)));
     EXPECT_EQ(sim.particles().size(), 732u);
@@ -242,4 +265,69 @@ TEST(GasDynamics, MissingPassesAreNamed) {
     } catch (const InvalidArgument& e) {
         EXPECT_NE(std::string(e.what()).find("add a viscosity_switch pass before it"), std::string::npos) << e.what();
     }
+}
+
+// The gas passes are parallel from 4096 particles on: 4608 particles (a Sod tube with n = 512), 40 steps on one and
+// on two threads give bit-identical states (every particle owns its accumulators and its Newton-Raphson).
+TEST(GasDynamics, ResultsDoNotDependOnTheThreadCount) {
+    test::GasScheme scheme = bestScheme();
+    scheme.conductivity = 1.0;
+    auto run = [&](int threads) {
+        const int saved = omp_get_max_threads();
+        omp_set_num_threads(threads);
+        Simulation<1> sim(test::sodGas(512, scheme));
+        for (int k = 0; k < 40; ++k)
+            sim.step();
+        omp_set_num_threads(saved);
+        return sim.particles();
+    };
+    const auto one = run(1), two = run(2);
+    ASSERT_EQ(one.size(), two.size());
+    for (const char* f : {"position", "velocity", "density", "internal_energy", "smoothing_length", "viscosity_alpha"})
+        for (std::size_t i = 0; i < one.size(); ++i)
+            ASSERT_EQ(one.data(f)[i], two.data(f)[i]) << f << " of particle " << i;
+}
+
+// The 3-D Sedov blast in the modern scheme (scenes/sedov_3d_gradh.toml at 24^3 = 13 824 particles, t = 0.05):
+// the grad-h passes, the switch with its Balsara limiter (curl v) and the 3-D pair loops. The shock radius is
+// measured as in Sedov.* (the radius of the mass moving faster than half the post-shock velocity, less the
+// similarity solution's slow fraction): measured -1.7 % (-2.6 % at 32^3, -4.7 % at 20^3), so within 3 % is asserted;
+// the issue's 1 % is not reached (README.md, Gas dynamics schemes). Total energy: measured drift 1.4e-3 (the
+// blast's first steps), bound 3e-3 as in Sedov.*; momentum stays zero to round-off (measured 5e-17).
+TEST(GasDynamics, SedovBlast3DConservesEnergyAndPlacesTheShock) {
+    const OneThread serial;
+    const auto scene = std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / "sedov_3d_gradh.toml";
+    const std::vector<std::string> sets{"particles.0.spacing=" + std::to_string(1.0 / 24),
+                                        "particles.0.energy_deposit.radius=" + std::to_string(1.92 / 24)};
+    Simulation<3> sim(buildSetup<3>(loadScene(scene, sets)));
+    const double e0 = sim.totals().energy(), t = 0.05, gamma = 5.0 / 3.0;
+    while (sim.time() < t - 1e-12)
+        sim.step(t - sim.time());
+    const auto totals = sim.totals();
+    EXPECT_NEAR(totals.energy() / e0, 1.0, 3e-3);
+    for (double pd : totals.momentum)
+        EXPECT_LT(std::abs(pd), 1e-12);
+    const auto similarity = test::sedovSimilarity(gamma);
+    const double f = similarity.slowMassFraction(0.5);
+    const auto& p = sim.particles();
+    double radius = similarity.xi0 * std::pow(t * t, 0.2); // E = rho0 = 1
+    for (int iteration = 0; iteration < 20; ++iteration) {
+        const double v2 = 2 / (gamma + 1) * 0.4 * radius / t;
+        double fast = 0;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            double r2 = 0, xv = 0;
+            for (int d = 0; d < 3; ++d) {
+                double x = p.component("position", d)[i];
+                x -= std::round(x);
+                r2 += x * x;
+                xv += x * p.component("velocity", d)[i];
+            }
+            if (r2 > 0 && xv / std::sqrt(r2) > 0.5 * v2) fast += p.scalar("mass")[i];
+        }
+        radius = std::cbrt(3 * fast / (4 * std::numbers::pi * (1 - f)));
+    }
+    const double exact = similarity.xi0 * std::pow(t * t, 0.2);
+    std::printf("[ measured ] Sedov 24^3, grad-h + switch: R = %.5f, exact %.5f (%+.2f%%), %lld steps\n", radius, exact,
+                100 * (radius / exact - 1), static_cast<long long>(sim.stepCount()));
+    EXPECT_NEAR(radius / exact, 1.0, 0.03);
 }

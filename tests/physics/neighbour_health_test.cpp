@@ -46,26 +46,28 @@ TEST(NeighbourHealth, AHealthyLatticeRunsOn) {
 
 TEST(NeighbourHealth, AnExplodingNeighbourCountStopsTheRunNamingTheParticle) {
     Simulation<2> sim(gasLattice());
-    // One particle's h grows to 10 dx: its support (20 dx, a third of the periodic box) holds ~pi 20^2 = 1257
-    // particles, 60x the mean of ~21, far above the bound of 20x.
-    sim.particles().data("smoothing_length")[123] = 10.0 / 60;
+    // One particle's h grows to 14 dx: its support (28 dx, under half the periodic box of 60 dx) holds ~pi 28^2 =
+    // 2463 particles, 116x the mean of ~21, above the default bound of 100x.
+    sim.particles().data("smoothing_length")[123] = 14.0 / 60;
     sim.invalidate();
     const std::string why = failure(sim);
     EXPECT_NE(why.find("neighbours, "), std::string::npos) << why;
     EXPECT_NE(why.find("x the initial mean"), std::string::npos) << why;
-    EXPECT_NE(why.find("health.neighbour_explosion = 20"), std::string::npos) << why;
+    EXPECT_NE(why.find("health.neighbour_explosion = 100"), std::string::npos) << why;
     EXPECT_NE(why.find("piling up"), std::string::npos) << why;
     // Switched off, the same state runs on.
     auto setup = gasLattice();
     setup.health.neighbourExplosion = 0;
     Simulation<2> off(std::move(setup));
-    off.particles().data("smoothing_length")[123] = 10.0 / 60;
+    off.particles().data("smoothing_length")[123] = 14.0 / 60;
     off.invalidate();
     EXPECT_EQ(failure(off), "");
 }
 
 TEST(NeighbourHealth, ACollapsingMeanCountStopsTheRun) {
-    Simulation<2> sim(gasLattice());
+    auto setup = gasLattice();
+    setup.health.neighbourCollapse = 0.05; // off by default
+    Simulation<2> sim(std::move(setup));
     // Every h shrinks to 0.3 dx: support 0.6 dx < dx, no particle has a neighbour (mean 0 < 0.05 x 21).
     for (double& h : sim.particles().scalar("smoothing_length"))
         h = 0.3 / 60;
