@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cctype>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -242,6 +243,20 @@ template <int Dim>
 std::optional<Simulation<Dim>> makeSimulation(const Scene& scene) {
     try {
         return std::optional<Simulation<Dim>>(std::in_place, buildSetup<Dim>(scene));
+    } catch (const InvalidArgument& e) {
+        // A pipeline error names "pass K (...)": place it in the file.
+        const std::string_view what = e.what();
+        std::size_t k = 0;
+        if (what.starts_with("pass ") && std::sscanf(e.what(), "pass %zu ", &k) == 1)
+            throw BadInput(passLocation(scene, k) + "scene '" + scene.name + "': " + e.what());
+        // Already placed ("file:LINE: ..."): keep the place first.
+        const std::size_t colon = what.find(": ");
+        const std::string_view head = what.substr(0, colon);
+        if (colon != std::string_view::npos && head.find(':') != std::string_view::npos && !head.empty() &&
+            std::isdigit(static_cast<unsigned char>(head.back())))
+            throw BadInput(std::string(what.substr(0, colon + 2)) + "scene '" + scene.name + "': " +
+                           std::string(what.substr(colon + 2)));
+        throw BadInput("scene '" + scene.name + "': " + e.what());
     } catch (const std::exception& e) {
         throw BadInput("scene '" + scene.name + "': " + e.what());
     }

@@ -182,6 +182,12 @@ std::string lineOf(const toml::node* n) {
     return fromFile ? "line " + std::to_string(n->source().begin.line) + ": " : "";
 }
 
+// "file:LINE: " of a node read from a scene file, for the messages of buildSetup (after loadScene); "" for --set.
+std::string fileLineOf(const toml::node* n) {
+    if (!n || !n->source().path || n->source().begin.line == 0) return "";
+    return *n->source().path + ":" + std::to_string(n->source().begin.line) + ": ";
+}
+
 std::string where(const std::string& path) {
     if (path.empty()) return "at the top level";
     if (path.find_first_of(".[") == std::string::npos) return "in [" + path + "]";
@@ -587,6 +593,7 @@ struct Container {
 
 struct Block {
     std::string path; // "particles[k]"
+    const toml::node* node = nullptr; // its table (in the Scene's table), for file:line in later messages
     bool random = false;
     bool boundary = false; // fixed boundary particles in the store (SimulationSetup::boundaryCount)
     BoundaryKind wall = BoundaryKind::None;
@@ -1149,6 +1156,7 @@ void forLattice(const Block& b, int dim, F&& f) {
 Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
     Block b;
     b.path = path;
+    b.node = &t;
     {
         const toml::node* g = t.get("generator");
         const std::vector<std::string_view> gens(std::begin(kGenerators), std::end(kGenerators));
@@ -1898,6 +1906,12 @@ Scene loadScene(const std::filesystem::path& path, std::span<const std::string> 
     }
 }
 
+std::string passLocation(const Scene& scene, std::size_t k) {
+    const toml::node* passes = scene.table.get("passes");
+    const toml::array* a = passes ? passes->as_array() : nullptr;
+    return a && k < a->size() ? fileLineOf(&(*a)[k]) : "";
+}
+
 std::string sceneToml(const Scene& scene) {
     return formatDocument(scene.table);
 }
@@ -1987,7 +2001,7 @@ SimulationSetup<Dim> buildSetup(const Scene& scene) {
                 for (int d = 0; d < Dim; ++d) {
                     if (setup.box.periodic[d]) continue;
                     if (x[d][i] < setup.box.lo[d] || x[d][i] > setup.box.hi[d])
-                        throw InvalidArgument(b.path + ": particle " + std::to_string(i - first) + " at x[" +
+                        throw InvalidArgument(fileLineOf(b.node) + b.path + ": particle " + std::to_string(i - first) + " at x[" +
                                               std::to_string(d) + "] = " + formatNumber(x[d][i]) +
                                               " lies outside the [domain] [" + formatNumber(setup.box.lo[d]) + ", " +
                                               formatNumber(setup.box.hi[d]) + "] on that (non-periodic) axis");

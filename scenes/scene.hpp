@@ -76,6 +76,10 @@ Scene parseScene(std::string_view tomlText, std::string_view defaultName, std::s
 template <int Dim>
 SimulationSetup<Dim> buildSetup(const Scene& scene);
 
+/// @brief "file:LINE: " of the scene's passes[k] block ("" when it did not come from a file), to place the
+/// simulation's pipeline errors ("pass k ('momentum') reads 'pressure', ...") in the file.
+std::string passLocation(const Scene& scene, std::size_t k);
+
 /// @brief The merged scene as TOML text (re-parsable; comments are not kept).
 std::string sceneToml(const Scene& scene);
 

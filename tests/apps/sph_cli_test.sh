@@ -23,6 +23,37 @@ grep -q "kernal" "$work/bad.err" || fail "the error does not name the key: $(cat
 "$sph" run "$work/missing.toml" 2>/dev/null
 [ $? -eq 2 ] || fail "a missing scene file should exit 2"
 
+# Errors found only when the simulation is built are placed in the file too: a pass reading a field nothing
+# provides (at its [[passes]] line) and a particle outside the domain (at its [[particles]] line).
+cat >"$work/late.toml" <<'TOML'
+[scene]
+dimension = 1
+end_time = 0.1
+[time_step]
+dt = 0.001
+[domain]
+lo = [0.0]
+hi = [1.0]
+[[particles]]
+lo = [0.0]
+hi = [1.0]
+spacing = 0.1
+density = 1.0
+smoothing_length = 0.2
+[[passes]]
+type = "summation_density"
+
+[[passes]]
+type = "momentum"
+TOML
+"$sph" run "$work/late.toml" --out "$work/late" 2>"$work/late.err"
+[ $? -eq 2 ] || fail "a pipeline error should exit 2"
+grep -qF "late.toml:18: scene 'late': pass 1 ('momentum') reads 'pressure'" "$work/late.err" \
+  || fail "the pipeline error is not placed at passes[1]'s line: $(cat "$work/late.err")"
+"$sph" run "$work/late.toml" --out "$work/late" --set domain.hi=[0.5] 2>"$work/late.err"
+grep -qF "late.toml:9: scene 'late': particles[0]: particle 5 at x[0] = 0.55 lies outside the [domain]" "$work/late.err" \
+  || fail "the domain error is not placed at particles[0]'s line: $(cat "$work/late.err")"
+
 "$sph" list | grep -q shock_tube_liu || fail "sph list does not show shock_tube_liu"
 "$sph" info sod_shock_tube --set time_step.cfl=0.2 | grep -q "particles" || fail "sph info prints no particle count"
 
