@@ -1256,7 +1256,9 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
             const double hh = h ? *h : hf ? *hf * b.spacing : 0;
             const double kappa = visitKernel<1>(s.kernel, [](auto k) { return double(decltype(k)::kappa); });
             // The kernel support kappa h of the fluid beside the wall must lie inside the wall: ceil(kappa h / dx).
-            const std::int64_t support = hh > 0 ? static_cast<std::int64_t>(std::ceil(kappa * hh / b.spacing - 1e-9)) : 3;
+            // (Held at 65 before the conversion: a huge h must give the range message, not an overflow.)
+            const double cells = hh > 0 && std::isfinite(hh) ? std::ceil(kappa * hh / b.spacing - 1e-9) : 3;
+            const std::int64_t support = static_cast<std::int64_t>(std::min(cells, 65.0));
             c.layers = r.integer("layers", support);
             r.check("layers", c.layers >= 1 && c.layers <= 64,
                     "must be in [1, 64] (default ceil(kappa h / spacing) = " + std::to_string(support) +

@@ -346,6 +346,11 @@ smoothing_length_factor = 1.0
     odd.replace(odd.find("hi = [1.0, 1.2]"), 15, "hi = [1.05, 1.2]");
     expectMessage(base + odd + eos + "c0 = 10.0\n[[passes]]\ntype = \"wall_pressure\"\n",
                   "particles[1].spacing = 0.1: must divide the container's inside into whole cells (axis 0");
+    // A smoothing length so large that the default layer count overflows (found by the scene fuzzer): a range error.
+    std::string huge = tank;
+    huge.replace(huge.find("smoothing_length_factor = 1.0"), 29, "smoothing_length_factor = 1e124");
+    expectMessage(base + huge + eos + "c0 = 10.0\n[[passes]]\ntype = \"wall_pressure\"\n",
+                  "particles[1].layers: must be in [1, 64] (default ceil(kappa h / spacing) = 65");
     std::string face = tank + "walls = [\"x_lo\", \"y_low\"]\n";
     expectMessage(base + face + eos + "c0 = 10.0\n[[passes]]\ntype = \"wall_pressure\"\n",
                   "'y_low' is not a face; allowed: x_lo, x_hi, y_lo, y_hi; did you mean 'y_lo'?");
