@@ -1285,7 +1285,14 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
         spacing = b.spacing;
         if (b.container || !b.boxes.empty()) { // count the lattice points kept
             std::int64_t kept = 0;
-            forLattice(b, static_cast<int>(dim), [&](const double*) { ++kept; });
+            if (b.container) { // the grown box's cells minus the inside's (a whole number of cells per axis)
+                std::int64_t inside = 1;
+                for (std::size_t d = 0; d < dim; ++d)
+                    inside *= std::llround((b.container->hi[d] - b.container->lo[d]) / b.spacing);
+                kept = b.total - inside;
+            } else { // a union may overlap: count the points themselves
+                forLattice(b, static_cast<int>(dim), [&](const double*) { ++kept; });
+            }
             r.check(b.container ? "walls" : "boxes", kept > 0, "leaves no particles");
             b.total = kept;
         }
