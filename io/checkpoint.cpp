@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "io/atomic_file.hpp"
+#include "io/hdf5_detail.hpp"
 
 #ifndef SPH_VERSION
 #define SPH_VERSION "unknown"
@@ -24,18 +25,7 @@ namespace fs = std::filesystem;
 constexpr const char* kFormat = "sph checkpoint";
 constexpr std::int64_t kFormatVersion = 1;
 
-std::string hdf5Detail() {
-    std::string detail;
-    H5Ewalk2(
-        H5E_DEFAULT, H5E_WALK_UPWARD,
-        [](unsigned, const H5E_error2_t* err, void* data) -> herr_t {
-            auto* out = static_cast<std::string*>(data);
-            if (out->empty() && err != nullptr && err->desc != nullptr) *out = err->desc;
-            return 0;
-        },
-        &detail);
-    return detail;
-}
+using io_detail::hdf5Detail;
 
 [[noreturn]] void fail(const fs::path& file, const std::string& what) {
     std::string msg = "checkpoint '" + file.string() + "': " + what;

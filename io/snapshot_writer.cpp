@@ -13,6 +13,7 @@
 #include <type_traits>
 
 #include "io/atomic_file.hpp"
+#include "io/hdf5_detail.hpp"
 
 namespace sph {
 namespace {
@@ -38,18 +39,7 @@ void silenceHdf5() {
 }
 
 // The most specific description on HDF5's error stack (e.g. "unable to open file: name = ..., errno = 2, ...").
-std::string hdf5Detail() {
-    std::string detail;
-    H5Ewalk2(
-        H5E_DEFAULT, H5E_WALK_UPWARD,
-        [](unsigned, const H5E_error2_t* err, void* data) -> herr_t {
-            auto* out = static_cast<std::string*>(data);
-            if (out->empty() && err != nullptr && err->desc != nullptr) *out = err->desc;
-            return 0;
-        },
-        &detail);
-    return detail;
-}
+using io_detail::hdf5Detail;
 
 [[noreturn]] void fail(const fs::path& file, const std::string& what) {
     std::string msg = "snapshot file '" + file.string() + "': " + what;
