@@ -7,12 +7,14 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <map>
 #include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "bench/dam_break_3d.hpp"
+#include "physics/continuity_momentum.hpp"
 #include "engine/simulation.hpp"
 #include "scenes/scene.hpp"
 
@@ -170,13 +172,118 @@ void BM_Step_DamBreak3D(benchmark::State& state) {
     const double steps = double(state.iterations());
     state.counters["particle-steps/s"] = benchmark::Counter(n * steps, benchmark::Counter::kIsRate);
     state.counters["fluid-steps/s"] = benchmark::Counter(fluid * steps, benchmark::Counter::kIsRate);
-    // Two pair passes (continuity, momentum) per evaluation, each ordered pair of the full list once per pass.
+    // Two pair passes (continuity, momentum) per evaluation, each ordered pair of the fluid rows (Simulation::pairCount:
+    // the wall rows are not computed) once per pass.
     state.counters["pair-interactions/s"] = benchmark::Counter(2.0 * pairs, benchmark::Counter::kIsRate);
-    state.counters["nb/particle"] = double(sim.pairCount()) / n;
+    state.counters["nb/fluid particle"] = double(sim.pairCount()) / fluid;
     state.counters["particles"] = n;
     state.counters["B/particle(sim)"] = double(sim.memoryBytes()) / n;
     state.counters["B/particle(VmHWM)"] = bench::peakRssBytes() / n;
     state.counters["threads"] = omp_get_max_threads();
+}
+
+// BM_DamBreak3D_ContinuityMomentumFluid/N and ...FluidFloat/N: the continuity + momentum walk of the dam break alone,
+// on the state after two steps of BM_Step_DamBreak3D over its stored full list (the search not timed), and the
+// issue's measure of it: fluid-pair-interactions/s, the ordered pairs of the fluid rows (each once for both passes)
+// per second. Double: the engine's own call (runContinuityAndMomentum: whatever rows it computes, wall rows included
+// where it computes them). Float: the fast row kernel over the fluid rows of float copies of the fields.
+struct DamState {
+    Particles<3> p{0};
+    Box<3> box = Box<3>::unbounded();
+    NeighbourList list;
+    std::size_t fluid = 0;
+    ContinuityDensity continuity;
+    Momentum momentum;
+};
+
+const DamState& damState(std::size_t n) {
+    static std::map<std::size_t, std::unique_ptr<DamState>> states;
+    auto& s = states[n];
+    if (s) return *s;
+    s = std::make_unique<DamState>();
+    auto setup = bench::damBreak3d(n);
+    s->box = setup.box;
+    s->fluid = setup.particles.size() - setup.boundaryCount;
+    s->continuity = std::get<ContinuityDensity>(setup.passes[0]);
+    s->momentum = std::get<Momentum>(setup.passes[2]);
+    Simulation<3> sim(std::move(setup));
+    for (int k = 0; k < 2; ++k)
+        sim.step();
+    s->p = sim.particles();
+    AlignedVector<double> radius(s->p.size());
+    for (std::size_t i = 0; i < s->p.size(); ++i)
+        radius[i] = 2.0 * s->p.data(field::smoothing_length)[i]; // Wendland C2: support 2h
+    NeighbourSearch<3> search(SearchType::SortedCells);
+    search.build(PointSet<3, double>::of(s->p, radius), s->box);
+    search.neighbours(s->list, ListKind::Full);
+    return *s;
+}
+
+void fluidPairCounters(benchmark::State& state, const DamState& s) {
+    const double fluidPairs = double(s.list.offsets[s.fluid] - s.list.offsets[0]);
+    state.counters["fluid-pair-interactions/s"] =
+        benchmark::Counter(fluidPairs * double(state.iterations()), benchmark::Counter::kIsRate);
+    state.counters["fluid-pairs/all-pairs"] = fluidPairs / double(s.list.pairCount());
+    state.counters["threads"] = omp_get_max_threads();
+}
+
+void BM_DamBreak3D_ContinuityMomentumFluid(benchmark::State& state) {
+    const DamState& s = damState(static_cast<std::size_t>(state.range(0)));
+    Particles<3> p = s.p; // the rates are written into a copy
+    const PassContext<3, double> ctx{p, s.list, s.box, KernelType::WendlandC2, HSymmetrisation::ArithmeticMean, s.fluid};
+    runContinuityAndMomentum(s.continuity, s.momentum, ctx); // warm-up
+    for (auto _ : state)
+        runContinuityAndMomentum(s.continuity, s.momentum, ctx);
+    fluidPairCounters(state, s);
+}
+
+void BM_DamBreak3D_ContinuityMomentumFluidFloat(benchmark::State& state) {
+    const DamState& s = damState(static_cast<std::size_t>(state.range(0)));
+    const std::size_t n = s.p.size();
+    auto toFloat = [&](const double* x) {
+        AlignedVector<float> f(n);
+        for (std::size_t i = 0; i < n; ++i)
+            f[i] = float(x[i]);
+        return f;
+    };
+    std::array<AlignedVector<float>, 3> x, v, acc;
+    for (int d = 0; d < 3; ++d) {
+        x[d] = toFloat(s.p.data(field::position, d));
+        v[d] = toFloat(s.p.data(field::velocity, d));
+        acc[d].assign(n, 0.0f);
+    }
+    auto h = toFloat(s.p.data(field::smoothing_length)), m = toFloat(s.p.data(field::mass)),
+         rho = toFloat(s.p.data(field::density)), c = toFloat(s.p.data(field::sound_speed)),
+         q = toFloat(s.p.data(field::pressure));
+    for (std::size_t i = 0; i < n; ++i) // p / rho^2, the symmetric form's factor
+        q[i] = q[i] / (rho[i] * rho[i]);
+    AlignedVector<float> drho(n);
+    ContinuityMomentumArgs<3, float> a;
+    for (std::size_t d = 0; d < 3; ++d) {
+        a.x[d] = x[d].data(), a.v[d] = v[d].data(), a.acc[d] = acc[d].data();
+        a.g[d] = float(s.momentum.bodyForce[d]);
+    }
+    a.h = h.data(), a.m = m.data(), a.rho = rho.data(), a.c = c.data(), a.q = q.data();
+    a.uniformH = a.uniformMass = true; // one h, one mass, as in the double run
+    a.drho = drho.data();
+    a.av = true;
+    a.alpha = float(s.momentum.artificialViscosity->alpha);
+    a.beta = float(s.momentum.artificialViscosity->beta);
+    a.eta = float(s.momentum.artificialViscosity->eta);
+    const auto row = continuityMomentumRow<3, float>(KernelType::WendlandC2, a);
+    const std::size_t* offsets = s.list.offsets.data();
+    const std::uint32_t* indices = s.list.indices.data();
+    auto run = [&] {
+#pragma omp parallel for schedule(dynamic, 256)
+        for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(s.fluid); ++ii) {
+            const auto i = static_cast<std::size_t>(ii);
+            row(a, i, indices + offsets[i], offsets[i + 1] - offsets[i]);
+        }
+    };
+    run();
+    for (auto _ : state)
+        run();
+    fluidPairCounters(state, s);
 }
 
 void stepSizes(benchmark::internal::Benchmark* b) {
@@ -199,6 +306,22 @@ BENCHMARK(BM_Step_DamBreak3D)->Apply([](benchmark::internal::Benchmark* b) {
     if (size && std::atoll(size) > 0)
         b->Arg(std::atoll(size));
     else if (small && small[0] == '1')
+        b->Arg(2000);
+    else
+        b->Arg(100000)->Arg(1000000);
+    b->Unit(benchmark::kMillisecond)->UseRealTime();
+});
+BENCHMARK(BM_DamBreak3D_ContinuityMomentumFluid)->Apply([](benchmark::internal::Benchmark* b) {
+    const char* small = std::getenv("SPH_BENCH_SMALL");
+    if (small && small[0] == '1')
+        b->Arg(2000);
+    else
+        b->Arg(100000)->Arg(1000000);
+    b->Unit(benchmark::kMillisecond)->UseRealTime();
+});
+BENCHMARK(BM_DamBreak3D_ContinuityMomentumFluidFloat)->Apply([](benchmark::internal::Benchmark* b) {
+    const char* small = std::getenv("SPH_BENCH_SMALL");
+    if (small && small[0] == '1')
         b->Arg(2000);
     else
         b->Arg(100000)->Arg(1000000);

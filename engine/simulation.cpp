@@ -24,6 +24,8 @@ struct Simulation<Dim, Real>::Impl {
     double kappa;
     double viscosity = 0; // largest mu of the passes, for the viscous time-step limit
     std::size_t visitedPairs = 0; // pairs of the last evaluation run without a stored list (listFreePipeline)
+    MirrorGhosts<Dim, Real> ghosts{};       // the mirror walls' ghosts of the step under way (SimulationSetup::mirror)
+    std::vector<std::uint32_t> realOrder{}; // mirror walls: the search's cell order without the ghosts
 };
 
 namespace {
@@ -61,6 +63,17 @@ bool listFreePipeline(const std::vector<Pass>& passes, KernelType kernel, HSymme
     return c && m && std::holds_alternative<EquationOfState>(passes[1]) && fastContinuityMomentum(*c, *m, kernel, hsym);
 }
 
+// How far from a mirror wall a fluid particle gets a ghost: the largest search radius of the fluid, and 10 % for the
+// motion within a step (a fraction of h; the ghosts are chosen once per step).
+template <int Dim, class Real>
+Real mirrorReach(const Particles<Dim, Real>& p, std::size_t fluid, double kappa) {
+    const Real* h = p.data(field::smoothing_length);
+    Real hmax = 0;
+    for (std::size_t i = 0; i < fluid; ++i)
+        hmax = std::max(hmax, h[i]);
+    return Real(1.1 * kappa) * hmax;
+}
+
 template <class P>
 double passViscosity(const P& p) {
     if constexpr (requires { p.viscosity; }) return p.viscosity;
@@ -83,6 +96,10 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
     for (const auto& pass : setup_.passes)
         if (std::holds_alternative<ElasticStress>(pass))
             particles_.addField(field::deviatoric_stress, FieldKind::Tensor);
+    // The Cullen & Dehnen switch reads the previous evaluation's acceleration: zero before the first.
+    for (const auto& pass : setup_.passes)
+        if (const auto* s = std::get_if<ViscositySwitch>(&pass); s && s->form == SwitchForm::CullenDehnen)
+            particles_.addField(field::acceleration, FieldKind::Vector);
     // Dummy walls hand the Morris viscous term their ghost velocity whenever a momentum pass has one.
     const bool morris = std::ranges::any_of(setup_.passes, [](const Pass& q) {
         const auto* m = std::get_if<Momentum>(&q);
@@ -153,7 +170,17 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
     impl_ = std::unique_ptr<Impl>(new Impl{NeighbourSearch<Dim, Real>(setup_.search, Real(skin)), NeighbourList{},
                                            AlignedVector<Real>{}, Integrator<Real>(setup_.integrator, setup_.adaptive),
                                            kappa * searchScale(setup_.passes), mu});
+    if (!setup_.mirror.empty()) {
+        if (std::ranges::any_of(setup_.passes, [](const Pass& q) { return std::holds_alternative<WallPressure>(q); }))
+            throw InvalidArgument("mirror walls cannot be mixed with dummy walls: the wall_pressure pass sets every "
+                                  "particle past the fluid, where the mirror ghosts sit; make every container "
+                                  "boundary = \"mirror\" (and drop the wall_pressure pass) or every one \"dummy\"");
+        const std::size_t fluid = particles_.size() - setup_.boundaryCount;
+        MirrorGhosts<Dim, Real>::validate(setup_.mirror, setup_.box, particles_, fluid,
+                                          double(mirrorReach(particles_, fluid, impl_->kappa)));
+    }
     wrapPositions();
+    prepareMirror();
     evaluate();
     ratesCurrent_ = true;
     initialNeighbours_ = meanNeighbours();
@@ -168,6 +195,25 @@ Simulation<Dim, Real>::Simulation(Simulation&&) noexcept = default;
 template <int Dim, class Real>
 void Simulation<Dim, Real>::evaluate() {
     restoredOrder_.clear(); // this build's order is the current one
+    // Mirror walls: the ghosts of this step join the store for this evaluation only, past the fixed boundary particles
+    // (within the capacity prepareMirror reserved); the scope cuts them off again, also when a pass throws.
+    const std::size_t real = particles_.size();
+    const bool mirror = !setup_.mirror.empty();
+    if (mirror) impl_->ghosts.append(setup_.mirror, particles_, real);
+    struct CutGhosts {
+        Simulation* sim;
+        std::size_t real;
+        bool on;
+        ~CutGhosts() {
+            if (!on) return;
+            sim->particles_.resize(real);
+            NeighbourList& list = sim->impl_->list;
+            if (list.offsets.size() > real + 1) {
+                if (!list.indices.empty()) list.indices.resize(list.offsets[real]); // the rows are contiguous
+                list.offsets.resize(real + 1);
+            }
+        }
+    } cut{this, real, mirror};
     const std::size_t n = particles_.size();
     impl_->radius.resize(n);
     const Real* h = particles_.data(field::smoothing_length);
@@ -176,8 +222,14 @@ void Simulation<Dim, Real>::evaluate() {
         impl_->radius[i] = kappa * h[i];
     const auto points = PointSet<Dim, Real>::of(particles_, impl_->radius);
     impl_->search.build(points, setup_.box);
+    if (mirror) {
+        impl_->realOrder.clear();
+        for (const std::uint32_t k : impl_->search.order())
+            if (k < real) impl_->realOrder.push_back(k);
+    }
     PassContext<Dim, Real> ctx{particles_, impl_->list, setup_.box, setup_.kernel, setup_.hsym,
-                               particles_.size() - setup_.boundaryCount};
+                               real - setup_.boundaryCount};
+    ctx.stepDt = stepDt_;
     const auto& passes = setup_.passes;
     const auto* sorted = impl_->search.sortedCells();
     if (setup_.fusePasses && sorted && listFreePipeline(passes, setup_.kernel, setup_.hsym)) {
@@ -246,6 +298,7 @@ template <int Dim, class Real>
 void Simulation<Dim, Real>::invalidate() {
     scanCurrent_ = false;
     impl_->integrator.reset();
+    prepareMirror();
     evaluate();
     ratesCurrent_ = true;
 }
@@ -254,6 +307,7 @@ template <int Dim, class Real>
 void Simulation<Dim, Real>::synchronise() {
     if (ratesCurrent_) return; // the last evaluation was at exactly this state
     scanCurrent_ = false;      // the derived fields (sound speed) change
+    prepareMirror();
     const auto y = integrand();
     std::vector<AlignedVector<Real>> saved;
     for (const auto* group : {&y.positions, &y.others})
@@ -277,9 +331,11 @@ Integrand<Real> Simulation<Dim, Real>::integrand() {
     const std::string_view drift = p.hasField(field::xsph_correction)     ? field::xsph_correction
                                    : p.hasField(field::shifting_velocity) ? field::shifting_velocity
                                                                           : std::string_view{};
+    const bool transport = p.hasField(kTransportAcceleration);
     for (int d = 0; d < Dim; ++d)
         y.positions.push_back({p.data(field::position, d), p.data(field::velocity, d),
-                               drift.empty() ? nullptr : p.data(drift, d)});
+                               drift.empty() ? nullptr : p.data(drift, d),
+                               transport ? p.data(kTransportAcceleration, d) : nullptr});
     if (p.hasField(field::acceleration))
         for (int d = 0; d < Dim; ++d)
             y.others.push_back({p.data(field::velocity, d), p.data(field::acceleration, d)});
@@ -351,8 +407,7 @@ template <int Dim, class Real>
 void Simulation<Dim, Real>::sortStore() {
     const bool sorted = setup_.search == SearchType::SortedCells || setup_.search == SearchType::SortedCellsMorton;
     if (!sorted || setup_.reorderEvery <= 0 || steps_ % setup_.reorderEvery != 0 || setup_.boundaryCount > 0) return;
-    // Of the last build (after restore(): the checkpointed run's last build).
-    const auto order = restoredOrder_.empty() ? impl_->search.order() : std::span<const std::uint32_t>(restoredOrder_);
+    const auto order = searchOrder();
     if (order.size() != particles_.size()) return;
     bool identity = true;
     for (std::size_t k = 0; k < order.size() && identity; ++k)
@@ -361,6 +416,26 @@ void Simulation<Dim, Real>::sortStore() {
     // Every field moves together, rates included, so the rates stay current; the neighbour list is stale but every
     // evaluation rebuilds it before any pass reads it.
     particles_.reorder(order);
+}
+
+// Of the last build (after restore(): the checkpointed run's last build), of the real particles (mirror ghosts left out).
+template <int Dim, class Real>
+std::span<const std::uint32_t> Simulation<Dim, Real>::searchOrder() const {
+    if (!restoredOrder_.empty()) return restoredOrder_;
+    if (!setup_.mirror.empty()) return impl_->realOrder;
+    return impl_->search.order();
+}
+
+// SimulationSetup::mirror: chooses the ghosts of the next evaluations (physics/mirror_walls.hpp) and reserves the
+// store's capacity for them now, while nobody holds pointers to its fields: appending them in the step's evaluations
+// then never moves a field (a std::vector keeps its capacity when it shrinks).
+template <int Dim, class Real>
+void Simulation<Dim, Real>::prepareMirror() {
+    if (setup_.mirror.empty()) return;
+    const std::size_t real = particles_.size(), fluid = real - setup_.boundaryCount;
+    impl_->ghosts.select(setup_.mirror, particles_, fluid, mirrorReach(particles_, fluid, impl_->kappa));
+    particles_.resize(real + impl_->ghosts.count());
+    particles_.resize(real);
 }
 
 template <int Dim, class Real>
@@ -541,6 +616,7 @@ double Simulation<Dim, Real>::step(double maxDt) {
     collapse(policy, true);
     const double dt = std::min(policy, maxDt);
     stepDt_ = dt;
+    prepareMirror(); // before the integrator holds pointers to the fields
     const auto y = integrand();
     double taken = 0;
     try {
@@ -727,7 +803,10 @@ std::size_t Simulation<Dim, Real>::memoryBytes() const {
 
 template <int Dim, class Real>
 std::size_t Simulation<Dim, Real>::pairCount() const {
-    return impl_->visitedPairs ? impl_->visitedPairs : impl_->list.pairCount();
+    if (impl_->visitedPairs) return impl_->visitedPairs;
+    const auto& list = impl_->list;
+    const std::size_t moving = particles_.size() - setup_.boundaryCount;
+    return list.particleCount() == particles_.size() ? list.offsets[moving] - list.offsets[0] : list.pairCount();
 }
 
 template <int Dim, class Real>
@@ -760,7 +839,7 @@ CarriedState Simulation<Dim, Real>::carriedState() const {
     s.rejectedSteps = static_cast<std::int64_t>(impl_->integrator.rejectedSteps());
     s.firstDt = firstDt_, s.lastDt = stepDt_;
     s.initialNeighbours = initialNeighbours_;
-    const auto order = restoredOrder_.empty() ? impl_->search.order() : std::span<const std::uint32_t>(restoredOrder_);
+    const auto order = searchOrder();
     s.searchOrder.assign(order.begin(), order.end());
     return s;
 }

@@ -17,6 +17,7 @@
 #include "integrators/time_step.hpp"
 #include "kernels/kernel.hpp"
 #include "physics/pass.hpp"
+#include "physics/mirror_walls.hpp"
 #include "search/neighbour_search.hpp"
 
 namespace sph {
@@ -114,6 +115,9 @@ struct SimulationSetup {
     TimeStepPolicy timestep;
     HealthChecks health;
     WallGuard walls; ///< the container's inner faces (none by default)
+    /// Plane walls with Liu & Liu's type II ghost particles (physics/mirror_walls.hpp), none by default. The ghosts
+    /// exist only inside a rate evaluation: the store, the output and boundaryCount never hold them.
+    MirrorWalls mirror;
 };
 
 /// @brief Totals over all particles (momentum components beyond Dim are zero).
@@ -184,7 +188,9 @@ public:
     std::vector<std::string> liveFields() const { return particles_.fieldNames(); }
     /// @brief Bytes held by the particle store, the neighbour list and the search (sorted-cell variant).
     std::size_t memoryBytes() const;
-    /// @brief Neighbour pairs (full list) of the last search (also when the pipeline ran without storing the list).
+    /// @brief Neighbour pairs (full list) of the moving particles' rows in the last search (the fixed boundary
+    /// particles' rows left out: the fused continuity + momentum walk does not search them; also when the pipeline ran
+    /// without storing the list).
     std::size_t pairCount() const;
     /// @brief Total pass-evaluations of the pipeline so far (integrator stages included).
     std::int64_t evaluations() const { return evaluations_; }
@@ -208,6 +214,8 @@ private:
     void guardWalls(bool count);
     void checkFinite() const;
     void sortStore();
+    void prepareMirror();                             // chooses the mirror ghosts of the next step(s)
+    std::span<const std::uint32_t> searchOrder() const; // the cell order of the last build, of the real particles
 
     // Health checks (HealthChecks): one O(N) scan per step gives finiteness, the energies and (when due) the
     // stable-step estimate of a state.

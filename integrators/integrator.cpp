@@ -80,18 +80,21 @@ void copy(std::size_t n, Real* __restrict dst, const Real* __restrict src) {
         dst[i] = src[i];
 }
 
-/// value += a (rate + extra): the drift of a position component with its XSPH correction, when there is one.
+/// value += dt (rate + extra + dt/2 kick): the drift of a position component with its XSPH or shifting correction and
+/// its transport-velocity kick, when there are.
 template <class Real>
-void advance(std::size_t n, const IntegratedArray<Real>& y, Real a) {
-    axpy(n, y.value, y.rate, a);
-    if (y.extra) axpy(n, y.value, y.extra, a);
+void advance(std::size_t n, const IntegratedArray<Real>& y, Real dt) {
+    axpy(n, y.value, y.rate, dt);
+    if (y.extra) axpy(n, y.value, y.extra, dt);
+    if (y.kick) axpy(n, y.value, y.kick, Real(0.5) * dt * dt);
 }
 
-/// dst = rate + extra.
+/// dst = rate + extra + dt/2 kick.
 template <class Real>
-void copyRate(std::size_t n, Real* __restrict dst, const IntegratedArray<Real>& y) {
+void copyRate(std::size_t n, Real* __restrict dst, const IntegratedArray<Real>& y, Real dt) {
     copy(n, dst, y.rate);
     if (y.extra) axpy(n, dst, y.extra, Real(1));
+    if (y.kick) axpy(n, dst, y.kick, Real(0.5) * dt);
 }
 
 } // namespace
@@ -215,7 +218,7 @@ double Integrator<Real>::explicitRungeKutta(const Integrand<Real>& y, double dtI
             }
             // The rate of a position component is the velocity of this stage: copy before values change again.
             for (std::size_t a = 0; a < na; ++a)
-                copyRate(n, scratch_[1 + s][a].data(), arrays[a]);
+                copyRate(n, scratch_[1 + s][a].data(), arrays[a], Real(dt));
         }
         for (std::size_t a = 0; a < na; ++a) {
             copy(n, arrays[a].value, scratch_[0][a].data());

@@ -188,7 +188,9 @@ void runContinuityAndMomentum(const ContinuityDensity& c, const Momentum& m, con
                            " rows for " + std::to_string(p.size()) + " particles; rebuild it after resizing");
     const std::size_t* offsets = list.offsets.data();
     const std::uint32_t* indices = list.indices.data();
-    const auto n = static_cast<std::int64_t>(p.size());
+    // The moving particles' rows only (Rows::Moving, as the generic path): a fixed wall particle's density rate and
+    // acceleration are never integrated. The walls stay neighbours.
+    const auto n = static_cast<std::int64_t>(ctx.movingCount());
 #pragma omp parallel for schedule(dynamic, 256)
     for (std::int64_t ii = 0; ii < n; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
@@ -211,8 +213,7 @@ std::size_t runContinuityAndMomentumOverCells(const ContinuityDensity& c, const 
     pack.args = fastArgs(c, m, ctx, q.get());
     pack.row = continuityMomentumRow<Dim, Real>(ctx.kernel, pack.args);
     if (rowOffsets) {
-        rowOffsets->resize(n + 1);
-        (*rowOffsets)[0] = 0;
+        rowOffsets->assign(n + 1, 0); // the rows not visited (fixed walls) stay empty
         pack.counts = rowOffsets->data();
     }
     const std::size_t pairs = search.forEachRow(
@@ -221,7 +222,7 @@ std::size_t runContinuityAndMomentumOverCells(const ContinuityDensity& c, const 
             k->row(k->args, i, idx, count);
             if (k->counts) k->counts[i + 1] = count;
         },
-        &pack);
+        &pack, ctx.movingCount()); // the moving particles' rows only, as over the list
     if (rowOffsets)
         for (std::size_t i = 0; i < n; ++i)
             (*rowOffsets)[i + 1] += (*rowOffsets)[i];

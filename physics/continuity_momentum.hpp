@@ -16,6 +16,8 @@
 ///   another order and a few products are rounded differently, so the two paths agree to round-off
 ///   (tests/physics/continuity_momentum_test.cpp). The same source is compiled for AVX-512 and for any x86-64 (chosen
 ///   at run time); without FMA contraction both give the same bits, and the rows do not depend on the thread count.
+/// Both compute only the moving particles' rows (PassContext::movingCount, Rows::Moving): the density rate and the
+/// acceleration of a fixed wall particle are never integrated (its row is left as it was; the walls stay neighbours).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -70,9 +72,9 @@ void runContinuityAndMomentum(const ContinuityDensity& c, const Momentum& m, con
 /// @brief The fast path without a stored neighbour list: the rows come straight from the sorted-cell search
 /// (SortedCellSearch::forEachRow, the rows neighbours() would store, in the same order), so the result has the same
 /// bits as runContinuityAndMomentum over the list, and the list's memory (4 bytes per pair, twice while it is
-/// assembled) is never spent. ctx.neighbours is not read. Returns the number of pairs visited; rowOffsets, when
-/// given, receives the CSR offsets the list would have (n + 1 entries, 8 bytes per particle), so row lengths can
-/// still be checked.
+/// assembled) is never spent. ctx.neighbours is not read. The fixed walls' rows are not even searched. Returns the
+/// number of pairs visited (of the moving rows); rowOffsets, when given, receives the CSR offsets of those rows (n + 1
+/// entries, 8 bytes per particle, the walls' rows empty), so row lengths can still be checked.
 /// @throws InvalidArgument unless fastContinuityMomentum() holds
 template <int Dim, class Real>
 std::size_t runContinuityAndMomentumOverCells(const ContinuityDensity& c, const Momentum& m,

@@ -1,5 +1,6 @@
 #include "physics/gas_force.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -33,6 +34,25 @@ std::vector<FieldUse> GasForce::fields() const {
     return f;
 }
 
+namespace {
+
+// K::evaluate(r, h, w, dwdr) with 1/h given (the per-pair division hoisted out of the pair loop): the same expressions
+// in the same order, so the same bits.
+template <class K, class Real>
+inline void kernelAt(Real r, Real h, Real hInv, Real& w, Real& dwdr) {
+    const Real kappa = static_cast<Real>(K::kappa);
+    const Real q = r < kappa * h ? std::min(r * hInv, kappa) : kappa;
+    Real f, dfdq;
+    K::shape(q, f, dfdq);
+    Real norm = K::template sigma<Real>();
+    for (int k = 0; k < K::dim; ++k)
+        norm *= hInv;
+    w = norm * f;
+    dwdr = norm * hInv * dfdq;
+}
+
+} // namespace
+
 template <int Dim, class Real>
 void GasForce::run(const PassContext<Dim, Real>& ctx) const {
     auto& pm = ctx.particles;
@@ -48,6 +68,14 @@ void GasForce::run(const PassContext<Dim, Real>& ctx) const {
     const Real* __restrict u = p.data(field::internal_energy);
     const Real* __restrict omega = p.data(kGradhOmega);
     const Real* __restrict alphaI = alphaFromSwitch ? p.data(kViscosityAlpha) : nullptr;
+    std::vector<Real> raised; // the Cullen & Dehnen switch's instant rise: max(alpha_i, alpha_loc,i)
+    if (alphaI && p.hasField(kViscosityAlphaLocal)) {
+        const Real* local = p.data(kViscosityAlphaLocal);
+        raised.resize(p.size());
+        for (std::size_t i = 0; i < p.size(); ++i)
+            raised[i] = std::max(alphaI[i], local[i]);
+        alphaI = raised.data();
+    }
     const auto acc = pm.vector(field::acceleration);
     Real* __restrict du = pm.data(field::internal_energy_rate);
     const auto& box = ctx.box;
@@ -55,9 +83,11 @@ void GasForce::run(const PassContext<Dim, Real>& ctx) const {
     // Per particle, once: density-energy q_i = P_i / (Omega_i rho_i^2) (and g_i = 1); pressure-energy
     // q_i = (gamma - 1) u_i / P_i and g_i = (gamma - 1) u_i, the pair factor then being g_i g_j (q_i/g_i, q_j/g_j).
     const bool pe = formulation == GasFormulation::PressureEnergy;
-    std::vector<Real> q(static_cast<std::size_t>(n)), gu(static_cast<std::size_t>(n), Real(1));
+    std::vector<Real> q(static_cast<std::size_t>(n)), gu(static_cast<std::size_t>(n), Real(1)),
+        hInv(static_cast<std::size_t>(n));
     for (std::int64_t i = 0; i < n; ++i) {
         const auto k = static_cast<std::size_t>(i);
+        hInv[k] = Real(1) / h[i];
         if (pe) {
             gu[k] = Real(gamma - 1) * u[i];
             q[k] = gu[k] / pr[i];
@@ -86,11 +116,11 @@ void GasForce::run(const PassContext<Dim, Real>& ctx) const {
                 if (!(r2 < kappa * kappa * hmax * hmax) || !(r2 > 0)) continue; // outside both supports
                 const Real r = std::sqrt(r2);
                 Real wi, dwi, wj, dwj;
-                K::evaluate(r, hi, wi, dwi);
-                K::evaluate(r, hj, wj, dwj);
+                kernelAt<K>(r, hi, hInv[i], wi, dwi);
+                kernelAt<K>(r, hj, hInv[j], wj, dwj);
                 Real w = 0; // v_ij . rhat_ij
                 for (int d = 0; d < Dim; ++d) {
-                    dx[d] /= r;
+                    dx[d] = Dim == 1 ? std::copysign(Real(1), dx[d]) : dx[d] / r; // 1-D: r = |dx| exactly
                     w += (v[d][i] - v[d][j]) * dx[d];
                 }
                 const Real fbar = Real(0.5) * (dwi + dwj); // gradbar W = fbar rhat

@@ -29,6 +29,9 @@
 namespace sph {
 
 inline constexpr std::string_view kViscosityAlpha = "viscosity_alpha";
+/// alpha_loc of the Cullen & Dehnen switch (viscosity_switch.hpp): where a switch writes it, the alpha used is
+/// max(alpha_i, alpha_loc,i).
+inline constexpr std::string_view kViscosityAlphaLocal = "viscosity_alpha_local";
 
 enum class ConductivitySignal { Pressure, Velocity };
 

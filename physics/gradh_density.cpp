@@ -29,18 +29,23 @@ std::vector<FieldUse> GradhDensity::fields() const {
 
 namespace {
 
-// rho(h) = sum_j m_j W(r_j, h) and its derivative sum_j m_j dW/dh, dW/dh = -(d W + r dW/dr) / h (W = h^-d f(r/h)).
+// rho(h) = sum_j m_j W(r_j, h) and its derivative sum_j m_j dW/dh, dW/dh = -(d W + r dW/dr) / h (W = h^-d f(r/h)),
+// the division by h taken once for the sum. dw receives each dW/dr(r_j, h), for div v and curl v at the solution.
 template <class K, int Dim, class Real>
-void densityAt(Real h, Real mi, const std::vector<Real>& r, const std::vector<Real>& m, Real& rho, Real& drho) {
-    Real w, dw;
-    K::evaluate(Real(0), h, w, dw);
-    rho = mi * w;
-    drho = -mi * Dim * w / h;
-    for (std::size_t k = 0; k < r.size(); ++k) {
-        K::evaluate(r[k], h, w, dw);
-        rho += m[k] * w;
-        drho -= m[k] * (Dim * w + r[k] * dw) / h;
+void densityAt(Real h, Real mi, std::size_t count, const Real* __restrict r, const Real* __restrict m,
+               Real* __restrict dw, Real& rho, Real& drho) {
+    Real w0, dw0;
+    K::evaluate(Real(0), h, w0, dw0);
+    Real sum = mi * w0, sumH = mi * Dim * w0;
+    for (std::size_t k = 0; k < count; ++k) {
+        Real w, dwk;
+        K::evaluate(r[k], h, w, dwk);
+        sum += m[k] * w;
+        sumH += m[k] * (Dim * w + r[k] * dwk);
+        dw[k] = dwk;
     }
+    rho = sum;
+    drho = -sumH / h;
 }
 
 } // namespace
@@ -67,13 +72,14 @@ void GradhDensity::run(const PassContext<Dim, Real>& ctx) const {
         using K = decltype(kernel);
 #pragma omp parallel if (n >= kGasParallelFrom)
         {
-            std::vector<Real> r, mj;
+            std::vector<Real> r, mj, dwj; // per row: r_ij, m_j, dW/dr(r_ij, h_i) of the last evaluation
 #pragma omp for schedule(dynamic, 256)
             for (std::int64_t ii = 0; ii < n; ++ii) {
                 const auto i = static_cast<std::size_t>(ii);
                 const auto row = list.neighbours(i);
                 r.resize(row.size());
                 mj.resize(row.size());
+                dwj.resize(row.size());
                 for (std::size_t k = 0; k < row.size(); ++k) {
                     Real r2 = 0;
                     for (int d = 0; d < Dim; ++d) {
@@ -87,7 +93,7 @@ void GradhDensity::run(const PassContext<Dim, Real>& ctx) const {
                 Real hi = h[i], rhoi = 0, drho = 0;
                 bool converged = false;
                 for (int it = 0; it < maxIterations; ++it) {
-                    densityAt<K, Dim>(hi, m[i], r, mj, rhoi, drho);
+                    densityAt<K, Dim>(hi, m[i], row.size(), r.data(), mj.data(), dwj.data(), rhoi, drho);
                     Real hd = hi;
                     for (int d = 1; d < Dim; ++d)
                         hd *= hi;
@@ -112,16 +118,18 @@ void GradhDensity::run(const PassContext<Dim, Real>& ctx) const {
                 h[i] = hi;
                 rho[i] = rhoi;
                 omega[i] = 1 + hi / (Dim * rhoi) * drho;
-                // div v and curl v with grad_i W(h_i) and the grad-h factor (Price 2012).
+                // div v and curl v with grad_i W(h_i) (dW/dr of the accepted h, kept by densityAt) and the grad-h
+                // factor (Price 2012).
                 Real dv = 0, c[3] = {0, 0, 0};
                 for (std::size_t k = 0; k < row.size(); ++k) {
                     const std::size_t j = row[k];
                     if (!(r[k] > 0)) continue;
-                    Real w, dw;
-                    K::evaluate(r[k], hi, w, dw);
+                    const Real dw = dwj[k];
                     Real dx[Dim], vij[Dim];
                     for (int d = 0; d < Dim; ++d) {
-                        dx[d] = box.minimumImage(x[d][i] - x[d][j], d) / r[k];
+                        const Real dxd = box.minimumImage(x[d][i] - x[d][j], d);
+                        // In 1-D r = |dx| exactly (sqrt(dx^2) is correctly rounded): the unit vector is the sign.
+                        dx[d] = Dim == 1 ? std::copysign(Real(1), dxd) : dxd / r[k];
                         vij[d] = v[d][i] - v[d][j];
                         dv += mj[k] * vij[d] * dx[d] * dw;
                     }

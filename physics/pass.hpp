@@ -9,6 +9,7 @@
 #include "physics/energy.hpp"
 #include "physics/equation_of_state.hpp"
 #include "physics/gas_force.hpp"
+#include "physics/godunov_force.hpp"
 #include "physics/gradh_density.hpp"
 #include "physics/gradient_correction.hpp"
 #include "physics/momentum.hpp"
@@ -18,6 +19,7 @@
 #include "physics/smoothed_pressure.hpp"
 #include "physics/smoothing_length.hpp"
 #include "physics/strain_rate.hpp"
+#include "physics/transport_velocity.hpp"
 #include "physics/stress_momentum.hpp"
 #include "physics/viscosity_switch.hpp"
 #include "physics/wall_pressure.hpp"
@@ -28,7 +30,8 @@ namespace sph {
 using Pass = std::variant<SummationDensity, NormalisedDensity, ContinuityDensity, ReconstructedDensity,
                           EquationOfState, GradientCorrection, StrainRate, Momentum, Energy, SmoothingLengthUpdate,
                           ElasticStress, StressMomentum, Xsph, ParticleShifting, GradhDensity, GasForce,
-                          ViscositySwitch, WallPressure, DensityDiffusion, RepulsiveWall, SmoothedPressure>;
+                          ViscositySwitch, WallPressure, DensityDiffusion, RepulsiveWall, SmoothedPressure, TransportVelocity,
+                          GodunovForce>;
 
 inline std::string_view passName(const Pass& pass) {
     return std::visit([](const auto& p) { return std::decay_t<decltype(p)>::name; }, pass);

@@ -33,6 +33,9 @@ struct PassContext {
     HSymmetrisation hsym;
     /// The particles [0, fluidCount) move; the rest are fixed wall particles (SimulationSetup::boundaryCount).
     std::size_t fluidCount = static_cast<std::size_t>(-1);
+    /// The time step being taken (0 before the first): a pass whose rates depend on it (the transport velocity's
+    /// v~ - v = dt/2 a_b) reads it here.
+    double stepDt = 0;
 
     std::size_t movingCount() const { return std::min(fluidCount, particles.size()); }
 

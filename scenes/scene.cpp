@@ -218,7 +218,8 @@ enum class Kind {
     Riemann,
     RiemannState,
     Health,
-    Box
+    Box,
+    FaceVelocity
 };
 
 constexpr std::string_view kPassTypes[] = {"summation_density",
@@ -241,11 +242,13 @@ constexpr std::string_view kPassTypes[] = {"summation_density",
                                            "gradh_density",
                                            "smoothed_pressure",
                                            "viscosity_switch",
-                                           "gas_force"};
+                                           "gas_force",
+                                           "transport_velocity",
+                                           "godunov_force"};
 constexpr std::string_view kEosTypes[] = {"ideal_gas", "tait", "isothermal"};
 constexpr std::string_view kGenerators[] = {"lattice", "random", "container"};
 // boundary = true is "dynamic"; in BoundaryKind's order.
-constexpr std::string_view kBoundaryKinds[] = {"none", "dynamic", "dummy", "repulsive"};
+constexpr std::string_view kBoundaryKinds[] = {"none", "dynamic", "dummy", "repulsive", "mirror"};
 // In HSymmetrisation's order ("none": the unsymmetrised gather form, for demonstrating its momentum error).
 constexpr std::string_view kHsymNames[] = {"arithmetic_mean", "harmonic_mean", "min", "max", "averaged_kernel", "none"};
 
@@ -280,7 +283,7 @@ std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
         if (generator == "random")
             keys.insert(keys.end(), {"count", "seed"});
         else if (generator == "container")
-            keys.insert(keys.end(), {"spacing", "layers", "walls"});
+            keys.insert(keys.end(), {"spacing", "layers", "walls", "face_velocity", "slip"});
         else
             keys.insert(keys.end(), {"boxes", "spacing", "offset", "jitter", "seed", "hydrostatic"});
         keys.insert(keys.end(), {"density", "mass", "velocity", "velocity_perturbation", "velocity_field",
@@ -319,14 +322,16 @@ std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
         if (type == "stress_momentum")
             return {"type", "artificial_viscosity", "artificial_stress", "corrected_gradient", "body_force"};
         if (type == "wall_pressure") return {"type", "slip"};
+        if (type == "transport_velocity") return {"type", "background_pressure"};
         if (type == "density_diffusion") return {"type", "delta", "form"};
         if (type == "repulsive_wall") return {"type", "strength", "range", "exponents"};
         if (type == "gradh_density") return {"type", "eta", "tolerance", "max_iterations"};
         if (type == "smoothed_pressure") return {"type", "gamma"};
-        if (type == "viscosity_switch") return {"type", "alpha_min", "alpha_max", "decay", "balsara"};
+        if (type == "viscosity_switch") return {"type", "alpha_min", "alpha_max", "decay", "balsara", "form"};
         if (type == "gas_force")
             return {"type", "alpha", "beta", "viscosity_switch", "conductivity", "conductivity_signal", "formulation",
                     "gamma"};
+        if (type == "godunov_force") return {"type", "gamma", "order"};
         return {"type"};
     }
     case Kind::ArtificialViscosity:
@@ -345,6 +350,8 @@ std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
         return {"energy_jump", "dt_collapse", "fail_on_wall_crossing", "neighbour_explosion", "neighbour_collapse"};
     case Kind::Box:
         return {"lo", "hi"};
+    case Kind::FaceVelocity:
+        return {"x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"};
     case Kind::None:
         return {};
     }
@@ -375,6 +382,7 @@ std::optional<Kind> childKind(Kind parent, std::string_view key, bool* array = n
         if (key == "velocity_perturbation") return Kind::VelocityPerturbation;
         if (key == "velocity_field") return Kind::VelocityField;
         if (key == "energy_deposit") return Kind::EnergyDeposit;
+        if (key == "face_velocity") return Kind::FaceVelocity;
         if (key == "boxes") {
             if (array) *array = true;
             return Kind::Box;
@@ -581,7 +589,7 @@ struct EnergyDeposit {
     std::vector<double> centre;
 };
 
-enum class BoundaryKind { None, Dynamic, Dummy, Repulsive };
+enum class BoundaryKind { None, Dynamic, Dummy, Repulsive, Mirror };
 
 // generator = "container": wall particles around the box [lo, hi] (its inner faces), `layers` deep, on the faces
 // listed (walled[2 d] = lo side of axis d, walled[2 d + 1] = hi side).
@@ -589,6 +597,9 @@ struct Container {
     std::vector<double> lo, hi;
     std::vector<bool> walled;
     std::int64_t layers = 0;
+    // face_velocity = { y_hi = [1, 0] }: the velocity of the wall particles beyond that face (a lid), per face
+    // (empty: the block's velocity). A corner beyond several such faces takes their mean.
+    std::vector<std::vector<double>> faceVelocity;
 };
 
 struct Block {
@@ -597,6 +608,7 @@ struct Block {
     bool random = false;
     bool boundary = false; // fixed boundary particles in the store (SimulationSetup::boundaryCount)
     BoundaryKind wall = BoundaryKind::None;
+    WallSlip mirrorSlip = WallSlip::NoSlip; // boundary = "mirror": the ghosts' velocity (physics/mirror_walls.hpp)
     std::optional<Container> container;
     std::vector<std::pair<std::vector<double>, std::vector<double>>> boxes; // lattice: a union of boxes (lo, hi)
     bool hydrostatic = false; // lattice: the density of a fluid at rest under the momentum pass's gravity
@@ -926,6 +938,19 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
             }
         return p;
     }
+    if (type == "transport_velocity") { // background_pressure = "auto" is filled in by completePasses
+        TransportVelocity p;
+        if (const toml::node* pb = r.find("background_pressure"); !pb || pb->as_string()) {
+            if (pb)
+                r.check("background_pressure", pb->as_string()->get() == "auto",
+                        "must be a number > 0 or \"auto\" (rho0 c0^2 of the Tait equation of state)");
+            p.backgroundPressure = std::numeric_limits<double>::quiet_NaN();
+        } else {
+            p.backgroundPressure = r.number("background_pressure", 0.0);
+            positive(r, "background_pressure", p.backgroundPressure);
+        }
+        return p;
+    }
     if (type == "wall_pressure") { // gravity and the equation of state are filled in by completePasses
         constexpr std::string_view slips[] = {"no_slip", "free_slip"};
         WallPressure p;
@@ -982,6 +1007,18 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
         p.decay = r.number("decay", p.decay);
         positive(r, "decay", p.decay);
         p.balsara = r.optBoolean("balsara").value_or(p.balsara);
+        constexpr std::string_view forms[] = {"morris_monaghan", "cullen_dehnen"};
+        p.form =
+            r.choice("form", forms, "morris_monaghan") == 0 ? SwitchForm::MorrisMonaghan : SwitchForm::CullenDehnen;
+        return p;
+    }
+    if (type == "godunov_force") {
+        GodunovForce p;
+        p.gamma = r.number("gamma", s.idealGamma.value_or(1.4));
+        r.check("gamma", p.gamma > 1 && std::isfinite(p.gamma), "the ideal gas needs gamma > 1 (and finite)");
+        const double order = r.number("order", 2);
+        r.check("order", order == 1 || order == 2, "must be 1 (the particles' states) or 2 (limited mid-point states)");
+        p.order = static_cast<int>(order);
         return p;
     }
     if (type == "gas_force") {
@@ -1153,6 +1190,58 @@ void forLattice(const Block& b, int dim, F&& f) {
     }
 }
 
+// A container's `walls`: which faces are walls (walled[2 d] = lo side of axis d, walled[2 d + 1] = hi side).
+std::vector<bool> containerWalls(const Reader& r, const Spec& s) {
+    const std::size_t dim = static_cast<std::size_t>(s.header.dimension);
+    constexpr std::string_view faces[] = {"x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"};
+    const std::vector<std::string_view> allowedFaces(std::begin(faces), std::begin(faces) + 2 * dim);
+    // By default every face is a wall but the top: the face against gravity (the first momentum pass's
+    // body_force, its largest component); without gravity every face.
+    std::vector<bool> walled(2 * dim, true);
+    std::size_t up = dim;
+    for (std::size_t d = 0; d < dim; ++d)
+        if (s.gravity[d] != 0 && (up == dim || std::abs(s.gravity[d]) > std::abs(s.gravity[up]))) up = d;
+    if (up < dim) walled[2 * up + (s.gravity[up] < 0 ? 1 : 0)] = false;
+    if (const auto w = r.optStrings("walls")) {
+        walled.assign(2 * dim, false);
+        for (const auto& f : *w) {
+            const auto it = std::ranges::find(allowedFaces, f);
+            if (it == allowedFaces.end())
+                r.fail("walls", "'" + f + "' is not a face; allowed: " + joinNames(allowedFaces) +
+                                    suggestion(f, allowedFaces));
+            walled[static_cast<std::size_t>(it - allowedFaces.begin())] = true;
+        }
+    }
+    return walled;
+}
+
+// generator = "container" with boundary = "mirror": the walled faces as planes of Liu & Liu's type II ghost particles
+// (physics/mirror_walls.hpp). No particle is laid (the ghosts take every value from the fluid): only lo, hi, walls and
+// slip are read.
+Block parseMirrorContainer(const Reader& r, Block b, const Spec& s) {
+    const std::size_t dim = static_cast<std::size_t>(s.header.dimension);
+    for (std::string_view key : {"spacing", "layers", "face_velocity", "seed", "density", "mass", "velocity",
+                                 "velocity_perturbation", "velocity_field", "internal_energy", "pressure",
+                                 "energy_deposit", "smoothing_length", "smoothing_length_factor"})
+        r.check(key, !r.has(key),
+                "mirror walls lay no particles (their ghosts take every value from the fluid beside the wall); a "
+                "mirror container reads only lo, hi, walls and slip: remove it");
+    Container c;
+    c.lo = b.lo, c.hi = b.hi;
+    c.walled = containerWalls(r, s);
+    for (std::size_t d = 0; d < dim; ++d)
+        if (d < s.periodic.size() && s.periodic[d] && (c.walled[2 * d] || c.walled[2 * d + 1]))
+            r.fail("walls", "axis " + std::to_string(d) + " is periodic ([domain] periodic): a mirror wall would close "
+                            "it; list only the faces of the other axes (e.g. walls = [\"y_lo\", \"y_hi\"])");
+    r.check("walls", std::ranges::find(c.walled, true) != c.walled.end(), "lists no face: no mirror wall");
+    constexpr std::string_view slips[] = {"no_slip", "free_slip"};
+    b.mirrorSlip = r.choice("slip", slips, "no_slip") == 0 ? WallSlip::NoSlip : WallSlip::FreeSlip;
+    b.container = c;
+    b.wall = BoundaryKind::Mirror;
+    b.total = 0;
+    return b;
+}
+
 Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
     Block b;
     b.path = path;
@@ -1197,6 +1286,7 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
     } else {
         corners(r, b.lo, b.hi, generator == 2 ? "container's inside (the walls' inner faces)" : "block");
     }
+    if (generator == 2 && stringAt(t, "boundary", "") == "mirror") return parseMirrorContainer(r, std::move(b), s);
     const std::int64_t seed = r.integer("seed", 1);
     r.check("seed", seed >= 0, "must be >= 0");
     b.seed = static_cast<std::uint64_t>(seed);
@@ -1224,25 +1314,7 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
                         "must divide the container's inside into whole cells (axis " + std::to_string(d) + ": (hi - lo) / "
                         "spacing = " + formatNumber(n) + "), so the fluid lattice and the walls line up");
             }
-            constexpr std::string_view faces[] = {"x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"};
-            const std::vector<std::string_view> allowedFaces(std::begin(faces), std::begin(faces) + 2 * dim);
-            // By default every face is a wall but the top: the face against gravity (the first momentum pass's
-            // body_force, its largest component); without gravity every face.
-            c.walled.assign(2 * dim, true);
-            std::size_t up = dim;
-            for (std::size_t d = 0; d < dim; ++d)
-                if (s.gravity[d] != 0 && (up == dim || std::abs(s.gravity[d]) > std::abs(s.gravity[up]))) up = d;
-            if (up < dim) c.walled[2 * up + (s.gravity[up] < 0 ? 1 : 0)] = false;
-            if (const auto w = r.optStrings("walls")) {
-                c.walled.assign(2 * dim, false);
-                for (const auto& f : *w) {
-                    const auto it = std::ranges::find(allowedFaces, f);
-                    if (it == allowedFaces.end())
-                        r.fail("walls", "'" + f + "' is not a face; allowed: " + joinNames(allowedFaces) +
-                                            suggestion(f, allowedFaces));
-                    c.walled[static_cast<std::size_t>(it - allowedFaces.begin())] = true;
-                }
-            }
+            c.walled = containerWalls(r, s);
             b.container = c;
         }
         b.offset = r.number("offset", 0.5);
@@ -1301,13 +1373,16 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
     if (const toml::node* kind = r.find("boundary"); kind && kind->as_boolean()) {
         b.wall = kind->as_boolean()->get() ? BoundaryKind::Dynamic : BoundaryKind::None;
     } else if (kind) {
-        if (!kind->as_string()) r.fail("boundary", "expected true, false or one of " + joinNames({"dynamic", "dummy", "repulsive"}));
+        if (!kind->as_string()) r.fail("boundary", "expected true, false or one of " + joinNames({"dynamic", "dummy", "repulsive", "mirror"}));
         b.wall = static_cast<BoundaryKind>(r.choice("boundary", kBoundaryKinds, "none"));
+        r.check("boundary", b.wall != BoundaryKind::Mirror,
+                "mirror walls are the faces of a container: use generator = \"container\" (lo, hi: its inside)");
     } else if (b.container) {
         b.wall = BoundaryKind::Dummy;
     }
     if (b.container)
-        r.check("boundary", b.wall != BoundaryKind::None, "a container is made of wall particles: dynamic, dummy or repulsive");
+        r.check("boundary", b.wall != BoundaryKind::None, "a container is made of wall particles: dynamic, dummy or repulsive (or mirror: ghost particles)");
+    r.check("slip", !r.has("slip"), "is for boundary = \"mirror\" (dummy walls take slip from the wall_pressure pass)");
     b.boundary = b.wall == BoundaryKind::Dynamic || b.wall == BoundaryKind::Dummy;
     b.hydrostatic = r.optBoolean("hydrostatic").value_or(false);
     if (b.hydrostatic) {
@@ -1323,6 +1398,20 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
     b.velocity = r.optNumbers("velocity", dim, kDimWhat).value_or(std::vector<double>(dim, 0.0));
     for (double v : b.velocity)
         r.check("velocity", std::isfinite(v), "components must be finite");
+    if (const auto fr = r.sub("face_velocity", Kind::FaceVelocity)) { // allowed on a container only (allowedKeys)
+        constexpr std::string_view faces[] = {"x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"};
+        r.check("face_velocity", b.container.has_value(), "is for generator = \"container\" (its faces)");
+        Container& c = *b.container;
+        c.faceVelocity.assign(2 * dim, {});
+        for (std::size_t f = 0; f < 6; ++f) {
+            if (!fr->has(faces[f])) continue;
+            fr->check(faces[f], f < 2 * dim, "is not a face of a " + std::to_string(dim) + "-D container");
+            fr->check(faces[f], c.walled[f], "is not among the block's walls: list it in walls to give it a velocity");
+            c.faceVelocity[f] = *fr->optNumbers(faces[f], dim, kDimWhat);
+            for (double v : c.faceVelocity[f])
+                fr->check(faces[f], std::isfinite(v), "components must be finite");
+        }
+    }
     if (const auto pr = r.sub("velocity_perturbation", Kind::VelocityPerturbation)) {
         Perturbation p;
         p.amplitude = pr->requiredNumber("amplitude", "the velocity amplitude of the sine wave");
@@ -1509,6 +1598,12 @@ void completePasses(Spec& s) {
                 throw InvalidArgument(path + " (wall_pressure): no particle block has boundary = \"dummy\" (or is a "
                                              "container): the pass has no wall particles to set");
         }
+        if (auto* tv = std::get_if<TransportVelocity>(&s.passes[k]); tv && std::isnan(tv->backgroundPressure)) {
+            if (!s.firstEos || s.firstEos->type != EosType::Tait)
+                throw InvalidArgument(path + ".background_pressure = \"auto\": it is rho0 c0^2 of a Tait equation of "
+                                             "state, and the scene has none; give the pressure as a number");
+            tv->backgroundPressure = s.firstEos->rho0 * s.firstEos->c0 * s.firstEos->c0;
+        }
         if (auto* dd = std::get_if<DensityDiffusion>(&s.passes[k])) {
             if (!s.firstEos || s.firstEos->type != EosType::Tait)
                 throw InvalidArgument(path + " (density_diffusion): it scales with the Tait c0 (and the fourtakas form "
@@ -1547,6 +1642,11 @@ void completePasses(Spec& s) {
         throw InvalidArgument(joinIndex("passes", static_cast<std::size_t>(wall)) +
                               " (wall_pressure): it overwrites the walls' pressure from the fluid's, so it must come "
                               "after the equation_of_state pass and before the momentum pass");
+    const std::ptrdiff_t transport = indexOf([](const Pass& q) { return std::holds_alternative<TransportVelocity>(q); });
+    if (transport >= 0 && (momentum < 0 || transport < momentum))
+        throw InvalidArgument(joinIndex("passes", static_cast<std::size_t>(transport)) +
+                              " (transport_velocity): its extra stress adds to the acceleration that a momentum pass "
+                              "computes; put it after the momentum pass");
     if (repulsive >= 0 && (momentum < 0 || repulsive < momentum))
         throw InvalidArgument(joinIndex("passes", static_cast<std::size_t>(repulsive)) +
                               " (repulsive_wall): it adds to the acceleration that a momentum pass computes; put it "
@@ -1560,6 +1660,11 @@ void completePasses(Spec& s) {
     };
     needPass(BoundaryKind::Dummy, "wall_pressure", "dummy wall particles take their pressure from the wall_pressure pass");
     needPass(BoundaryKind::Repulsive, "repulsive_wall", "repulsive wall points act through the repulsive_wall pass");
+    if (has(BoundaryKind::Mirror) && has(BoundaryKind::Dummy))
+        throw InvalidArgument(firstBlock(BoundaryKind::Mirror).path +
+                              ".boundary = \"mirror\": the wall_pressure pass of the dummy walls sets every particle "
+                              "past the fluid, where the mirror ghosts sit, so mirror and dummy walls cannot be mixed in "
+                              "one scene; make every container \"mirror\" (and drop wall_pressure) or every one \"dummy\"");
     if (has(BoundaryKind::Dummy) && has(BoundaryKind::Dynamic))
         throw InvalidArgument(firstBlock(BoundaryKind::Dynamic).path +
                               ".boundary = \"dynamic\": the wall_pressure pass sets every fixed boundary particle, so "
@@ -1729,8 +1834,21 @@ void generate(const Block& b, std::size_t blockIndex, Particles<Dim>& p, std::si
                 phase += b.perturbation->mode[d] * (x[static_cast<int>(d)][i] - b.lo[d]) / (b.hi[d] - b.lo[d]);
                 norm += b.perturbation->mode[d] * b.perturbation->mode[d];
             }
+        const std::vector<double>* faceV[6] = {}; // the moving faces this wall particle lies beyond
+        std::size_t beyond = 0;
+        if (b.container && !b.container->faceVelocity.empty())
+            for (std::size_t f = 0; f < 2 * static_cast<std::size_t>(Dim); ++f) {
+                const double xf = x[static_cast<int>(f / 2)][i];
+                const bool out = f % 2 ? xf > b.container->hi[f / 2] : xf < b.container->lo[f / 2];
+                if (out && !b.container->faceVelocity[f].empty()) faceV[beyond++] = &b.container->faceVelocity[f];
+            }
         for (std::size_t d = 0; d < static_cast<std::size_t>(Dim); ++d) {
             double vd = b.velocity[d];
+            if (beyond > 0) {
+                vd = 0;
+                for (std::size_t k = 0; k < beyond; ++k)
+                    vd += (*faceV[k])[d] / static_cast<double>(beyond);
+            }
             if (b.perturbation)
                 vd += b.perturbation->amplitude * b.perturbation->mode[d] / std::sqrt(norm) *
                       std::sin(2 * std::numbers::pi * phase);
@@ -1950,6 +2068,14 @@ SimulationSetup<Dim> buildSetup(const Scene& scene) {
                 if (b.container->walled[2 * d]) setup.walls.lo[d] = std::max(setup.walls.lo[d], b.container->lo[d]);
                 if (b.container->walled[2 * d + 1]) setup.walls.hi[d] = std::min(setup.walls.hi[d], b.container->hi[d]);
             }
+    for (const Block& b : spec.blocks) // mirror walls: the container's walled faces as planes
+        if (b.wall == BoundaryKind::Mirror)
+            for (int d = 0; d < Dim; ++d)
+                for (int side = 0; side < 2; ++side)
+                    if (b.container->walled[static_cast<std::size_t>(2 * d + side)])
+                        setup.mirror.planes.push_back(
+                            {d, side == 0 ? b.container->lo[static_cast<std::size_t>(d)] : b.container->hi[static_cast<std::size_t>(d)],
+                             side == 0, b.mirrorSlip});
     if (spec.hasDomain) {
         std::array<double, Dim> lo{}, hi{};
         std::array<bool, Dim> periodic{};
@@ -1995,7 +2121,8 @@ SimulationSetup<Dim> buildSetup(const Scene& scene) {
     std::vector<std::size_t> blockOrder;
     for (int pass = 0; pass < 2; ++pass)
         for (std::size_t k = 0; k < spec.blocks.size(); ++k)
-            if (spec.blocks[k].wall != BoundaryKind::Repulsive && spec.blocks[k].boundary == (pass == 1)) {
+            if (spec.blocks[k].wall != BoundaryKind::Repulsive && spec.blocks[k].wall != BoundaryKind::Mirror &&
+                spec.blocks[k].boundary == (pass == 1)) {
                 blockOrder.push_back(k);
                 if (pass == 1) setup.boundaryCount += static_cast<std::size_t>(spec.blocks[k].total);
             }

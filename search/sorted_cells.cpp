@@ -211,23 +211,23 @@ void SortedCellSearch<Dim, Real>::fill(NeighbourList& out, ListKind kind) {
 }
 
 template <int Dim, class Real>
-std::size_t SortedCellSearch<Dim, Real>::forEachRow(RowVisitor visit, void* context) const {
+std::size_t SortedCellSearch<Dim, Real>::forEachRow(RowVisitor visit, void* context, std::size_t rowLimit) const {
     const ScanIsa isa = scanIsa();
     if (uniform_) {
-        if (isa == ScanIsa::Avx512) return visitRows<true, ScanIsa::Avx512>(visit, context);
-        if (isa == ScanIsa::Avx2) return visitRows<true, ScanIsa::Avx2>(visit, context);
-        return visitRows<true, ScanIsa::Portable>(visit, context);
+        if (isa == ScanIsa::Avx512) return visitRows<true, ScanIsa::Avx512>(visit, context, rowLimit);
+        if (isa == ScanIsa::Avx2) return visitRows<true, ScanIsa::Avx2>(visit, context, rowLimit);
+        return visitRows<true, ScanIsa::Portable>(visit, context, rowLimit);
     }
-    if (isa == ScanIsa::Avx512) return visitRows<false, ScanIsa::Avx512>(visit, context);
-    if (isa == ScanIsa::Avx2) return visitRows<false, ScanIsa::Avx2>(visit, context);
-    return visitRows<false, ScanIsa::Portable>(visit, context);
+    if (isa == ScanIsa::Avx512) return visitRows<false, ScanIsa::Avx512>(visit, context, rowLimit);
+    if (isa == ScanIsa::Avx2) return visitRows<false, ScanIsa::Avx2>(visit, context, rowLimit);
+    return visitRows<false, ScanIsa::Portable>(visit, context, rowLimit);
 }
 
 // Rows in sorted order, in chunks of consecutive particles (which share cells, so the range cache works), handed
 // out dynamically: each row is the one the list would hold, whatever thread scans it.
 template <int Dim, class Real>
 template <bool Uniform, ScanIsa Isa>
-std::size_t SortedCellSearch<Dim, Real>::visitRows(RowVisitor visit, void* context) const {
+std::size_t SortedCellSearch<Dim, Real>::visitRows(RowVisitor visit, void* context, std::size_t rowLimit) const {
     const ScanQuery<Dim, Real> base = baseQuery(ListKind::Full);
     const auto n = static_cast<std::int64_t>(n_);
     std::size_t pairs = 0;
@@ -238,9 +238,11 @@ std::size_t SortedCellSearch<Dim, Real>::visitRows(RowVisitor visit, void* conte
 #pragma omp for schedule(dynamic, 256)
         for (std::int64_t ss = 0; ss < n; ++ss) {
             const auto s = static_cast<std::size_t>(ss);
+            const std::size_t i = identity_ ? s : order_[s];
+            if (i >= rowLimit) continue;
             buf.clear();
             buf.commit(scanRow<Uniform, Isa>(base, s, cache, buf));
-            visit(context, identity_ ? s : order_[s], buf.data(), buf.size());
+            visit(context, i, buf.data(), buf.size());
             pairs += buf.size();
         }
     }

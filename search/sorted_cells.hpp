@@ -47,8 +47,9 @@ public:
     using RowVisitor = void (*)(void* context, std::size_t i, const std::uint32_t* idx, std::size_t count);
     /// @brief Hands every row of the full list to visit, in parallel, without storing the list: the rows are those
     /// neighbours() would store, in the same order (so a pass gives the same bits either way). visit must be safe to
-    /// call concurrently for different rows. Returns the number of pairs (entries of the full list).
-    std::size_t forEachRow(RowVisitor visit, void* context) const;
+    /// call concurrently for different rows. Rows of input index >= rowLimit are neither scanned nor visited (the
+    /// fixed wall particles of a pass that never uses their rows). Returns the number of pairs of the rows visited.
+    std::size_t forEachRow(RowVisitor visit, void* context, std::size_t rowLimit = SIZE_MAX) const;
 
     /// @brief Bytes held by the search (sorted copies, cells, permutation, list-assembly buffers).
     std::size_t memoryBytes() const;
@@ -63,7 +64,7 @@ private:
     template <bool Uniform, ScanIsa Isa>
     void fill(NeighbourList& out, ListKind kind);
     template <bool Uniform, ScanIsa Isa>
-    std::size_t visitRows(RowVisitor visit, void* context) const;
+    std::size_t visitRows(RowVisitor visit, void* context, std::size_t rowLimit) const;
     template <bool Uniform, ScanIsa Isa>
     std::uint32_t* scanRow(const ScanQuery<Dim, Real>& base, std::size_t s, CellCache& cache, RowBuffer& buf) const;
     void rangesOf(const std::array<std::int64_t, Dim>& ci, CellCache& cache) const;

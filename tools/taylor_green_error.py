@@ -10,8 +10,9 @@ that block (all read from the scene stored in the run file, attribute scene_toml
     kinetic_energy_error  = |E(t)/E(0) - e^{2bt}| / e^{2bt},   E = sum_i m_i |v_i|^2 / 2   (E(0): the first snapshot)
     l1_velocity_error     = mean_i |v_i - v_exact(x_i, t)| / (U e^{bt})   (|.|: the Euclidean norm of the vector)
     l1_velocity_error_abs = mean_i |v_i - v_exact(x_i, t)|
+    max_velocity_error    = |max_i |v_i| - U e^{bt}| / (U e^{bt})   (the decay of the peak speed: issue 8's measure)
 Output: one JSON object {"time", "particles", "spacing", "kinetic_energy_ratio", "kinetic_energy_exact",
-"kinetic_energy_error", "l1_velocity_error", "l1_velocity_error_abs", "U", "nu", "b"}; with --all a JSON list, one
+"kinetic_energy_error", "max_velocity_error", "l1_velocity_error", "l1_velocity_error_abs", "U", "nu", "b"}; with --all a JSON list, one
 object per snapshot. Needs Debian's python3-numpy and python3-h5py (run with /usr/bin/python3).
 """
 import argparse
@@ -55,8 +56,10 @@ def errors(snap, c, e0):
     l1 = float(np.mean(np.linalg.norm(v - exact, axis=1)))
     ratio = float(0.5 * np.sum(m * np.sum(v * v, axis=1)) / e0)
     decay = float(np.exp(2 * b * t))
+    vmax = float(np.max(np.linalg.norm(v, axis=1)))
     return {"time": t, "particles": int(len(m)), "spacing": c["spacing"], "kinetic_energy_ratio": ratio,
             "kinetic_energy_exact": decay, "kinetic_energy_error": abs(ratio - decay) / decay,
+            "max_velocity": vmax, "max_velocity_error": abs(vmax - amp) / amp,
             "l1_velocity_error": l1 / amp, "l1_velocity_error_abs": l1, "U": c["U"], "nu": c["nu"], "b": b}
 
 

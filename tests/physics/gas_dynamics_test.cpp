@@ -115,6 +115,54 @@ TEST(GasDynamics, SodSwitchAndConductivityEffects) {
         EXPECT_LE(e->rho, 2.0e-3);
 }
 
+// The Cullen & Dehnen (2010) form of the switch on the same tube (alpha_loc from -d(div v)/dt, decay l = 0.1).
+// Measured rho / u / p: 1.710e-3 / 4.186e-3 / 2.049e-3 (720), 8.660e-4 / 2.161e-3 / 1.031e-3 (1440), 4.368e-4 /
+// 1.077e-3 / 5.167e-4 (2880): the density meets the targets, within 2-3 % of Morris & Monaghan's, but the
+// velocity error is 29-38 % larger: its alpha stays lower behind the shock (0.32 against 0.48 at t = 0.2, where
+// M&M's source -div v still acts), and the post-shock velocity rings more. Asserted: the targets, and u and p within
+// the measurements + 10 % (a regression bound, as above).
+TEST(GasDynamics, SodCullenDehnenSwitch) {
+    const OneThread serial;
+    test::GasScheme cd = bestScheme();
+    cd.switchForm = SwitchForm::CullenDehnen;
+    const int counts[] = {80, 160};
+    const double rhoTarget[] = {2.0e-3, 1.0e-3}, uBound[] = {4.6e-3, 2.38e-3}, pBound[] = {2.25e-3, 1.13e-3};
+    for (int k = 0; k < 2; ++k) {
+        const auto e = sod(counts[k], cd);
+        report("grad-h + Cullen & Dehnen switch", static_cast<std::size_t>(9 * counts[k]), e);
+        EXPECT_LE(e.rho, rhoTarget[k]) << 9 * counts[k] << " particles";
+        EXPECT_LE(e.u, uBound[k]) << 9 * counts[k] << " particles";
+        EXPECT_LE(e.p, pBound[k]) << 9 * counts[k] << " particles";
+    }
+}
+
+// Godunov SPH (godunov_force: the pair pressure is the Riemann solver's P*, no artificial viscosity) on the same
+// tube. Measured rho / u / p, second order (limited mid-point states): 2.016e-3 / 3.066e-3 / 2.214e-3 (720),
+// 1.036e-3 / 1.557e-3 / 1.098e-3 (1440), 5.333e-4 / 8.185e-4 / 5.444e-4 (2880); first order 3.804e-3 /
+// 6.133e-3 / 3.875e-3 (720). Second order halves every error of the first (the particles' own states make P*
+// dissipate wherever neighbours differ, smearing the contact and the rarefaction); against grad-h with the
+// switch its density error is 20-26 % larger, its velocity error about the same (1 % above at 720, 2-2.5 % below
+// at 1440 and 2880). Asserted: second order below 0.6 of first order's rho and u errors, and the 720 errors
+// within the measurements + 10 % (a regression bound); total energy conserved as by gas_force (P* and v* are the
+// same for both particles of a pair; measured drift 2.5e-7, bound 1e-5).
+TEST(GasDynamics, SodGodunovSph) {
+    const OneThread serial;
+    test::GasScheme second = bestScheme(), first = bestScheme();
+    second.godunov = 2;
+    first.godunov = 1;
+    double drift = 1;
+    const auto e2 = sod(80, second, &drift), e1 = sod(80, first);
+    report("Godunov SPH, second order", 720, e2);
+    report("Godunov SPH, first order", 720, e1);
+    std::printf("[ measured ] Godunov SPH, second order: relative energy drift %.2e\n", drift);
+    EXPECT_LT(e2.rho, 0.6 * e1.rho);
+    EXPECT_LT(e2.u, 0.6 * e1.u);
+    EXPECT_LE(e2.rho, 2.22e-3);
+    EXPECT_LE(e2.u, 3.37e-3);
+    EXPECT_LE(e2.p, 2.44e-3);
+    EXPECT_LT(drift, 1e-5);
+}
+
 // Against the textbook scheme on the same tube (summation density, h = 2 dx following the density as
 // h0 (rho0/rho), Monaghan viscosity alpha = 1, beta = 2 with eta = 0.1, leap-frog at the same CFL 0.3; h = 2 dx
 // keeps its lattice density exact too): measured rho / u / p 2.071e-3 / 5.808e-3 / 2.394e-3 at 720 particles
@@ -210,6 +258,26 @@ TEST(GasDynamics, ToroTestsStayPositiveAndMatchTheExactSolution) {
     }
 }
 
+// The four scenes scenes/toro_*.toml (docs/toro_tests.png, tools/plot_toro.py) are these set-ups: run from the
+// files, they stay positive and meet the same bounds (tests 2-4 are the same particles; test 5's right lattice has
+// the spacing m / rho_R, 319 particles where the test's tube has 320 at the left side's spacing).
+TEST(GasDynamics, ToroScenesRunPositive) {
+    const OneThread serial;
+    const char* files[] = {"toro_123.toml", "toro_blast_left.toml", "toro_blast_right.toml", "toro_colliding.toml"};
+    for (int k = 0; k < 4; ++k) {
+        const Toro& t = kToro[k];
+        Simulation<1> sim(buildSetup<1>(loadScene(std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / files[k])));
+        test::runTo(sim, t.end);
+        const auto e = test::gasErrors(sim, ExactRiemann(t.left, t.right, 1.4), -0.4, 0.4);
+        report(files[k], sim.particles().size(), e);
+        EXPECT_GT(e.minRho, 0) << files[k];
+        EXPECT_GT(e.minP, 0) << files[k];
+        EXPECT_LE(e.rho, t.rhoBound) << files[k];
+        EXPECT_LE(e.u, t.uBound) << files[k];
+        EXPECT_LE(e.p, t.pBound) << files[k];
+    }
+}
+
 // The strong blast (Toro's test 3, pressure ratio 1e5): the shock, where the density first rises through the mean
 // of the pre-shock 1 and the post-shock 5.99 from the right, lies within 2h of the exact position 23.52 t = 0.282
 // (h = 1/400, the pre-shock smoothing length). Measured offset: under 1e-3.
@@ -222,6 +290,28 @@ TEST(GasDynamics, StrongBlastShockWithinTwoSmoothingLengths) {
     const double shock = test::crossingFromRight(rho, 0.5 * (exact.rhoStarRight() + t.right.rho), 0.0, 0.45);
     std::printf("[ measured ] left blast wave: shock at %.5f, exact %.5f\n", shock, exact.rightHeadSpeed() * t.end);
     EXPECT_NEAR(shock, exact.rightHeadSpeed() * t.end, 2 * (1.0 / 400));
+}
+
+// Godunov SPH on the strong blast (Toro's test 3, pressure ratio 1e5) with no viscosity at all: positive density
+// and pressure everywhere, the shock within 2h of the exact position (as StrongBlastShockWithinTwoSmoothingLengths).
+TEST(GasDynamics, GodunovSphStrongBlast) {
+    const OneThread serial;
+    const Toro& t = kToro[1];
+    test::GasScheme scheme = bestScheme();
+    scheme.godunov = 2;
+    const double dx = 1.0 / 400;
+    Simulation<1> sim(test::gasTube(t.left, t.right, t.xl, t.xr, 200, 200, scheme, t.walls));
+    test::runTo(sim, t.end);
+    const ExactRiemann exact(t.left, t.right, 1.4);
+    const auto e = test::gasErrors(sim, exact, -0.4, 0.4);
+    report("Godunov SPH, left blast wave", sim.particles().size(), e);
+    EXPECT_GT(e.minRho, 0);
+    EXPECT_GT(e.minP, 0);
+    const auto rho = test::profile(sim, "density");
+    const double shock = test::crossingFromRight(rho, 0.5 * (exact.rhoStarRight() + t.right.rho), 0.0, 0.45);
+    std::printf("[ measured ] Godunov SPH, left blast wave: shock at %.5f, exact %.5f\n", shock,
+                exact.rightHeadSpeed() * t.end);
+    EXPECT_NEAR(shock, exact.rightHeadSpeed() * t.end, 2 * dx);
 }
 
 // scenes/sod_gradh.toml is the test's 720-particle tube: run from the scene file it gives the same errors (to the

@@ -105,6 +105,25 @@ TEST(HydrostaticTank, PressureFollowsRhoGDepthAndNothingLeaks) {
     EXPECT_EQ(sim.wallCrossings(), 0);
 }
 
+TEST(HydrostaticTank, DeltaSphFourtakasKeepsThePressureWithinHalfAPercentForTenSeconds) {
+    // Issue 8's target: with delta-SPH in the Fourtakas form (the shipped scene: delta = 0.1, dummy walls, 20 x 20
+    // particles), the pressure after 10 s (220 acoustic crossings) is within 0.5 % of rho0 g (H - y), as a mean over the
+    // fluid (the bound is the issue's). Measured: mean 0.36 %, max 0.79 % (the surface row) at t = 10 s; 0.40 % / 1.25 %
+    // at 5 s. ~20 s of the suite's time: the one long-run check of the walls.
+    Simulation<2> sim(buildSetup<2>(loadScene(scenePath("hydrostatic_tank_2d.toml"))));
+    runTo(sim, 10.0);
+    const auto& p = sim.particles();
+    const std::size_t fluid = p.size() - sim.setup().boundaryCount;
+    const double rho0 = 1000, g = 9.81, H = 1.0;
+    double meanErr = 0;
+    for (std::size_t i = 0; i < fluid; ++i) {
+        const double y = p.data(field::position, 1)[i];
+        meanErr += std::abs(p.data(field::pressure)[i] - rho0 * g * (H - y)) / (rho0 * g * H) / double(fluid);
+    }
+    EXPECT_LT(meanErr, 0.005);
+    EXPECT_EQ(sim.wallCrossings(), 0);
+}
+
 TEST(HydrostaticTank, ThreeDimensionalTankIsHydrostaticToo) {
     // hydrostatic_tank_3d.toml at 8^3 water particles (dx = 1/8; the scene ships 10^3), t = 0.5 s (11 acoustic
     // crossings). Measured: mean pressure error 1.1 % of rho0 g H, max 2.6 %, |v| <= 0.034 m/s (at 10^3 and t = 1 s:
