@@ -13,18 +13,23 @@ namespace {
 using namespace sph;
 
 // range(0) = n, the particles on the right (the tube holds 9n); range(1) = 1 for the conductivity, 2 for the
-// pressure-energy form, 0 for neither.
+// pressure-energy form, 3 for the sorted-cell search rebuilt every step (the tube's search before the Verlet list),
+// 4 for the Cullen & Dehnen switch, 5 for Godunov SPH (second order), 0 for none of these.
 void BM_GasSod(benchmark::State& state) {
     test::GasScheme scheme;
     scheme.eta = 1.0;
     scheme.viscositySwitch = true;
     if (state.range(1) == 1) scheme.conductivity = 1.0;
     if (state.range(1) == 2) scheme.pressureEnergy = true;
+    if (state.range(1) == 4) scheme.switchForm = SwitchForm::CullenDehnen;
+    if (state.range(1) == 5) scheme.godunov = 2;
     const int n = static_cast<int>(state.range(0));
     std::int64_t steps = 0, particles = 0;
     for (auto _ : state) {
         state.PauseTiming();
-        auto sim = std::make_unique<Simulation<1>>(test::sodGas(n, scheme));
+        auto setup = test::sodGas(n, scheme);
+        if (state.range(1) == 3) setup.search = SearchType::SortedCells;
+        auto sim = std::make_unique<Simulation<1>>(std::move(setup));
         state.ResumeTiming();
         test::runTo(*sim, 0.2);
         steps = sim->stepCount();
@@ -41,6 +46,9 @@ BENCHMARK(BM_GasSod)
     ->ArgsProduct({{80, 160, 320}, {0}})
     ->Args({320, 1})
     ->Args({320, 2})
+    ->Args({320, 3})
+    ->Args({320, 4})
+    ->Args({320, 5})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->Repetitions(3)

@@ -15,6 +15,12 @@ Problems
                 solution evaluated at each particle's position (riemann_exact, checked against the file's `exact`
                 group, which is sampled at 2000 points only: too coarse beside 25 600 particles). With leap_frog
                 the snapshot's u and e are the half-step values the scheme carries (README, Output).
+  sod           the issue's standard Sod tube, (1, 0, 1) | (0.125, 0, 0.1), gamma 1.4, in the gas-dynamics schemes
+                (README, Gas dynamics schemes): scenes/sod_gradh.toml (grad-h + Morris & Monaghan switch, the
+                baseline), the Cullen & Dehnen switch, the conductivity, scenes/sod_pressure_energy.toml and
+                scenes/sod_godunov.toml (second and first order), at 8n + n equal-mass particles, n = 80, 160, 320
+                (--sod-levels; 720 ... 2880), six wall layers beyond each end; adaptive step, CFL 0.3. Error as for
+                the shock tube, over -0.4 < x < 0.4 at t = 0.2. Not in the default --problems: --problems sod.
   taylor_green  scenes/taylor_green.toml (2-D periodic unit square, Re = 100) on n x n lattices, n = 25, 50, 100;
                 every kernel at the scene's support radius in units of dx; errors from tools/taylor_green_error.py
                 (kinetic-energy decay and mean |v - v_exact| / (U e^{bt}) at t = 1).
@@ -67,7 +73,9 @@ KAPPA = {"cubic_spline": 2, "wendland_c2": 2, "wendland_c4": 2, "wendland_c6": 2
 # The baseline of each problem: the shock tube's as scenes/shock_tube_liu.toml has it; the Taylor-Green vortex's
 # as scenes/taylor_green.toml has it (read from the file in main()).
 BASELINE = {"shock_tube": {"kernel": "cubic_spline", "density": "summation_density", "integrator": "leap_frog",
-                           "dt": "fixed"}}
+                           "dt": "fixed"},
+            "sod": {"kernel": "cubic_spline", "density": "gradh_density", "integrator": "velocity_verlet",
+                    "dt": "adaptive"}}
 
 # name, factor varied, changes from the baseline; the baseline is listed once, the others differ in one factor.
 SHOCK_VARIANTS = [
@@ -95,7 +103,16 @@ EXTRA_VARIANTS = [
     ("continuity_density", "density", {"density": "continuity_density"}),
     ("leap_frog", "integrator", {"integrator": "leap_frog"}),
 ]
-VARIANTS = {"shock_tube": SHOCK_VARIANTS, "taylor_green": TGV_VARIANTS}
+# Sod in the gas-dynamics schemes: a scene and --set overrides of it (passes.2 is the switch, passes.3 gas_force).
+SOD_VARIANTS = [
+    ("baseline", "baseline", {}),
+    ("cullen_dehnen", "switch", {"sets": ["passes.2.form=cullen_dehnen"]}),
+    ("conductivity", "conductivity", {"sets": ["passes.3.conductivity=1.0"]}),
+    ("pressure_energy", "formulation", {"scene": "sod_pressure_energy"}),
+    ("godunov", "scheme", {"scene": "sod_godunov"}),
+    ("godunov_first_order", "scheme", {"scene": "sod_godunov", "sets": ["passes.2.order=1"]}),
+]
+VARIANTS = {"shock_tube": SHOCK_VARIANTS, "taylor_green": TGV_VARIANTS, "sod": SOD_VARIANTS}
 # Variants swept only up to a level, to keep the default sweep within ~20 minutes on 2 cores: normalised density
 # alone does not converge (its error stays near 0.17 at every N; see README); the adaptive step at C_cfl = 0.6
 # takes the fixed step's steps and gives its errors; RK4 costs 4 evaluations a step (76 s at 25 600 particles).
@@ -106,26 +123,33 @@ MAX_LEVEL = {("shock_tube", "normalised_density"): 8, ("shock_tube", "adaptive_c
 SHOCK_LEVELS = [0.5, 1, 2, 4, 8, 16, 32, 64]  # 200 ... 25 600 moving particles
 SHOCK_WINDOW = (-0.4, 0.4)
 ERRORS = {"shock_tube": ["density", "velocity", "pressure", "internal_energy"],
+          "sod": ["density", "velocity", "pressure", "internal_energy"],
           "taylor_green": ["kinetic_energy", "velocity"]}
 SYMBOL_TEXT = {("shock_tube", "density"): "rho", ("shock_tube", "velocity"): "u", ("shock_tube", "pressure"): "p",
                ("shock_tube", "internal_energy"): "e", ("taylor_green", "kinetic_energy"): "E",
+               ("sod", "density"): "rho", ("sod", "velocity"): "u", ("sod", "pressure"): "p",
+               ("sod", "internal_energy"): "e",
                ("taylor_green", "velocity"): "v"}
 FIT_HIGH = 6400  # the shock tube's orders are also fitted over N >= FIT_HIGH, where the kernels part ways
 ERROR_LABEL = {("shock_tube", "density"): r"mean $|\rho - \rho_{exact}|$",
                ("shock_tube", "velocity"): r"mean $|u - u_{exact}|$",
                ("shock_tube", "pressure"): r"mean $|p - p_{exact}|$",
                ("shock_tube", "internal_energy"): r"mean $|e - e_{exact}|$",
+               ("sod", "density"): r"mean $|\rho - \rho_{exact}|$", ("sod", "velocity"): r"mean $|u - u_{exact}|$",
+               ("sod", "pressure"): r"mean $|p - p_{exact}|$", ("sod", "internal_energy"): r"mean $|e - e_{exact}|$",
                ("taylor_green", "kinetic_energy"): r"$|E(t)/E(0) - e^{2bt}| / e^{2bt}$ (a signed error's size)",
                ("taylor_green", "velocity"): r"mean $|\mathbf{v} - \mathbf{v}_{exact}|\, /\, U e^{bt}$"}
 
 
 def config(problem, changes):
     c = dict(BASELINE[problem])
-    c.update(changes)
+    c.update({k: v for k, v in changes.items() if k not in ("scene", "sets")})
     return c
 
 
 def label(problem, name, changes):
+    if not changes and problem == "sod":
+        return "baseline: grad-h + Morris & Monaghan switch (scenes/sod_gradh.toml)"
     if not changes:
         b = BASELINE[problem]
         kernel = {"cubic_spline": "cubic", "quintic_spline": "quintic"}.get(b["kernel"], b["kernel"])
@@ -212,7 +236,21 @@ def shock_tube_sets(k, cfg):
                   "dt": f"adaptive (cfl {cfl})" if cfg["dt"] == "adaptive" else repr(0.005 / k)}
 
 
-def shock_tube_errors(h5):
+SOD_STATES = ((1.0, 0.0, 1.0), (0.125, 0.0, 0.1))
+SOD_LEVELS = [80, 160, 320]  # n: 8n + n moving particles, 720 ... 2880
+
+
+def sod_sets(n, changes):
+    """--set overrides of the sod_*.toml scenes (720 particles, n = 80) for 8n + n particles, walls of 6 layers."""
+    dl, dr = 0.5 / (8 * n), 0.5 / n
+    sets = ["output.interval=0", "output.every=0"]
+    for i, (spacing, lo, hi) in enumerate([(dl, -0.5, 0.0), (dr, 0.0, 0.5), (dl, -0.5 - 6 * dl, -0.5),
+                                           (dr, 0.5, 0.5 + 6 * dr)]):
+        sets += [f"particles.{i}.spacing={spacing!r}", f"particles.{i}.lo=[{lo!r}]", f"particles.{i}.hi=[{hi!r}]"]
+    return sets + changes.get("sets", []), {"N": 9 * n, "h": dl, "dx": dl, "dt": "adaptive (cfl 0.3)"}
+
+
+def shock_tube_errors(h5, states=((1.0, 0.0, 1.0), (0.25, 0.0, 0.1795))):
     with h5py.File(h5, "r") as f:
         snap = f["snapshots"][sorted(f["snapshots"])[-1]]
         t = float(snap.attrs["time"])
@@ -220,8 +258,8 @@ def shock_tube_errors(h5):
         sph_fields = {"density": snap["density"][()], "velocity": snap["velocity"][:, 0],
                       "pressure": snap["pressure"][()], "internal_energy": snap["internal_energy"][()]}
         file_exact = {k: snap["exact"][k][()] for k in ("x", "density", "velocity", "pressure")}
-    # scenes/shock_tube_liu.toml [verification].riemann
-    left, right, gamma, x0 = (1.0, 0.0, 1.0), (0.25, 0.0, 0.1795), 1.4, 0.0
+    # scenes/shock_tube_liu.toml [verification].riemann (Sod: the sod_*.toml scenes')
+    (left, right), gamma, x0 = states, 1.4, 0.0
     check = riemann_exact(left, right, gamma, x0, t, file_exact["x"])
     for key in ("density", "velocity", "pressure"):  # same solution as sph's, but for points on a wave
         bad = np.abs(check[key] - file_exact[key]) > 1e-9 * (1 + np.abs(file_exact[key]))
@@ -311,6 +349,9 @@ def jobs_of(problem, variants, levels, a):
             if problem == "shock_tube":
                 sets, info = shock_tube_sets(level, cfg)
                 scene = "shock_tube_liu"
+            elif problem == "sod":
+                sets, info = sod_sets(int(level), changes)
+                scene = os.path.join(SCENES_DIR, changes.get("scene", "sod_gradh") + ".toml")
             else:
                 sets, info = taylor_green_sets(level, cfg)
                 scene = TGV_SCENE
@@ -363,6 +404,8 @@ def sweep(jobs, a, env):
         runs = clean if a.clean and len(clean) >= min(a.repeat, wanted(job)) else job["runs"]
         if job["problem"] == "shock_tube":
             errors = shock_tube_errors(os.path.join(job["dir"], "run.h5"))
+        elif job["problem"] == "sod":
+            errors = shock_tube_errors(os.path.join(job["dir"], "run.h5"), SOD_STATES)
         else:
             errors = taylor_green_errors(job["dir"])
         row = {"problem": job["problem"], "variant": job["name"], "factor": job["factor"],
@@ -390,7 +433,8 @@ CHEAP_S = 0.5
 
 # ---- Taylor-Green vortex (scenes/taylor_green.toml) --------------------------------------------------------------
 
-TGV_SCENE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scenes", "taylor_green.toml")
+SCENES_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scenes")
+TGV_SCENE = os.path.join(SCENES_DIR, "taylor_green.toml")
 
 
 def taylor_green_scene():
@@ -458,7 +502,8 @@ def pareto(rows, key):
 
 COLOURS = {"baseline": "black", "kernel": ["tab:blue", "tab:cyan", "tab:purple"],
            "density": ["tab:green", "olive"], "integrator": ["tab:red", "tab:orange", "tab:brown"],
-           "dt": ["tab:pink", "magenta"], "combo": ["tab:gray", "gold"]}
+           "dt": ["tab:pink", "magenta"], "combo": ["tab:gray", "gold"], "switch": ["tab:blue"],
+           "conductivity": ["tab:green"], "formulation": ["tab:purple"], "scheme": ["tab:red", "tab:orange"]}
 
 
 def style(variants):
@@ -557,6 +602,7 @@ def main():
     ap.add_argument("--variants", nargs="+", help="variant names (default: all)")
     ap.add_argument("--levels", type=float, nargs="+", help="shock-tube levels k (default 0.5 1 2 ... 64)")
     ap.add_argument("--tgv-levels", type=int, nargs="+", help="Taylor-Green particles per side")
+    ap.add_argument("--sod-levels", type=int, nargs="+", help="Sod: n, the right side's particles (default 80 160 320)")
     ap.add_argument("--repeat", type=int, default=3, help="runs per configuration (the median is charted)")
     ap.add_argument("--repeat-cheap", type=int, default=7, help=f"runs of a configuration under {CHEAP_S} s")
     ap.add_argument("--clean", action="store_true",
@@ -581,6 +627,8 @@ def main():
     for problem in a.problems:
         if problem == "shock_tube":
             levels = a.levels or SHOCK_LEVELS
+        elif problem == "sod":
+            levels = a.sod_levels or SOD_LEVELS
         else:
             levels = a.tgv_levels or TGV_LEVELS
         if problem == "taylor_green":
@@ -607,7 +655,8 @@ def main():
                 for key in ERRORS[problem]:
                     row[f"order_{key}_N>={FIT_HIGH}"] = convergence_order(r, f"err_{key}", FIT_HIGH)
             orders_rows.append(row)
-        png = "speed_accuracy.png" if problem == "shock_tube" else "speed_accuracy_tgv.png"
+        png = {"shock_tube": "speed_accuracy.png", "sod": "speed_accuracy_sod.png"}.get(problem,
+                                                                                       "speed_accuracy_tgv.png")
         charts.append((problem, prows, vs, orders, png))
     merge_csv(os.path.join(a.out, "speed_accuracy.csv"), rows, a.problems)
     merge_csv(os.path.join(a.out, "speed_accuracy_orders.csv"), orders_rows, a.problems)
@@ -615,7 +664,11 @@ def main():
         # the share of the CPUs other processes used, weighted by run time (a run of milliseconds reads it coarsely)
         load = sum(r["others_load_median"] * r["time_median_s"] for r in prows) / sum(r["time_median_s"] for r in prows)
         shared = f"; other processes used {load:.0%} of the CPUs during the runs (time-weighted)" if load > 0.05 else ""
-        if problem == "shock_tube":
+        if problem == "sod":
+            title = (f"Sod tube (the issue's standard set-up) at t = 0.2 in the gas-dynamics schemes, error over "
+                     f"-0.4 < x < 0.4; {min(r['N'] for r in prows)} ... {max(r['N'] for r in prows)} particles "
+                     f"(labels: the baseline's N)\norder p: error ~ dx^p, least squares over all N{shared}")
+        elif problem == "shock_tube":
             title = (f"Liu & Liu shock tube at t = 0.2, error over {SHOCK_WINDOW[0]} < x < {SHOCK_WINDOW[1]}; "
                      f"{min(r['N'] for r in prows)} ... {max(r['N'] for r in prows)} particles (labels: the "
                      f"baseline's N)\norder p: error ~ dx^p, least squares over N >= {a.fit_from}{shared}")

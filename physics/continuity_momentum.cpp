@@ -8,6 +8,7 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "physics/force_bodies.hpp"
@@ -24,6 +25,7 @@ namespace portable {
 template <class Real>
 struct Isa {
     static constexpr int W = 64 / static_cast<int>(sizeof(Real));
+    static constexpr bool packed = false;
     typedef Real N __attribute__((vector_size(64)));
     static N sqrt(N x) {
         N r;
@@ -51,7 +53,33 @@ struct Isa;
 template <>
 struct Isa<double> {
     static constexpr int W = 8;
+    static constexpr bool packed = true;
     typedef double N __attribute__((vector_size(64)));
+    // out[f][l] = base[8 idx[l] + f]: the 64-byte records of 8 particles loaded and transposed (unpack, 2-source
+    // permute, 128-bit shuffle: 24 shuffles for 8 gathers).
+    static void loadTransposed(const double* base, const std::uint32_t* idx, N (&out)[8]) {
+        // (The maskz forms with every lane set: GCC 12 warns that the plain ones use an undefined source.)
+        const __mmask8 all = 0xFF;
+        __m512d r[8], t[8], u[8];
+        for (int l = 0; l < 8; ++l)
+            r[l] = _mm512_load_pd(base + 8 * static_cast<std::size_t>(idx[l]));
+        for (int k = 0; k < 4; ++k) { // t[2k]: fields 0, 2, 4, 6 of rows 2k, 2k+1; t[2k+1]: fields 1, 3, 5, 7
+            t[2 * k] = _mm512_maskz_unpacklo_pd(all, r[2 * k], r[2 * k + 1]);
+            t[2 * k + 1] = _mm512_maskz_unpackhi_pd(all, r[2 * k], r[2 * k + 1]);
+        }
+        const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+        for (int k = 0; k < 2; ++k) { // u[4k..4k+3]: fields (0|4), (2|6), (1|5), (3|7) of rows 4k .. 4k+3
+            u[4 * k] = _mm512_permutex2var_pd(t[4 * k], lo, t[4 * k + 2]);
+            u[4 * k + 1] = _mm512_permutex2var_pd(t[4 * k], hi, t[4 * k + 2]);
+            u[4 * k + 2] = _mm512_permutex2var_pd(t[4 * k + 1], lo, t[4 * k + 3]);
+            u[4 * k + 3] = _mm512_permutex2var_pd(t[4 * k + 1], hi, t[4 * k + 3]);
+        }
+        constexpr int field[4] = {0, 2, 1, 3};
+        for (int k = 0; k < 4; ++k) {
+            out[field[k]] = _mm512_maskz_shuffle_f64x2(all, u[k], u[4 + k], 0x44);
+            out[field[k] + 4] = _mm512_maskz_shuffle_f64x2(all, u[k], u[4 + k], 0xEE);
+        }
+    }
     static N sqrt(N x) { return _mm512_maskz_sqrt_pd(__mmask8(0xFF), x); }
     static N gather(const double* base, const std::uint32_t* idx) {
         const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx));
@@ -61,6 +89,7 @@ struct Isa<double> {
 template <>
 struct Isa<float> {
     static constexpr int W = 16;
+    static constexpr bool packed = false;
     typedef float N __attribute__((vector_size(64)));
     static N sqrt(N x) { return _mm512_maskz_sqrt_ps(__mmask16(0xFFFF), x); }
     static N gather(const float* base, const std::uint32_t* idx) {
@@ -120,6 +149,14 @@ bool fastContinuityMomentum(const ContinuityDensity&, const Momentum& m, KernelT
 
 namespace {
 
+// The packed neighbour records of the AVX-512 double kernel (ContinuityMomentumArgs::packed), kept between calls (one
+// buffer per calling thread: no page faults per evaluation).
+template <class Real>
+AlignedVector<Real>& packedBuffer() {
+    thread_local AlignedVector<Real> buffer;
+    return buffer;
+}
+
 template <int Dim, class Real>
 ContinuityMomentumArgs<Dim, Real> fastArgs(const ContinuityDensity& c, const Momentum& m,
                                            const PassContext<Dim, Real>& ctx, Real* q) {
@@ -145,6 +182,24 @@ ContinuityMomentumArgs<Dim, Real> fastArgs(const ContinuityDensity& c, const Mom
         q[i] = symmetric ? pr[i] * inv * inv : pr[i];
     }
     a.q = q;
+    if constexpr (std::is_same_v<Real, double>) {
+        if (useAvx512()) {
+            AlignedVector<Real>& packed = packedBuffer<Real>();
+            if (packed.size() < 8 * p.size()) packed.resize(8 * p.size());
+            Real* w = packed.data();
+#pragma omp parallel for schedule(static)
+            for (std::int64_t i = 0; i < n; ++i) {
+                Real* r = w + 8 * i;
+                for (int d = 0; d < Dim; ++d)
+                    r[d] = a.x[d][i], r[Dim + d] = a.v[d][i];
+                r[2 * Dim] = a.rho[i];
+                r[2 * Dim + 1] = a.c[i];
+                for (int f = 2 * Dim + 2; f < 8; ++f)
+                    r[f] = 0;
+            }
+            a.packed = w;
+        }
+    }
     a.uniformH = allEqual(a.h, p.size());
     a.uniformMass = allEqual(a.m, p.size());
     a.drho = p.data(field::density_rate);

@@ -73,10 +73,29 @@ void continuityMomentumRowT(const ContinuityMomentumArgs<Dim, Real>& a, std::siz
                                                                   : static_cast<std::uint32_t>(i);
             jj = tail;
         }
+        // The neighbours' x, v, rho, c: from the packed records (the same values) or gathered field by field.
+        V xj[Dim], vj[Dim], rhoj, cj;
+        bool loaded = false;
+        if constexpr (Isa<Real>::packed)
+            if (a.packed) {
+                typename Isa<Real>::N cols[8];
+                Isa<Real>::loadTransposed(a.packed, jj, cols);
+                for (int d = 0; d < Dim; ++d)
+                    xj[d] = V(cols[d]), vj[d] = V(cols[Dim + d]);
+                rhoj = V(cols[2 * Dim]);
+                cj = V(cols[2 * Dim + 1]);
+                loaded = true;
+            }
+        if (!loaded) {
+            for (int d = 0; d < Dim; ++d)
+                xj[d] = V(Isa<Real>::gather(a.x[d], jj)), vj[d] = V(Isa<Real>::gather(a.v[d], jj));
+            rhoj = V(Isa<Real>::gather(a.rho, jj));
+            cj = Av ? V(Isa<Real>::gather(a.c, jj)) : zero;
+        }
         V dx[Dim], vij[Dim];
         V r2 = zero;
         for (int d = 0; d < Dim; ++d) {
-            dx[d] = xi[d] - V(Isa<Real>::gather(a.x[d], jj));
+            dx[d] = xi[d] - xj[d];
             if constexpr (Periodic) // the selects of Box::minimumImage
                 if (a.periodic[d]) {
                     dx[d] = vsel<Real>(dx[d].v > hlen[d].v, dx[d] - len[d], dx[d]);
@@ -103,10 +122,9 @@ void continuityMomentumRowT(const ContinuityMomentumArgs<Dim, Real>& a, std::siz
         V gradW[Dim];
         for (int d = 0; d < Dim; ++d) {
             gradW[d] = fr * dx[d];
-            vij[d] = vi[d] - V(Isa<Real>::gather(a.v[d], jj));
+            vij[d] = vi[d] - vj[d];
         }
         const V mj = uniformM ? mUniform : V(Isa<Real>::gather(a.m, jj));
-        const V rhoj(Isa<Real>::gather(a.rho, jj));
         // Continuity (density.cpp): sum m_j v_ij . grad W, or m_j / rho_j v_ij . grad W.
         V vdotg = zero;
         for (int d = 0; d < Dim; ++d)
@@ -129,7 +147,7 @@ void continuityMomentumRowT(const ContinuityMomentumArgs<Dim, Real>& a, std::siz
             const V e = eta * h;
             const V denom = r2 + e * e;
             const V hv = h * vdotx;
-            const V cbar = half * (ci + V(Isa<Real>::gather(a.c, jj)));
+            const V cbar = half * (ci + cj);
             const V rhobar = half * (rhoi + rhoj);
             const V pi = (alpha * cbar * hv * denom + beta * hv * hv) / (denom * denom * rhobar);
             P = P + vsel<Real>(vdotx.v < zero.v, pi, zero);

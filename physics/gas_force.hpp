@@ -11,7 +11,8 @@
 /// with gradbar W = (grad W(h_i) + grad W(h_j)) / 2 = Fbar rhat_ij (Fbar <= 0) and, for approaching pairs
 /// (w_ij = v_ij . rhat_ij < 0), the viscosity of Monaghan (1997)
 ///   Pi_ij = -(alpha_ij / 2) v_sig w_ij / rhobar_ij,   v_sig = c_i + c_j - beta w_ij,
-/// alpha_ij = (alpha_i + alpha_j)/2 from the viscosity_switch pass (field viscosity_alpha) or the constant alpha.
+/// alpha_ij = (alpha_i + alpha_j)/2 from the viscosity_switch pass (field viscosity_alpha; with the Cullen & Dehnen
+/// form alpha_i = max(viscosity_alpha, viscosity_alpha_local)) or the constant alpha.
 /// The conductivity's signal velocity is v_sig^u = sqrt(|P_i - P_j| / rhobar_ij) (Price 2008: it acts at
 /// pressure-mismatched contacts and vanishes at contacts in pressure equilibrium), or |w_ij| ("velocity",
 /// Wadsley et al. 2008 / the gravity-safe choice of Price et al. 2018).

@@ -27,6 +27,9 @@ void ParticleShifting::validate() const {
     if (!(spacing > 0 && std::isfinite(spacing)))
         throw InvalidArgument("particle_shifting: spacing = " + std::to_string(spacing) +
                               " must be > 0: the initial particle spacing dp");
+    if (!(surfaceThreshold >= 0 && std::isfinite(surfaceThreshold)))
+        throw InvalidArgument("particle_shifting: surface_threshold = " + std::to_string(surfaceThreshold) +
+                              " must be >= 0 (0: the dimension - 0.5; Lind et al. 2012 use 1.5 in 2-D)");
 }
 
 template <int Dim, class Real>
@@ -38,6 +41,8 @@ void ParticleShifting::run(const PassContext<Dim, Real>& ctx) const {
         struct Acc {
             Real du[Dim];
             Real gradV[Dim][Dim]; // d v_a / d x_b
+            Real gradC[Dim];      // grad of the concentration sum_j V_j W_ij
+            Real divR;            // div r = -sum_j V_j x_ij . grad_i W_ij
         };
         struct Body {
             const Real* m;
@@ -46,6 +51,8 @@ void ParticleShifting::run(const PassContext<Dim, Real>& ctx) const {
             std::array<Real*, Dim> out, acc;
             Real scale; // -C U
             Real dp;
+            bool surface;
+            Real threshold;
             Acc begin(std::size_t) const { return Acc{}; }
             void pair(std::size_t i, std::size_t j, const PairGeometry<Dim, Real>& g, Acc& a) const {
                 Real f = g.w / K::W(dp, g.h);
@@ -54,6 +61,8 @@ void ParticleShifting::run(const PassContext<Dim, Real>& ctx) const {
                 const Real s = g.h * volume * (1 + Real(0.2) * f * f); // 1 + R f^4
                 for (int b = 0; b < Dim; ++b) {
                     a.du[b] += s * g.gradW[b];
+                    a.gradC[b] += volume * g.gradW[b];
+                    a.divR -= volume * g.dx[b] * g.gradW[b];
                     for (int c = 0; c < Dim; ++c)
                         a.gradV[c][b] += volume * (v[c][j] - v[c][i]) * g.gradW[b];
                 }
@@ -61,7 +70,17 @@ void ParticleShifting::run(const PassContext<Dim, Real>& ctx) const {
             void end(std::size_t i, const Acc& a) const {
                 Real du[Dim];
                 for (int b = 0; b < Dim; ++b)
-                    du[b] = out[b][i] = scale * a.du[b];
+                    du[b] = scale * a.du[b];
+                if (surface && a.divR < threshold) { // keep the tangential part: du - (du . n) n
+                    Real norm2 = 0, dot = 0;
+                    for (int b = 0; b < Dim; ++b)
+                        norm2 += a.gradC[b] * a.gradC[b], dot += du[b] * a.gradC[b];
+                    if (norm2 > 0)
+                        for (int b = 0; b < Dim; ++b)
+                            du[b] -= dot / norm2 * a.gradC[b];
+                }
+                for (int b = 0; b < Dim; ++b)
+                    out[b][i] = du[b];
                 for (int c = 0; c < Dim; ++c) { // the particle drifts with v + du: dv/dt gains (du . grad) v
                     Real adv = 0;
                     for (int b = 0; b < Dim; ++b)
@@ -75,8 +94,12 @@ void ParticleShifting::run(const PassContext<Dim, Real>& ctx) const {
                p.vector(field::shifting_velocity),
                p.vector(field::acceleration),
                Real(-coefficient * speed),
-               Real(spacing)};
-        runPairLoop<K>(ctx.hsym, ctx.pairInput(), body);
+               Real(spacing),
+               freeSurface,
+               Real(surfaceThreshold > 0 ? surfaceThreshold : Dim - 0.5)};
+        auto in = ctx.pairInput();
+        in.rows = ctx.movingCount(); // the fixed wall particles do not drift
+        runPairLoop<K>(ctx.hsym, in, body);
     });
 }
 

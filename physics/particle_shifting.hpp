@@ -9,8 +9,15 @@
 /// step dt = CFL h / c0 is this with C = 4 and U = Ma c0, the largest flow speed. The pass writes du to the vector
 /// field `shifting_velocity`; the integrator adds it to the velocity when it moves the particles (as XSPH's
 /// correction; a scene uses one of the two). The velocity and the other fields are not corrected for the shift
-/// (an error of order du . grad v). There is no free-surface treatment: at a free surface the concentration
-/// gradient would push particles outwards, so use it in flows without one.
+/// (an error of order du . grad v).
+///
+/// Free surfaces (`freeSurface`): at a free surface the concentration gradient would push particles outwards and
+/// diffuse the surface. With the option on, a particle whose divergence of position div r = -sum_j V_j x_ij . grad_i W_ij
+/// (dim in the bulk, about half that at a surface) is below `surfaceThreshold` (default dim - 0.5: Lind et al. 2012
+/// use 1.5 in 2-D) is a surface particle: its shift keeps only the part tangent to the surface,
+/// du <- (I - n n) du, n = -grad C / |grad C| the outward normal of the concentration C = sum_j V_j W_ij (Lind et al.
+/// 2012; Sun et al. 2017 sec. 3.2). Only the fluid rows move; fixed wall particles count as neighbours (a wall is not
+/// a free surface).
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -22,8 +29,10 @@ struct ParticleShifting {
     double coefficient = 4.0; ///< C (Sun et al. 2017: 4)
     double speed = 0;         ///< U, the reference (largest) flow speed, > 0
     double spacing = 0;       ///< dp, the initial particle spacing, > 0 (the anti-clumping term's W(dp))
+    bool freeSurface = false; ///< shift surface particles only along the surface
+    double surfaceThreshold = 0; ///< div r below which a particle is at the surface; 0: dim - 0.5
     std::vector<FieldUse> fields() const;
-    /// @throws InvalidArgument for a coefficient < 0 or a speed or spacing that is not > 0
+    /// @throws InvalidArgument for a coefficient < 0, a speed or spacing that is not > 0, or a threshold < 0
     void validate() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;

@@ -44,7 +44,7 @@ struct ViscositySwitch {
     static constexpr std::string_view name = "viscosity_switch";
     double alphaMin = 0.1; ///< >= 0
     double alphaMax = 1.0; ///< > alpha_min
-    double decay = 0.1;    ///< the decay constant (M&M's C: tau = h / (decay c); C&D's l: tau = kappa h / (2 l v_sig)), > 0
+    double decay = 0.1;    ///< M&M's C (tau = h / (C c)) or C&D's l (tau = kappa h / (2 l v_sig)), > 0
     bool balsara = true;   ///< Balsara limiter on the source (Morris & Monaghan form)
     SwitchForm form = SwitchForm::MorrisMonaghan;
 

@@ -317,7 +317,8 @@ std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
         if (type == "strain_rate") return {"type", "corrected_gradient"};
         if (type == "gradient_correction") return {"type", "form"};
         if (type == "xsph") return {"type", "epsilon"};
-        if (type == "particle_shifting") return {"type", "coefficient", "speed", "spacing"};
+        if (type == "particle_shifting")
+            return {"type", "coefficient", "speed", "spacing", "free_surface", "surface_threshold"};
         if (type == "elastic_stress") return {"type", "shear_modulus", "corrected_gradient"};
         if (type == "stress_momentum")
             return {"type", "artificial_viscosity", "artificial_stress", "corrected_gradient", "body_force"};
@@ -902,6 +903,9 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
         positive(r, "speed", p.speed);
         p.spacing = r.requiredNumber("spacing", "the initial particle spacing dp");
         positive(r, "spacing", p.spacing);
+        p.freeSurface = r.optBoolean("free_surface").value_or(false);
+        p.surfaceThreshold = r.number("surface_threshold", 0.0);
+        nonNegative(r, "surface_threshold", p.surfaceThreshold);
         return p;
     }
     if (type == "xsph") {

@@ -55,7 +55,8 @@ GhiaLine ghia(const std::string& line, const std::string& column) {
 
 // Shepard-normalised SPH interpolation of velocity component `comp` at (px, py), u = sum_j u_j W_j / sum_j W_j (the
 // particles all have the volume dx^2), over the fluid and the wall particles; the walls carry their no-slip ghost
-// velocity 2 u_w - v~ (`viscous_velocity`), so a point beside a wall is not averaged one-sidedly. As tools/cavity_ghia.py.
+// velocity 2 u_w - v~ (`viscous_velocity`), so a point beside a wall is not averaged one-sidedly (as
+// tools/cavity_ghia.py).
 double interpolate(const Simulation<2>& sim, double px, double py, int comp) {
     const auto& p = sim.particles();
     const std::size_t fluid = p.size() - sim.setup().boundaryCount;
@@ -144,7 +145,8 @@ walls = ["x_lo", "x_hi", "y_lo"]
     EXPECT_EQ(message("face_velocity = { y_lo = [1.0, 0.0] }\n"), "(no error)");
 
     // Two moving faces: the particles beyond both (the corner) take the mean of the two velocities.
-    const auto two = buildSetup<2>(parseScene(base + "face_velocity = { y_lo = [1.0, 0.0], x_hi = [0.0, 2.0] }\n" + passes, "two"));
+    const auto two =
+        buildSetup<2>(parseScene(base + "face_velocity = { y_lo = [1.0, 0.0], x_hi = [0.0, 2.0] }\n" + passes, "two"));
     const auto& q = two.particles;
     std::size_t corner = 0;
     for (std::size_t i = q.size() - two.boundaryCount; i < q.size(); ++i) {
@@ -168,8 +170,9 @@ TEST(LidDrivenCavity, Re100CentrelinesMatchGhia) {
     // centreline error falls to ~1.5 % by t = 5 and then fluctuates between 1.3 and 2.3 % from one snapshot to the
     // next (the weakly compressible pressure noise): the profiles are averaged over t = 6 ... 10 every 0.5 (9
     // samples; Ghia's solution is steady). L2 = sqrt(mean over Ghia's 15 + 15 interior points of
-    // (u_sph - u_ghia)^2) / U. Measured: L2 0.92 % (u 1.00 %, v 0.84 %); 1.3 % at 40 x 40 (averaged every 1.0: the
-    // error no longer falls with dx at this noise, README.md, Lid-driven cavity). The bound is the target, 2 %.
+    // (u_sph - u_ghia)^2) / U. Measured: L2 0.92 % (u 1.00 %, v 0.84 %); 1.33 % at 40 x 40 and 1.08 % at 50 x 50
+    // (averaged every 1.0: the error no longer falls with dx at this noise, README.md, Lid-driven cavity). The bound
+    // is the target, 2 %. Cost: 11 300 steps, 16 s of CPU on 2 threads.
     const std::vector<std::string> sets{"particles.0.spacing=0.04", "particles.1.spacing=0.04"};
     Simulation<2> sim(buildSetup<2>(loadScene(sourcePath("scenes", "cavity_re100.toml"), sets)));
     const GhiaLine u = ghia("u", "re100"), v = ghia("v", "re100");
@@ -195,5 +198,5 @@ TEST(LidDrivenCavity, Re100CentrelinesMatchGhia) {
     std::printf("cavity Re 100, 25 x 25, t = 6..10: L2 %.4f (u %.4f, v %.4f), %lld wall crossings\n", l2, l2U, l2V,
                 static_cast<long long>(sim.wallCrossings()));
     EXPECT_LT(l2, 0.02);
-    EXPECT_EQ(sim.wallCrossings(), 0);
+    EXPECT_EQ(sim.wallCrossings(), 0); // measured 0 (plain WCSPH with delta-SPH at 40 x 40: 133)
 }

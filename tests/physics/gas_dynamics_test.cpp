@@ -144,7 +144,7 @@ TEST(GasDynamics, SodCullenDehnenSwitch) {
 // switch its density error is 20-26 % larger, its velocity error about the same (1 % above at 720, 2-2.5 % below
 // at 1440 and 2880). Asserted: second order below 0.6 of first order's rho and u errors, and the 720 errors
 // within the measurements + 10 % (a regression bound); total energy conserved as by gas_force (P* and v* are the
-// same for both particles of a pair; measured drift 2.5e-7, bound 1e-5).
+// same for both particles of a pair; measured drift 6.9e-7, bound 1e-5, as GradhConservesTotalEnergy).
 TEST(GasDynamics, SodGodunovSph) {
     const OneThread serial;
     test::GasScheme second = bestScheme(), first = bestScheme();
@@ -161,6 +161,13 @@ TEST(GasDynamics, SodGodunovSph) {
     EXPECT_LE(e2.u, 3.37e-3);
     EXPECT_LE(e2.p, 2.44e-3);
     EXPECT_LT(drift, 1e-5);
+    // scenes/sod_godunov.toml is this tube: the same errors from the file.
+    Simulation<1> scene(
+        buildSetup<1>(loadScene(std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / "sod_godunov.toml")));
+    test::runTo(scene, 0.2);
+    const auto es = test::gasErrors(scene, kSod, -0.4, 0.4);
+    EXPECT_NEAR(es.rho, e2.rho, 1e-3 * e2.rho);
+    EXPECT_NEAR(es.u, e2.u, 1e-3 * e2.u);
 }
 
 // Against the textbook scheme on the same tube (summation density, h = 2 dx following the density as
@@ -292,8 +299,30 @@ TEST(GasDynamics, StrongBlastShockWithinTwoSmoothingLengths) {
     EXPECT_NEAR(shock, exact.rightHeadSpeed() * t.end, 2 * (1.0 / 400));
 }
 
+// A uniform gas at rest stays at rest in Godunov SPH: between equal states the Riemann problem gives P* = P and
+// u* = 0, the limited slopes vanish, and the lattice's pair forces cancel. 400 particles on [-0.5, 0.5], (1, 0, 1)
+// on both sides, walls, 200 steps: measured max |v| 4.1e-14. Bound 1e-12 c, the round-off scale: about 10 pair terms
+// of size P / (rho h) = 400 with relative round-off 1e-16 leave ~1e-12 in a, and 200 steps of dt = 6.4e-4 ~1e-13 in v.
+TEST(GasDynamics, GodunovSphKeepsAGasAtRest) {
+    const OneThread serial;
+    test::GasScheme scheme = bestScheme();
+    scheme.godunov = 2;
+    const GasState rest{1.0, 0.0, 1.0};
+    Simulation<1> sim(test::gasTube(rest, rest, -0.5, 0.5, 200, 200, scheme, true));
+    for (int k = 0; k < 200; ++k)
+        sim.step();
+    double vmax = 0;
+    const auto v = sim.particles().scalar("velocity");
+    for (double vi : v)
+        vmax = std::max(vmax, std::abs(vi));
+    std::printf("[ measured ] Godunov SPH, gas at rest: max |v| after 200 steps %.2e\n", vmax);
+    EXPECT_LT(vmax, 1e-12 * std::sqrt(1.4));
+}
+
 // Godunov SPH on the strong blast (Toro's test 3, pressure ratio 1e5) with no viscosity at all: positive density
 // and pressure everywhere, the shock within 2h of the exact position (as StrongBlastShockWithinTwoSmoothingLengths).
+// Measured: shock at 0.28265 (exact 0.28221); rho / u / p errors 5.67e-2 / 0.144 / 4.84 (grad-h + switch: 4.25e-2 /
+// 0.124 / 6.10: Godunov SPH has the lower pressure error and the higher density and velocity errors).
 TEST(GasDynamics, GodunovSphStrongBlast) {
     const OneThread serial;
     const Toro& t = kToro[1];
@@ -358,24 +387,33 @@ TEST(GasDynamics, MissingPassesAreNamed) {
 }
 
 // The gas passes are parallel from 4096 particles on: 4608 particles (a Sod tube with n = 512), 40 steps on one and
-// on two threads give bit-identical states (every particle owns its accumulators and its Newton-Raphson).
+// on two threads give bit-identical states (every particle owns its accumulators and its Newton-Raphson), for the
+// Morris & Monaghan switch with conductivity, the Cullen & Dehnen switch and Godunov SPH.
 TEST(GasDynamics, ResultsDoNotDependOnTheThreadCount) {
-    test::GasScheme scheme = bestScheme();
-    scheme.conductivity = 1.0;
-    auto run = [&](int threads) {
-        const int saved = omp_get_max_threads();
-        omp_set_num_threads(threads);
-        Simulation<1> sim(test::sodGas(512, scheme));
-        for (int k = 0; k < 40; ++k)
-            sim.step();
-        omp_set_num_threads(saved);
-        return sim.particles();
-    };
-    const auto one = run(1), two = run(2);
-    ASSERT_EQ(one.size(), two.size());
-    for (const char* f : {"position", "velocity", "density", "internal_energy", "smoothing_length", "viscosity_alpha"})
-        for (std::size_t i = 0; i < one.size(); ++i)
-            ASSERT_EQ(one.data(f)[i], two.data(f)[i]) << f << " of particle " << i;
+    test::GasScheme mm = bestScheme(), cd = bestScheme(), godunov = bestScheme();
+    mm.conductivity = 1.0;
+    cd.switchForm = SwitchForm::CullenDehnen;
+    godunov.godunov = 2;
+    for (const auto* scheme : {&mm, &cd, &godunov}) {
+        auto run = [&](int threads) {
+            const int saved = omp_get_max_threads();
+            omp_set_num_threads(threads);
+            Simulation<1> sim(test::sodGas(512, *scheme));
+            for (int k = 0; k < 40; ++k)
+                sim.step();
+            omp_set_num_threads(saved);
+            return sim.particles();
+        };
+        const auto one = run(1), two = run(2);
+        ASSERT_EQ(one.size(), two.size());
+        for (const char* f : {"position", "velocity", "density", "internal_energy", "smoothing_length"})
+            for (std::size_t i = 0; i < one.size(); ++i)
+                ASSERT_EQ(one.data(f)[i], two.data(f)[i]) << f << " of particle " << i;
+        if (one.hasField("viscosity_alpha")) {
+            for (std::size_t i = 0; i < one.size(); ++i)
+                ASSERT_EQ(one.data("viscosity_alpha")[i], two.data("viscosity_alpha")[i]) << "alpha of particle " << i;
+        }
+    }
 }
 
 // The 3-D Sedov blast in the modern scheme (scenes/sedov_3d_gradh.toml at 24^3 = 13 824 particles, t = 0.05):

@@ -6,7 +6,12 @@
 
 #include <cmath>
 
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 #include "../support/lattice.hpp"
+#include "scenes/scene.hpp"
 
 using namespace sph;
 
@@ -42,6 +47,37 @@ TEST(ParticleShifting, NoDriftOnARegularLatticeAndARestoringDriftForADisplacedPa
     const double du = moved.data("shifting_velocity", 0)[k];
     EXPECT_LT(du, 0.0);                                              // back towards the site
     EXPECT_LT(std::abs(moved.data("shifting_velocity", 1)[k]), 1e-13); // the displacement has no y part
+}
+
+// The hydrostatic tank (scenes/hydrostatic_tank_2d.toml: 20 x 20, dummy walls, delta-SPH) with shifting after the
+// momentum pass (U = sqrt(2 g H) = 4.43 m/s, dp = 0.05). Without the free-surface treatment the concentration gradient
+// at the open surface pushes the top row outwards: measured, a particle leaves the domain (y > 1.5 m) at t = 0.32 s.
+// With free_surface = true the shift there is only along the surface: measured at t = 1 s, the highest particle at
+// 1.011 m (from 0.975, +0.7 dx), the top 20 particles within 0.012 m (0.25 dx). Bounds: the run fails before 0.5 s
+// without; with, the surface stays below H + dx/2 and the top row within dx/2.
+TEST(ParticleShifting, FreeSurfaceTreatmentKeepsATankSurfaceInPlace) {
+    std::ifstream in(std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / "hydrostatic_tank_2d.toml");
+    std::stringstream text;
+    text << in.rdbuf();
+    auto tank = [&](bool freeSurface) {
+        const std::string scene = text.str() + "\n[[passes]]\ntype = \"particle_shifting\"\nspeed = 4.43\nspacing = 0.05\n" +
+                                  "free_surface = " + (freeSurface ? "true" : "false") + "\n";
+        return Simulation<2>(buildSetup<2>(parseScene(scene, "tank")));
+    };
+    auto runTo = [](Simulation<2>& sim, double t) {
+        while (sim.time() < t - 1e-12)
+            sim.step(t - sim.time());
+    };
+    auto without = tank(false);
+    EXPECT_THROW(runTo(without, 0.5), HealthCheckFailed);
+
+    auto with = tank(true);
+    runTo(with, 1.0);
+    const auto& p = with.particles();
+    std::vector<double> y(p.data("position", 1), p.data("position", 1) + (p.size() - with.setup().boundaryCount));
+    std::sort(y.begin(), y.end());
+    EXPECT_LT(y.back(), 1.0 + 0.025);
+    EXPECT_LT(y.back() - y[y.size() - 20], 0.025);
 }
 
 } // namespace

@@ -49,13 +49,14 @@ SimulationSetup<2> gasLattice(int n, bool periodic, F velocity) {
 } // namespace
 
 // A steady shear flow v = (0.1 sin 2 pi y, 0) on a periodic lattice: the rows slide past each other, div v = 0 and
-// tr(V V) = V_xy V_yx = 0 (v_y = 0), so d(div v)/dt = 0 and A = 0 (the limiter xi would switch it off as well): alpha_loc
-// must stay alpha_min = 0.1, at the start (where a = 0) and after 20 steps (the rows stay rows, a_x depends on y only).
-// Only round-off in the pair sums moves A from 0 (measured alpha_loc - alpha_min: exactly 0 both times); 1e-12 is
-// asserted. With alpha_loc at alpha_min the integrated alpha decays from its start at alpha_max.
+// tr(V V) = V_xy V_yx = 0 (v_y = 0), so d(div v)/dt = 0 and A = 0 (the limiter xi would switch it off as well):
+// alpha_loc must stay alpha_min = 0.1, at the start (where a = 0) and after 20 steps (the rows stay rows, a_x depends
+// on y only). Only round-off in the pair sums moves A from 0 (measured alpha_loc - alpha_min: exactly 0 both times);
+// 1e-12 is asserted. With alpha_loc at alpha_min the integrated alpha decays from its start at alpha_max.
 TEST(ViscositySwitch, CullenDehnenStaysOffInAShearFlow) {
-    Simulation<2> sim(gasLattice(
-        24, true, [](double, double y) { return std::array<double, 2>{0.1 * std::sin(2 * std::numbers::pi * y), 0}; }));
+    Simulation<2> sim(gasLattice(24, true, [](double, double y) {
+        return std::array<double, 2>{0.1 * std::sin(2 * std::numbers::pi * y), 0};
+    }));
     auto maxLocal = [&] {
         const auto loc = sim.particles().scalar("viscosity_alpha_local");
         return *std::max_element(loc.begin(), loc.end());
@@ -81,8 +82,9 @@ TEST(ViscositySwitch, CullenDehnenStaysOffInAShearFlow) {
 TEST(ViscositySwitch, CullenDehnenDetectsABallisticConvergence) {
     const int n = 24;
     const double k = 10, dx = 1.0 / n;
-    Simulation<2> sim(
-        gasLattice(n, false, [&](double x, double y) { return std::array<double, 2>{-k * (x - 0.5), -k * (y - 0.5)}; }));
+    Simulation<2> sim(gasLattice(n, false, [&](double x, double y) {
+        return std::array<double, 2>{-k * (x - 0.5), -k * (y - 0.5)};
+    }));
     const auto& p = sim.particles();
     const auto loc = p.scalar("viscosity_alpha_local");
     const auto h = p.scalar("smoothing_length");
