@@ -1,7 +1,7 @@
 // BM_WaterScheme: the cost of one step of each weakly compressible scheme beside plain WCSPH, on the Taylor-Green
 // vortex of scenes/taylor_green.toml (50 x 50 periodic, quintic spline h = dx, Morris viscosity; issue 8): 0 plain
 // (summation density, Tait, momentum), 1 + particle_shifting (delta+-SPH), 2 transport velocity (Tait gamma = 1 and the
-// transport_velocity pass with p_b = rho0 c0^2, Adami et al. 2013). Reports the time per step (the construction and
+// transport_velocity pass with p_b = rho0 c0^2, Adami et al. 2013). Reports the time of 50 steps (the construction and
 // the first evaluation excluded) and particle-steps/s; the accuracy of each is in README.md (Accurate water).
 // Run: OMP_NUM_THREADS=2 OMP_WAIT_POLICY=PASSIVE ./build/sph_bench --benchmark_filter=BM_WaterScheme
 #include <benchmark/benchmark.h>
@@ -46,8 +46,6 @@ void BM_WaterScheme(benchmark::State& state) {
             sim->step();
     }
     state.SetLabel(scheme == 0 ? "plain" : scheme == 1 ? "particle_shifting" : "transport_velocity");
-    state.counters["ms_per_step"] = benchmark::Counter(1e-3 * steps, benchmark::Counter::kIsIterationInvariantRate |
-                                                                         benchmark::Counter::kInvert);
     state.counters["particle_steps_per_s"] =
         benchmark::Counter(static_cast<double>(steps * particles), benchmark::Counter::kIsIterationInvariantRate);
 }

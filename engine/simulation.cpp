@@ -350,6 +350,8 @@ Integrand<Real> Simulation<Dim, Real>::integrand() {
         y.others.push_back({p.data(field::density), p.data(field::density_rate)});
     if (p.hasField(field::smoothing_length_rate))
         y.others.push_back({p.data(field::smoothing_length), p.data(field::smoothing_length_rate)});
+    if (p.hasField(kPressureRate)) // EDAC's pressure
+        y.others.push_back({p.data(field::pressure), p.data(kPressureRate)});
     if (p.hasField(kViscosityAlphaRate)) // the viscosity switch's alpha_i
         y.others.push_back({p.data(kViscosityAlpha), p.data(kViscosityAlphaRate)});
     if (p.hasField(field::deviatoric_stress_rate))

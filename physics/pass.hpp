@@ -5,6 +5,7 @@
 
 #include "physics/density.hpp"
 #include "physics/density_diffusion.hpp"
+#include "physics/edac.hpp"
 #include "physics/elastic_stress.hpp"
 #include "physics/energy.hpp"
 #include "physics/equation_of_state.hpp"
@@ -30,8 +31,8 @@ namespace sph {
 using Pass = std::variant<SummationDensity, NormalisedDensity, ContinuityDensity, ReconstructedDensity,
                           EquationOfState, GradientCorrection, StrainRate, Momentum, Energy, SmoothingLengthUpdate,
                           ElasticStress, StressMomentum, Xsph, ParticleShifting, GradhDensity, GasForce,
-                          ViscositySwitch, WallPressure, DensityDiffusion, RepulsiveWall, SmoothedPressure, TransportVelocity,
-                          GodunovForce>;
+                          ViscositySwitch, WallPressure, DensityDiffusion, RepulsiveWall, SmoothedPressure,
+                          TransportVelocity, Edac, GodunovForce>;
 
 inline std::string_view passName(const Pass& pass) {
     return std::visit([](const auto& p) { return std::decay_t<decltype(p)>::name; }, pass);

@@ -244,6 +244,7 @@ constexpr std::string_view kPassTypes[] = {"summation_density",
                                            "viscosity_switch",
                                            "gas_force",
                                            "transport_velocity",
+                                           "edac",
                                            "godunov_force"};
 constexpr std::string_view kEosTypes[] = {"ideal_gas", "tait", "isothermal"};
 constexpr std::string_view kGenerators[] = {"lattice", "random", "container"};
@@ -324,6 +325,7 @@ std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
             return {"type", "artificial_viscosity", "artificial_stress", "corrected_gradient", "body_force"};
         if (type == "wall_pressure") return {"type", "slip"};
         if (type == "transport_velocity") return {"type", "background_pressure"};
+        if (type == "edac") return {"type", "c0", "alpha"};
         if (type == "density_diffusion") return {"type", "delta", "form"};
         if (type == "repulsive_wall") return {"type", "strength", "range", "exponents"};
         if (type == "gradh_density") return {"type", "eta", "tolerance", "max_iterations"};
@@ -940,6 +942,14 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
                 r.check("body_force", std::isfinite((*g)[d]), "components must be finite");
                 p.bodyForce[d] = (*g)[d];
             }
+        return p;
+    }
+    if (type == "edac") {
+        Edac p;
+        p.c0 = r.requiredNumber("c0", "the artificial sound speed, 10 x the largest flow speed");
+        positive(r, "c0", p.c0);
+        p.alpha = r.number("alpha", p.alpha);
+        nonNegative(r, "alpha", p.alpha);
         return p;
     }
     if (type == "transport_velocity") { // background_pressure = "auto" is filled in by completePasses
@@ -1646,6 +1656,15 @@ void completePasses(Spec& s) {
         throw InvalidArgument(joinIndex("passes", static_cast<std::size_t>(wall)) +
                               " (wall_pressure): it overwrites the walls' pressure from the fluid's, so it must come "
                               "after the equation_of_state pass and before the momentum pass");
+    const std::ptrdiff_t edac = indexOf([](const Pass& q) { return std::holds_alternative<Edac>(q); });
+    if (edac >= 0 && eos >= 0)
+        throw InvalidArgument(joinIndex("passes", static_cast<std::size_t>(edac)) +
+                              " (edac): it evolves the pressure itself, and " +
+                              joinIndex("passes", static_cast<std::size_t>(eos)) +
+                              " (equation_of_state) would overwrite it; use one of the two");
+    if (edac >= 0 && momentum >= 0 && edac > momentum)
+        throw InvalidArgument(joinIndex("passes", static_cast<std::size_t>(edac)) +
+                              " (edac): the momentum pass reads its pressure and sound speed; put edac before it");
     const std::ptrdiff_t transport = indexOf([](const Pass& q) { return std::holds_alternative<TransportVelocity>(q); });
     if (transport >= 0 && (momentum < 0 || transport < momentum))
         throw InvalidArgument(joinIndex("passes", static_cast<std::size_t>(transport)) +

@@ -1,11 +1,13 @@
-// Modern gas dynamics (grad-h SPH, viscosity switch, artificial conductivity, pressure-energy form) on Sod's tube
+// Modern gas dynamics (grad-h SPH, the Morris & Monaghan and Cullen & Dehnen switches, artificial conductivity,
+// the pressure-energy form, Godunov SPH) on Sod's tube
 // and Toro's tests 2-5 against the exact Riemann solution (physics/exact_riemann). The set-ups are in
 // tests/support/gas_tube.hpp: equal-mass particles, cubic spline, h from rho h = eta m with eta = 1.0 (on a lattice
 // the cubic spline's density is then exact; eta = 1.2 leaves a bias of 1.8e-3 in rho, the whole error budget),
 // velocity Verlet with CFL 0.3.
 //
-// Run times (release, on the shared 2-core machine at load 8): SodMeetsTheIssueTargets about 5 s, the Toro tests
-// about 4 s, the others under 2 s each.
+// Run times (release, on the shared 2-core machine at load 7-8): SodMeetsTheIssueTargets about 5.6 s, the Sedov blast
+// about 10 s, the Toro tests and the Toro scenes about 3-4 s each, ResultsDoNotDependOnTheThreadCount about 2.8 s, the
+// others under 2 s each.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -339,6 +341,29 @@ TEST(GasDynamics, GodunovSphStrongBlast) {
     const auto rho = test::profile(sim, "density");
     const double shock = test::crossingFromRight(rho, 0.5 * (exact.rhoStarRight() + t.right.rho), 0.0, 0.45);
     std::printf("[ measured ] Godunov SPH, left blast wave: shock at %.5f, exact %.5f\n", shock,
+                exact.rightHeadSpeed() * t.end);
+    EXPECT_NEAR(shock, exact.rightHeadSpeed() * t.end, 2 * dx);
+}
+
+// The Cullen & Dehnen switch on the strong blast: its alpha rises with -d(div v)/dt ahead of the shock, and the
+// run stays positive with the shock within 2h of the exact position. Measured: shock at 0.28287 (exact 0.28221); rho /
+// u / p errors 5.20e-2 / 0.161 / 7.00 (Morris & Monaghan: 4.25e-2 / 0.124 / 6.10).
+TEST(GasDynamics, CullenDehnenStrongBlast) {
+    const OneThread serial;
+    const Toro& t = kToro[1];
+    test::GasScheme scheme = bestScheme();
+    scheme.switchForm = SwitchForm::CullenDehnen;
+    const double dx = 1.0 / 400;
+    Simulation<1> sim(test::gasTube(t.left, t.right, t.xl, t.xr, 200, 200, scheme, t.walls));
+    test::runTo(sim, t.end);
+    const ExactRiemann exact(t.left, t.right, 1.4);
+    const auto e = test::gasErrors(sim, exact, -0.4, 0.4);
+    report("Cullen & Dehnen switch, left blast wave", sim.particles().size(), e);
+    EXPECT_GT(e.minRho, 0);
+    EXPECT_GT(e.minP, 0);
+    const auto rho = test::profile(sim, "density");
+    const double shock = test::crossingFromRight(rho, 0.5 * (exact.rhoStarRight() + t.right.rho), 0.0, 0.45);
+    std::printf("[ measured ] Cullen & Dehnen switch, left blast wave: shock at %.5f, exact %.5f\n", shock,
                 exact.rightHeadSpeed() * t.end);
     EXPECT_NEAR(shock, exact.rightHeadSpeed() * t.end, 2 * dx);
 }

@@ -157,7 +157,7 @@ type = "continuity_density"
 [[passes]]
 type = "density_diffusion"
 delta = 0.1
-form = "molteni"
+form = "fourtakas"
 [[passes]]
 type = "equation_of_state"
 eos = "tait"
@@ -293,19 +293,19 @@ TEST(MirrorGhosts, ACornerParticleGetsItsSingleAndDoubleImages) {
 
 TEST(MirrorWalls, HydrostaticTankPressureFollowsRhoGDepthAndNothingLeaks) {
     // hydrostatic_tank_2d_mirror.toml as shipped: 20 x 20 water particles released from the hydrostatic density, t =
-    // 0.3 s (6.7 acoustic crossings 2 H / c0). Measured (OMP_NUM_THREADS=2): mean |p - rho0 g (H - y)| = 0.33 % of
-    // rho0 g H, max 0.90 %, |v| <= 0.0033 m/s, the top row flat to 7e-5 m (0.0014 dx). At t = 0.5 s: 0.51 %, 1.1 %,
-    // 0.0030 m/s; at 1 s: 0.29 %, 2.1 % (the corners), 0.0015 m/s; the dummy walls of hydrostatic_tank_2d.toml at 1 s:
-    // 0.56 %, 1.3 %, 0.009 m/s. Bounds: about twice the measured values at 0.3 s; the surface as walls_test's (a tenth
-    // of a spacing).
+    // 0.3 s (6.7 acoustic crossings 2 H / c0). Measured (OMP_NUM_THREADS=2): mean |p - rho0 g (H - y)| = 0.44 % of
+    // rho0 g H, max 2.6 % (the bottom row, still settling), |v| <= 0.0016 m/s, the top row flat to 1e-5 m. The whole
+    // run (sph run, t = 2 s): 0.70 %, 2.5 %, 0.0004 m/s at 0.5 s; 0.23 %, 1.4 %, 0.0008 m/s at 1 s; 0.34 %, 1.4 %,
+    // 0.0009 m/s at 2 s (the dummy walls of hydrostatic_tank_2d.toml at 1 s: 0.56 %, 1.3 %, 0.009 m/s). Bounds: about
+    // twice the measured values at 0.3 s; the surface as walls_test's (a tenth of a spacing).
     Simulation<2> sim(buildSetup<2>(loadScene(scenePath("hydrostatic_tank_2d_mirror.toml"))));
     EXPECT_EQ(sim.setup().boundaryCount, 0u); // no wall particle is stored
     EXPECT_EQ(sim.particles().size(), 400u);
     runTo(sim, 0.3);
     const TankState s = tankState(sim, 0.05);
-    EXPECT_LT(s.meanErr, 0.007);
-    EXPECT_LT(s.maxErr, 0.02);
-    EXPECT_LT(s.vmax, 0.007);
+    EXPECT_LT(s.meanErr, 0.009);
+    EXPECT_LT(s.maxErr, 0.05);
+    EXPECT_LT(s.vmax, 0.0035);
     EXPECT_LT(s.surfaceSpread, 0.1 * 0.05);
     EXPECT_TRUE(s.inside);
     EXPECT_EQ(sim.wallCrossings(), 0);
@@ -313,15 +313,15 @@ TEST(MirrorWalls, HydrostaticTankPressureFollowsRhoGDepthAndNothingLeaks) {
 
 TEST(MirrorWalls, ThreeDimensionalTankIsHydrostaticToo) {
     // The 3-D tank at 8^3 (walls_test's size and time for the dummy walls), t = 0.5 s: measured mean pressure error
-    // 1.4 % of rho0 g H, max 2.3 %, |v| <= 0.0066 m/s, the top layer flat to 3.8e-4 m (the dummy walls: 1.1 %, 2.6 %,
+    // 1.2 % of rho0 g H, max 3.2 %, |v| <= 0.0024 m/s, the top layer flat to 1e-4 m (the dummy walls: 1.1 %, 2.6 %,
     // 0.034 m/s). Bounds: about twice those; nothing leaves the tank.
     Simulation<3> sim(buildSetup<3>(parseScene(kTank3dMirror, "hydrostatic_tank_3d_mirror")));
     EXPECT_EQ(sim.particles().size(), 512u);
     runTo(sim, 0.5);
     const TankState s = tankState(sim, 0.125);
-    EXPECT_LT(s.meanErr, 0.028);
-    EXPECT_LT(s.maxErr, 0.05);
-    EXPECT_LT(s.vmax, 0.015);
+    EXPECT_LT(s.meanErr, 0.025);
+    EXPECT_LT(s.maxErr, 0.065);
+    EXPECT_LT(s.vmax, 0.005);
     EXPECT_LT(s.surfaceSpread, 0.1 * 0.125);
     EXPECT_TRUE(s.inside);
     EXPECT_EQ(sim.wallCrossings(), 0);

@@ -92,7 +92,7 @@ inline SimulationSetup<1> gasTube(const GasState& L, const GasState& R, double x
     }
     s.passes = gasPasses(scheme, gamma);
     // A Verlet list (skin 0.1 x the largest support): the same neighbours each step, the candidates rebuilt only
-    // when the particles have moved far enough (22 % fewer instructions over the Sod run than a rebuild per step).
+    // when the particles have moved far enough (20 % fewer instructions over the Sod run than a rebuild per step).
     s.search = SearchType::VerletList;
     s.integrator = scheme.integrator;
     s.timestep.mode = TimeStepMode::Adaptive;
