@@ -147,7 +147,9 @@ TEST(HydrostaticTank, ThreeDimensionalTankIsHydrostaticToo) {
             const double x = p.data(field::position, d)[i];
             v2 += p.data(field::velocity, d)[i] * p.data(field::velocity, d)[i];
             EXPECT_GE(x, 0.0);
-            if (d != 1) EXPECT_LE(x, 1.0);
+            if (d != 1) {
+                EXPECT_LE(x, 1.0);
+            }
         }
         vmax = std::max(vmax, std::sqrt(v2));
     }
