@@ -140,6 +140,7 @@ BENCHMARK(BM_Pass_StressMomentumCorrected)->Apply(passSizes);
 // of the scene (walls last, as the engine keeps it). pair-interactions/s counts each ordered pair of the full list
 // once per run of the timed part (for the fused loop: once for both passes, as the target counts them).
 #include "bench/dam_break_3d.hpp"
+#include "bench/float_walk.hpp"
 #include "physics/continuity_momentum.hpp"
 
 #include <map>
@@ -222,54 +223,10 @@ void BM_DamBreak3D_ContinuityMomentum(benchmark::State& s) {
 // The fast row kernel in float (16 lanes): the same loop over the same list, on float copies of the fields.
 void BM_DamBreak3D_ContinuityMomentumFloat(benchmark::State& s) {
     DamBed& b = damBed(static_cast<std::size_t>(s.range(0)));
-    const std::size_t n = b.p.size();
-    auto toFloat = [&](const double* x) {
-        AlignedVector<float> f(n);
-        for (std::size_t i = 0; i < n; ++i)
-            f[i] = float(x[i]);
-        return f;
-    };
-    std::array<AlignedVector<float>, 3> x, v, acc;
-    for (int d = 0; d < 3; ++d) {
-        x[d] = toFloat(b.p.data(field::position, d));
-        v[d] = toFloat(b.p.data(field::velocity, d));
-        acc[d].assign(n, 0.0f);
-    }
-    auto h = toFloat(b.p.data(field::smoothing_length)), m = toFloat(b.p.data(field::mass)),
-         rho = toFloat(b.p.data(field::density)), c = toFloat(b.p.data(field::sound_speed)),
-         q = toFloat(b.p.data(field::pressure));
-    for (std::size_t i = 0; i < n; ++i) { // p / rho^2, the symmetric form's factor
-        const float inv = 1.0f / rho[i];
-        q[i] = q[i] * inv * inv;
-    }
-    AlignedVector<float> drho(n);
-    ContinuityMomentumArgs<3, float> a;
-    for (int d = 0; d < 3; ++d) {
-        a.x[static_cast<std::size_t>(d)] = x[d].data();
-        a.v[static_cast<std::size_t>(d)] = v[d].data();
-        a.acc[static_cast<std::size_t>(d)] = acc[d].data();
-        a.g[static_cast<std::size_t>(d)] = float(b.momentum.bodyForce[static_cast<std::size_t>(d)]);
-    }
-    a.h = h.data(), a.m = m.data(), a.rho = rho.data(), a.c = c.data(), a.q = q.data();
-    a.uniformH = a.uniformMass = true; // as in the double run (one h, one mass)
-    a.drho = drho.data();
-    a.av = true;
-    a.alpha = float(b.momentum.artificialViscosity->alpha);
-    a.beta = float(b.momentum.artificialViscosity->beta);
-    a.eta = float(b.momentum.artificialViscosity->eta);
-    const auto row = continuityMomentumRow<3, float>(KernelType::WendlandC2, a);
-    const std::size_t* offsets = b.list.offsets.data();
-    const std::uint32_t* indices = b.list.indices.data();
-    auto run = [&] {
-#pragma omp parallel for schedule(dynamic, 256)
-        for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(n); ++ii) {
-            const auto i = static_cast<std::size_t>(ii);
-            row(a, i, indices + offsets[i], offsets[i + 1] - offsets[i]);
-        }
-    };
-    run();
+    bench::FloatContinuityMomentum walk(b.p, b.momentum);
+    walk.run(b.list, b.p.size());
     for (auto _ : s)
-        run();
+        walk.run(b.list, b.p.size());
     s.counters["pair-interactions/s"] =
         benchmark::Counter(double(b.list.pairCount()) * double(s.iterations()), benchmark::Counter::kIsRate);
     s.counters["threads"] = omp_get_max_threads();

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "bench/dam_break_3d.hpp"
+#include "bench/float_walk.hpp"
 #include "physics/continuity_momentum.hpp"
 #include "engine/simulation.hpp"
 #include "scenes/scene.hpp"
@@ -239,50 +240,10 @@ void BM_DamBreak3D_ContinuityMomentumFluid(benchmark::State& state) {
 
 void BM_DamBreak3D_ContinuityMomentumFluidFloat(benchmark::State& state) {
     const DamState& s = damState(static_cast<std::size_t>(state.range(0)));
-    const std::size_t n = s.p.size();
-    auto toFloat = [&](const double* x) {
-        AlignedVector<float> f(n);
-        for (std::size_t i = 0; i < n; ++i)
-            f[i] = float(x[i]);
-        return f;
-    };
-    std::array<AlignedVector<float>, 3> x, v, acc;
-    for (int d = 0; d < 3; ++d) {
-        x[d] = toFloat(s.p.data(field::position, d));
-        v[d] = toFloat(s.p.data(field::velocity, d));
-        acc[d].assign(n, 0.0f);
-    }
-    auto h = toFloat(s.p.data(field::smoothing_length)), m = toFloat(s.p.data(field::mass)),
-         rho = toFloat(s.p.data(field::density)), c = toFloat(s.p.data(field::sound_speed)),
-         q = toFloat(s.p.data(field::pressure));
-    for (std::size_t i = 0; i < n; ++i) // p / rho^2, the symmetric form's factor
-        q[i] = q[i] / (rho[i] * rho[i]);
-    AlignedVector<float> drho(n);
-    ContinuityMomentumArgs<3, float> a;
-    for (std::size_t d = 0; d < 3; ++d) {
-        a.x[d] = x[d].data(), a.v[d] = v[d].data(), a.acc[d] = acc[d].data();
-        a.g[d] = float(s.momentum.bodyForce[d]);
-    }
-    a.h = h.data(), a.m = m.data(), a.rho = rho.data(), a.c = c.data(), a.q = q.data();
-    a.uniformH = a.uniformMass = true; // one h, one mass, as in the double run
-    a.drho = drho.data();
-    a.av = true;
-    a.alpha = float(s.momentum.artificialViscosity->alpha);
-    a.beta = float(s.momentum.artificialViscosity->beta);
-    a.eta = float(s.momentum.artificialViscosity->eta);
-    const auto row = continuityMomentumRow<3, float>(KernelType::WendlandC2, a);
-    const std::size_t* offsets = s.list.offsets.data();
-    const std::uint32_t* indices = s.list.indices.data();
-    auto run = [&] {
-#pragma omp parallel for schedule(dynamic, 256)
-        for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(s.fluid); ++ii) {
-            const auto i = static_cast<std::size_t>(ii);
-            row(a, i, indices + offsets[i], offsets[i + 1] - offsets[i]);
-        }
-    };
-    run();
+    bench::FloatContinuityMomentum walk(s.p, s.momentum);
+    walk.run(s.list, s.fluid);
     for (auto _ : state)
-        run();
+        walk.run(s.list, s.fluid);
     fluidPairCounters(state, s);
 }
 
