@@ -247,6 +247,16 @@ void BM_DamBreak3D_ContinuityMomentumFluidFloat(benchmark::State& state) {
     fluidPairCounters(state, s);
 }
 
+// The fluid-row walks: 1e5 and 1e6 fluid particles (2000 with SPH_BENCH_SMALL=1).
+void fluidWalkSizes(benchmark::internal::Benchmark* b) {
+    const char* small = std::getenv("SPH_BENCH_SMALL");
+    if (small && small[0] == '1')
+        b->Arg(2000);
+    else
+        b->Arg(100000)->Arg(1000000);
+    b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
 void stepSizes(benchmark::internal::Benchmark* b) {
     const char* small = std::getenv("SPH_BENCH_SMALL");
     if (small && small[0] == '1')
@@ -272,22 +282,8 @@ BENCHMARK(BM_Step_DamBreak3D)->Apply([](benchmark::internal::Benchmark* b) {
         b->Arg(100000)->Arg(1000000);
     b->Unit(benchmark::kMillisecond)->UseRealTime();
 });
-BENCHMARK(BM_DamBreak3D_ContinuityMomentumFluid)->Apply([](benchmark::internal::Benchmark* b) {
-    const char* small = std::getenv("SPH_BENCH_SMALL");
-    if (small && small[0] == '1')
-        b->Arg(2000);
-    else
-        b->Arg(100000)->Arg(1000000);
-    b->Unit(benchmark::kMillisecond)->UseRealTime();
-});
-BENCHMARK(BM_DamBreak3D_ContinuityMomentumFluidFloat)->Apply([](benchmark::internal::Benchmark* b) {
-    const char* small = std::getenv("SPH_BENCH_SMALL");
-    if (small && small[0] == '1')
-        b->Arg(2000);
-    else
-        b->Arg(100000)->Arg(1000000);
-    b->Unit(benchmark::kMillisecond)->UseRealTime();
-});
+BENCHMARK(BM_DamBreak3D_ContinuityMomentumFluid)->Apply(fluidWalkSizes);
+BENCHMARK(BM_DamBreak3D_ContinuityMomentumFluidFloat)->Apply(fluidWalkSizes);
 BENCHMARK(BM_Step_Sedov3D)->Apply([](benchmark::internal::Benchmark* b) {
     const char* small = std::getenv("SPH_BENCH_SMALL");
     b->Arg(small && small[0] == '1' ? 2000 : 1000000)->Unit(benchmark::kMillisecond)->UseRealTime();

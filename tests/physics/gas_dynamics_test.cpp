@@ -321,28 +321,33 @@ TEST(GasDynamics, GodunovSphKeepsAGasAtRest) {
     EXPECT_LT(vmax, 1e-12 * std::sqrt(1.4));
 }
 
+// Toro's left blast wave (test 3) with a scheme: positive throughout, the shock within 2h of the exact position.
+void expectStrongBlastShock(const test::GasScheme& scheme, const char* label) {
+    const Toro& t = kToro[1];
+    const double dx = 1.0 / 400;
+    Simulation<1> sim(test::gasTube(t.left, t.right, t.xl, t.xr, 200, 200, scheme, t.walls));
+    test::runTo(sim, t.end);
+    const ExactRiemann exact(t.left, t.right, 1.4);
+    const auto e = test::gasErrors(sim, exact, -0.4, 0.4);
+    report((std::string(label) + ", left blast wave").c_str(), sim.particles().size(), e);
+    EXPECT_GT(e.minRho, 0);
+    EXPECT_GT(e.minP, 0);
+    const auto rho = test::profile(sim, "density");
+    const double shock = test::crossingFromRight(rho, 0.5 * (exact.rhoStarRight() + t.right.rho), 0.0, 0.45);
+    std::printf("[ measured ] %s, left blast wave: shock at %.5f, exact %.5f\n", label, shock,
+                exact.rightHeadSpeed() * t.end);
+    EXPECT_NEAR(shock, exact.rightHeadSpeed() * t.end, 2 * dx);
+}
+
 // Godunov SPH on the strong blast (Toro's test 3, pressure ratio 1e5) with no viscosity at all: positive density
 // and pressure everywhere, the shock within 2h of the exact position (as StrongBlastShockWithinTwoSmoothingLengths).
 // Measured: shock at 0.28265 (exact 0.28221); rho / u / p errors 5.67e-2 / 0.144 / 4.84 (grad-h + switch: 4.25e-2 /
 // 0.124 / 6.10: Godunov SPH has the lower pressure error and the higher density and velocity errors).
 TEST(GasDynamics, GodunovSphStrongBlast) {
     const OneThread serial;
-    const Toro& t = kToro[1];
     test::GasScheme scheme = bestScheme();
     scheme.godunov = 2;
-    const double dx = 1.0 / 400;
-    Simulation<1> sim(test::gasTube(t.left, t.right, t.xl, t.xr, 200, 200, scheme, t.walls));
-    test::runTo(sim, t.end);
-    const ExactRiemann exact(t.left, t.right, 1.4);
-    const auto e = test::gasErrors(sim, exact, -0.4, 0.4);
-    report("Godunov SPH, left blast wave", sim.particles().size(), e);
-    EXPECT_GT(e.minRho, 0);
-    EXPECT_GT(e.minP, 0);
-    const auto rho = test::profile(sim, "density");
-    const double shock = test::crossingFromRight(rho, 0.5 * (exact.rhoStarRight() + t.right.rho), 0.0, 0.45);
-    std::printf("[ measured ] Godunov SPH, left blast wave: shock at %.5f, exact %.5f\n", shock,
-                exact.rightHeadSpeed() * t.end);
-    EXPECT_NEAR(shock, exact.rightHeadSpeed() * t.end, 2 * dx);
+    expectStrongBlastShock(scheme, "Godunov SPH");
 }
 
 // The Cullen & Dehnen switch on the strong blast: its alpha rises with -d(div v)/dt ahead of the shock, and the
@@ -350,22 +355,9 @@ TEST(GasDynamics, GodunovSphStrongBlast) {
 // u / p errors 5.20e-2 / 0.161 / 7.00 (Morris & Monaghan: 4.25e-2 / 0.124 / 6.10).
 TEST(GasDynamics, CullenDehnenStrongBlast) {
     const OneThread serial;
-    const Toro& t = kToro[1];
     test::GasScheme scheme = bestScheme();
     scheme.switchForm = SwitchForm::CullenDehnen;
-    const double dx = 1.0 / 400;
-    Simulation<1> sim(test::gasTube(t.left, t.right, t.xl, t.xr, 200, 200, scheme, t.walls));
-    test::runTo(sim, t.end);
-    const ExactRiemann exact(t.left, t.right, 1.4);
-    const auto e = test::gasErrors(sim, exact, -0.4, 0.4);
-    report("Cullen & Dehnen switch, left blast wave", sim.particles().size(), e);
-    EXPECT_GT(e.minRho, 0);
-    EXPECT_GT(e.minP, 0);
-    const auto rho = test::profile(sim, "density");
-    const double shock = test::crossingFromRight(rho, 0.5 * (exact.rhoStarRight() + t.right.rho), 0.0, 0.45);
-    std::printf("[ measured ] Cullen & Dehnen switch, left blast wave: shock at %.5f, exact %.5f\n", shock,
-                exact.rightHeadSpeed() * t.end);
-    EXPECT_NEAR(shock, exact.rightHeadSpeed() * t.end, 2 * dx);
+    expectStrongBlastShock(scheme, "Cullen & Dehnen switch");
 }
 
 // scenes/sod_gradh.toml is the test's 720-particle tube: run from the scene file it gives the same errors (to the
