@@ -72,6 +72,12 @@ std::string num(double v) {
     return fmt("%.6g", v);
 }
 
+std::string relaxationLine(const sph::RelaxationReport& r) {
+    return fmt("relaxed the particles in %d iteration(s): kernel-sum error (rms of sum_j V_j W_ij - 1) %.3g -> %.3g, "
+               "largest shift %.3g h",
+               r.steps, r.initialError, r.finalError, r.largestShift);
+}
+
 // ---- built-in scenes ---------------------------------------------------------------------------------------------
 
 std::vector<fs::path> builtinDirs() {
@@ -369,6 +375,7 @@ int runScene(const Scene& scene, const RunOptions& opt) {
         progress.line(fmt("sph: %s: %zu particles, %d-D, %s, %d thread(s) -> %s", scene.name.c_str(), n, Dim,
                           std::string(integratorName(setup.integrator)).c_str(), omp_get_max_threads(),
                           h5.string().c_str()));
+    if (!opt.quiet && setup.relaxation) progress.line("sph: " + relaxationLine(*setup.relaxation));
 
     // A restarted run's first state is the checkpoint's, already in the first run's output; writing it here would
     // synchronise the derived fields and could change the adaptive step that follows (bit-identical restart).
@@ -541,6 +548,7 @@ int infoScene(const Scene& scene, const fs::path& file) {
         domain +=
             (d ? " x " : "") + ("[" + num(box.lo[d]) + ", " + num(box.hi[d]) + (box.periodic[d] ? ") periodic" : "]"));
     std::printf("domain       %s\n", domain.c_str());
+    if (setup.relaxation) std::printf("relaxation   %s\n", relaxationLine(*setup.relaxation).c_str());
     std::printf("integrator   %s", std::string(integratorName(setup.integrator)).c_str());
     if (setup.integrator == IntegratorType::AdaptiveRK)
         std::printf(" (rtol %s, atol %s)", num(setup.adaptive.rtol).c_str(), num(setup.adaptive.atol).c_str());

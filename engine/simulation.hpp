@@ -7,12 +7,14 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/box.hpp"
 #include "core/error.hpp"
 #include "core/particles.hpp"
+#include "engine/particle_relaxation.hpp"
 #include "integrators/integrator.hpp"
 #include "integrators/time_step.hpp"
 #include "kernels/kernel.hpp"
@@ -118,6 +120,8 @@ struct SimulationSetup {
     /// Plane walls with Liu & Liu's type II ghost particles (physics/mirror_walls.hpp), none by default. The ghosts
     /// exist only inside a rate evaluation: the store, the output and boundaryCount never hold them.
     MirrorWalls mirror;
+    /// What the scene's particle packing did before the run (engine/particle_relaxation.hpp); empty when none ran.
+    std::optional<RelaxationReport> relaxation;
 };
 
 /// @brief Totals over all particles (momentum components beyond Dim are zero).

@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "engine/particle_relaxation.hpp"
 #include "kernels/cubic_spline.hpp"
 
 namespace sph {
@@ -218,6 +219,7 @@ enum class Kind {
     Riemann,
     RiemannState,
     Health,
+    Relaxation,
     Box,
     FaceVelocity
 };
@@ -262,7 +264,7 @@ std::string_view stringAt(const toml::table& t, std::string_view key, std::strin
 std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
     switch (kind) {
     case Kind::Root:
-        return {"scene",  "kernel", "search",    "domain", "integrator",  "time_step",
+        return {"scene",  "kernel", "search",    "domain", "integrator",  "time_step",  "relaxation",
                 "health", "output", "particles", "passes", "verification"};
     case Kind::Scene:
         return {"name", "description", "dimension", "end_time", "max_steps"};
@@ -282,11 +284,11 @@ std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
         std::vector<std::string_view> keys{"generator", "lo", "hi"};
         const std::string_view generator = stringAt(t, "generator", "lattice");
         if (generator == "random")
-            keys.insert(keys.end(), {"count", "seed"});
+            keys.insert(keys.end(), {"count", "seed", "relax"});
         else if (generator == "container")
             keys.insert(keys.end(), {"spacing", "layers", "walls", "face_velocity", "slip"});
         else
-            keys.insert(keys.end(), {"boxes", "spacing", "offset", "jitter", "seed", "hydrostatic"});
+            keys.insert(keys.end(), {"boxes", "spacing", "offset", "jitter", "seed", "hydrostatic", "relax"});
         keys.insert(keys.end(), {"density", "mass", "velocity", "velocity_perturbation", "velocity_field",
                                  "internal_energy", "pressure", "energy_deposit", "smoothing_length",
                                  "smoothing_length_factor", "boundary"});
@@ -349,6 +351,8 @@ std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
         return {"left", "right", "x0", "gamma"};
     case Kind::RiemannState:
         return {"density", "velocity", "pressure"};
+    case Kind::Relaxation:
+        return {"steps", "coefficient", "tolerance"};
     case Kind::Health:
         return {"energy_jump", "dt_collapse", "fail_on_wall_crossing", "neighbour_explosion", "neighbour_collapse"};
     case Kind::Box:
@@ -376,6 +380,7 @@ std::optional<Kind> childKind(Kind parent, std::string_view key, bool* array = n
         if (key == "output") return Kind::Output;
         if (key == "verification") return Kind::Verification;
         if (key == "health") return Kind::Health;
+        if (key == "relaxation") return Kind::Relaxation;
         if (key == "particles" || key == "passes") {
             if (array) *array = true;
             return key == "particles" ? Kind::Particles : Kind::Pass;
@@ -615,6 +620,7 @@ struct Block {
     std::optional<Container> container;
     std::vector<std::pair<std::vector<double>, std::vector<double>>> boxes; // lattice: a union of boxes (lo, hi)
     bool hydrostatic = false; // lattice: the density of a fluid at rest under the momentum pass's gravity
+    bool relax = false;       // packed by the [relaxation] before the fields are set (engine/particle_relaxation.hpp)
     std::vector<double> lo, hi;
     double spacing = 0;
     double offset = 0.5;
@@ -647,6 +653,7 @@ struct Spec {
     AdaptiveSettings adaptive;
     TimeStepPolicy timestep;
     HealthChecks health;
+    RelaxationSettings relaxation;
     std::vector<Pass> passes;
     std::optional<double> idealGamma; // gamma of the first ideal-gas equation_of_state pass
     std::optional<EquationOfState> firstEos;
@@ -793,6 +800,23 @@ void parseTimeStep(const toml::table& root, Spec& s) {
     nonNegative(r, "dt_min", ts.dtMin);
     ts.dtMax = r.number("dt_max", kInf);
     r.check("dt_max", ts.dtMax > ts.dtMin, "must exceed time_step.dt_min = " + formatNumber(ts.dtMin));
+}
+
+void parseRelaxation(const toml::table& root, Spec& s) {
+    const toml::node* n = root.get("relaxation");
+    if (!n) return;
+    if (!n->as_table())
+        throw InvalidArgument("relaxation = " + formatNode(*n) + ": expected a table, got " + typeName(*n));
+    Reader r(*n->as_table(), "relaxation", Kind::Relaxation);
+    RelaxationSettings& x = s.relaxation;
+    const std::int64_t steps = r.integer("steps", x.steps);
+    r.check("steps", steps >= 1 && steps <= 1000000, "must be in [1, 1000000] (the most iterations)");
+    x.steps = static_cast<int>(steps);
+    x.coefficient = r.number("coefficient", x.coefficient);
+    r.check("coefficient", x.coefficient > 0 && x.coefficient <= 0.5,
+            "must be in (0, 0.5]: the shift per iteration, in units of h^2 grad C");
+    x.tolerance = r.number("tolerance", x.tolerance);
+    nonNegative(r, "tolerance", x.tolerance);
 }
 
 void parseHealth(const toml::table& root, Spec& s) {
@@ -1398,6 +1422,9 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
         r.check("boundary", b.wall != BoundaryKind::None, "a container is made of wall particles: dynamic, dummy or repulsive (or mirror: ghost particles)");
     r.check("slip", !r.has("slip"), "is for boundary = \"mirror\" (dummy walls take slip from the wall_pressure pass)");
     b.boundary = b.wall == BoundaryKind::Dynamic || b.wall == BoundaryKind::Dummy;
+    b.relax = r.optBoolean("relax").value_or(false);
+    r.check("relax", !b.relax || (!b.boundary && b.wall == BoundaryKind::None),
+            "is for fluid blocks: the wall particles stay where the generator puts them");
     b.hydrostatic = r.optBoolean("hydrostatic").value_or(false);
     if (b.hydrostatic) {
         r.check("hydrostatic", !b.boundary && b.wall == BoundaryKind::None, "is for fluid blocks, not walls");
@@ -1704,6 +1731,7 @@ Spec parseSpec(const toml::table& root, std::string_view defaultName) {
     parseIntegrator(root, s);
     parseTimeStep(root, s);
     parseHealth(root, s);
+    parseRelaxation(root, s);
     parseOutput(root, s);
     parsePasses(root, s); // before the particles: a pressure is converted with the ideal-gas gamma
     parseBlocks(root, s);
@@ -1804,7 +1832,7 @@ struct Hydrostatic {
 
 template <int Dim>
 void generate(const Block& b, std::size_t blockIndex, Particles<Dim>& p, std::size_t first, bool energy,
-              const std::array<double, 3>& gravity, const std::optional<EquationOfState>& eos) {
+              const std::array<double, 3>& gravity, const std::optional<EquationOfState>& eos, bool place = true) {
     SplitMix64 rng{b.seed ^ (0xD1B54A32D192ED03ull * (blockIndex + 1))};
     auto x = p.positions();
     auto v = p.vector(field::velocity);
@@ -1824,7 +1852,7 @@ void generate(const Block& b, std::size_t blockIndex, Particles<Dim>& p, std::si
             hs.top = std::min(hs.top, gc);
         }
     }
-    if (!b.random) { // the kept lattice points, in order, straight into the store
+    if (!b.random && place) { // the kept lattice points, in order, straight into the store
         std::size_t i = first;
         forLattice(b, Dim, [&](const double* q) {
             for (int d = 0; d < Dim; ++d)
@@ -1836,6 +1864,7 @@ void generate(const Block& b, std::size_t blockIndex, Particles<Dim>& p, std::si
         const std::size_t i = first + static_cast<std::size_t>(q);
         for (int d = 0; d < Dim; ++d) {
             const auto dd = static_cast<std::size_t>(d);
+            if (!place) break; // the fields only, at the positions already there (after a relaxation)
             if (b.random)
                 x[d][i] = b.lo[dd] + rng.uniform() * (b.hi[dd] - b.lo[dd]);
             else if (b.jitter > 0)
@@ -2167,6 +2196,23 @@ SimulationSetup<Dim> buildSetup(const Scene& scene) {
                 }
         }
         first += static_cast<std::size_t>(b.total);
+    }
+    // Packing: the relaxed blocks move (the others count in the kernel sum), then their fields are set again at the
+    // new positions (a velocity field, the hydrostatic density).
+    std::vector<char> movable(total, 0);
+    first = 0;
+    for (const std::size_t k : blockOrder) {
+        if (spec.blocks[k].relax)
+            std::fill_n(movable.begin() + static_cast<std::ptrdiff_t>(first), spec.blocks[k].total, char(1));
+        first += static_cast<std::size_t>(spec.blocks[k].total);
+    }
+    if (std::ranges::find(movable, char(1)) != movable.end()) {
+        setup.relaxation = relaxParticles<Dim>(p, movable, setup.box, spec.kernel, spec.hsym, spec.relaxation);
+        first = 0;
+        for (const std::size_t k : blockOrder) {
+            if (spec.blocks[k].relax) generate<Dim>(spec.blocks[k], k, p, first, energy, spec.gravity, spec.firstEos, false);
+            first += static_cast<std::size_t>(spec.blocks[k].total);
+        }
     }
     setup.particles = std::move(p);
     return setup;
