@@ -17,7 +17,8 @@
 /// fluid neighbour, so no pair's pressure term p_f/rho_f^2 + p_w/rho_w^2 is negative. (Above a free surface the
 /// hydrostatic term extrapolates a suction that holds the fluid to the wall and drives a circulation along it; a thin
 /// film under tension would stick to the wall and be drawn into it.) A fluid at rest has p_f >= 0: unchanged. The
-/// equation of state must be Tait (with `tension`, a tension beyond -0.99 B, where rho_w would vanish, is held there).
+/// equation of state must be Tait (with `tension`, a tension beyond -0.99 B, where rho_w would vanish, is held there);
+/// with EDAC in place of an equation of state the scene gives it the linear law of EDAC's c0 (gamma = 1, rho0 the fluid's).
 /// Run it after the equation of state and before the momentum pass. The fluid's own pressure, density and velocity are
 /// untouched, so the pass cannot change a flow far from walls.
 #include <array>

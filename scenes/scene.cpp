@@ -1630,10 +1630,21 @@ void completePasses(Spec& s) {
     for (std::size_t k = 0; k < s.passes.size(); ++k) {
         const std::string path = joinIndex("passes", k);
         if (auto* w = std::get_if<WallPressure>(&s.passes[k])) {
-            if (!s.firstEos || s.firstEos->type != EosType::Tait)
+            const auto edac = std::ranges::find_if(s.passes, [](const Pass& q) { return std::holds_alternative<Edac>(q); });
+            if (edac != s.passes.end() && !s.firstEos) {
+                // EDAC evolves the fluid's pressure; the wall's density is that of the linear law EDAC's pressure
+                // stands for, rho_w = rho0 (1 + p_w / (rho0 c0^2)) (Ramachandran & Puri 2019, Adami et al. 2012 with
+                // gamma = 1), rho0 the fluid's density at rest.
+                const auto fluid = std::ranges::find_if(s.blocks, [](const Block& b) { return b.wall == BoundaryKind::None; });
+                w->eos = EquationOfState{EosType::Tait, 1.0, fluid != s.blocks.end() ? fluid->density : 1.0,
+                                         std::get<Edac>(*edac).c0};
+            } else if (!s.firstEos || s.firstEos->type != EosType::Tait) {
                 throw InvalidArgument(path + " (wall_pressure): the wall density inverts the Tait equation of state; "
-                                             "put an equation_of_state pass with eos = \"tait\" before it");
-            w->eos = *s.firstEos;
+                                             "put an equation_of_state pass with eos = \"tait\" before it (or an "
+                                             "edac pass, whose c0 it then uses with gamma = 1)");
+            } else {
+                w->eos = *s.firstEos;
+            }
             w->gravity = s.gravity;
             if (!has(BoundaryKind::Dummy))
                 throw InvalidArgument(path + " (wall_pressure): no particle block has boundary = \"dummy\" (or is a "

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -164,20 +165,16 @@ walls = ["x_lo", "x_hi", "y_lo"]
     EXPECT_EQ(corner, 4u); // 2 x 2 layers (the default cubic spline, h = dx: ceil(2 h / dx) = 2)
 }
 
-TEST(LidDrivenCavity, Re100CentrelinesMatchGhia) {
-    // cavity_re100.toml at 25 x 25 fluid particles (dx = 0.04; the scene ships 50 x 50): the transport-velocity
-    // formulation, summation density, Tait c0 = 10 U, Morris viscosity, dummy no-slip walls. From rest the
-    // centreline error falls to ~1.5 % by t = 5 and then fluctuates between 1.3 and 2.3 % from one snapshot to the
-    // next (the weakly compressible pressure noise): the profiles are averaged over t = 6 ... 10 every 0.5 (9
-    // samples; Ghia's solution is steady). L2 = sqrt(mean over Ghia's 15 + 15 interior points of
-    // (u_sph - u_ghia)^2) / U. Measured: L2 0.92 % (u 1.00 %, v 0.84 %); 1.33 % at 40 x 40 and 1.08 % at 50 x 50
-    // (averaged every 1.0: the error no longer falls with dx at this noise, README.md, Lid-driven cavity). The bound
-    // is the target, 2 %. Cost: 11 300 steps, 16 s of CPU on 2 threads.
+// Runs a Re = 100 cavity scene at 25 x 25 fluid particles (dx = 0.04; the scenes ship 50 x 50) and returns the L2
+// error of its centreline profiles, averaged over t = 6 ... 10 every 0.5 (9 samples; Ghia's solution is steady),
+// against Ghia's: sqrt(mean over the 15 + 15 interior points of (u_sph - u_ghia)^2) / U. `crossings` gets the wall
+// guard's count.
+double cavityError(const char* scene, std::int64_t& crossings) {
     const std::vector<std::string> sets{"particles.0.spacing=0.04", "particles.1.spacing=0.04"};
-    Simulation<2> sim(buildSetup<2>(loadScene(sourcePath("scenes", "cavity_re100.toml"), sets)));
+    Simulation<2> sim(buildSetup<2>(loadScene(sourcePath("scenes", scene), sets)));
     const GhiaLine u = ghia("u", "re100"), v = ghia("v", "re100");
-    ASSERT_EQ(u.coord.size(), 15u);
-    ASSERT_EQ(v.coord.size(), 15u);
+    EXPECT_EQ(u.coord.size(), 15u);
+    EXPECT_EQ(v.coord.size(), 15u);
     std::vector<double> uMean(u.coord.size(), 0.0), vMean(v.coord.size(), 0.0);
     constexpr int kSamples = 9;
     for (int s = 0; s < kSamples; ++s) {
@@ -194,9 +191,35 @@ TEST(LidDrivenCavity, Re100CentrelinesMatchGhia) {
         sumU += (uMean[k] - u.value[k]) * (uMean[k] - u.value[k]);
     for (std::size_t k = 0; k < v.coord.size(); ++k)
         sumV += (vMean[k] - v.value[k]) * (vMean[k] - v.value[k]);
-    const double l2U = std::sqrt(sumU / 15), l2V = std::sqrt(sumV / 15), l2 = std::sqrt((sumU + sumV) / 30);
-    std::printf("cavity Re 100, 25 x 25, t = 6..10: L2 %.4f (u %.4f, v %.4f), %lld wall crossings\n", l2, l2U, l2V,
-                static_cast<long long>(sim.wallCrossings()));
-    EXPECT_LT(l2, 0.02);
-    EXPECT_EQ(sim.wallCrossings(), 0); // measured 0 (plain WCSPH with delta-SPH at 40 x 40: 133)
+    const double l2 = std::sqrt((sumU + sumV) / 30);
+    crossings = sim.wallCrossings();
+    std::printf("%s, 25 x 25, t = 6..10: L2 %.4f (u %.4f, v %.4f), %lld wall crossings\n", scene, l2,
+                std::sqrt(sumU / 15), std::sqrt(sumV / 15), static_cast<long long>(crossings));
+    return l2;
+}
+
+TEST(LidDrivenCavity, Re100CentrelinesMatchGhia) {
+    // cavity_re100.toml at 25 x 25 fluid particles (dx = 0.04; the scene ships 50 x 50): the transport-velocity
+    // formulation, summation density, Tait c0 = 10 U, Morris viscosity, dummy no-slip walls. From rest the
+    // centreline error falls to ~1.5 % by t = 5 and then fluctuates between 1.3 and 2.3 % from one snapshot to the
+    // next (the weakly compressible pressure noise): the profiles are averaged over t = 6 ... 10 every 0.5 (9
+    // samples; Ghia's solution is steady). L2 = sqrt(mean over Ghia's 15 + 15 interior points of
+    // (u_sph - u_ghia)^2) / U. Measured: L2 0.92 % (u 1.00 %, v 0.84 %); 1.33 % at 40 x 40 and 1.08 % at 50 x 50
+    // (averaged every 1.0: the error no longer falls with dx at this noise, README.md, Lid-driven cavity). The bound
+    // is the target, 2 %. Cost: 11 300 steps, 16 s of CPU on 2 threads.
+    std::int64_t crossings = 0;
+    EXPECT_LT(cavityError("cavity_re100.toml", crossings), 0.02);
+    EXPECT_EQ(crossings, 0); // measured 0 (plain WCSPH with delta-SPH at 40 x 40: 133)
+}
+
+TEST(LidDrivenCavity, Re100EdacCentrelinesMatchGhia) {
+    // cavity_re100_edac.toml: the same with EDAC's pressure (Ramachandran & Puri 2019) in place of the Tait equation
+    // of state, the walls' pressure extrapolated from it (wall_pressure after edac). Measured at 25 x 25: L2 2.37 %
+    // with this average (every 0.5), 1.68 % with tools/cavity_ghia.py's (every 1.0 from t = 6): EDAC's pressure is
+    // noisier here than Tait's (0.92 %), and at this resolution it does not meet the 2 % by a margin, so the bound is
+    // 3 %: what it checks is that EDAC works with dummy walls (a wall pressure that did not hold the fluid, or an
+    // EDAC pressure the walls did not see, leaves the lid's vortex far off: > 10 %). No crossings.
+    std::int64_t crossings = 0;
+    EXPECT_LT(cavityError("cavity_re100_edac.toml", crossings), 0.03);
+    EXPECT_EQ(crossings, 0);
 }
