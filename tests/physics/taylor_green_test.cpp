@@ -171,3 +171,40 @@ smoothing_length_factor = 1.0
     std::get<ParticleShifting>(bad.passes.back()).speed = 0;
     EXPECT_THROW(Simulation<2>{std::move(bad)}, InvalidArgument);
 }
+
+namespace {
+
+// A Taylor-Green scene file at n x n, run to t = end; the errors as above.
+Errors runScene(const char* scene, int n, double end, std::vector<std::string> sets = {}) {
+    sets.push_back("particles.0.spacing=" + std::to_string(1.0 / n));
+    Simulation<2> sim(buildSetup<2>(loadScene(std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / scene, sets)));
+    const double e0 = kineticEnergy(sim.particles());
+    while (sim.time() < end - 1e-12)
+        sim.step(end - sim.time());
+    return errorsAt(sim, e0);
+}
+
+} // namespace
+
+TEST(TaylorGreen, TransportVelocityFollowsTheDecayFromARelaxedStartNotFromALattice) {
+    // The transport velocity (taylor_green_tvf.toml) at 25^2 to t = 0.5. From the lattice the flow stretches the
+    // arrangement at the hyperbolic points and breaks it down by t ~ 0.1 (README, Accurate water: an independent
+    // replica of PySPH's equations does the same); from a 0.2 dx jitter relaxed before the run ([relaxation],
+    // engine/particle_relaxation.hpp) it follows the decay. Measured: lattice energy error 0.53, L1 0.25; relaxed
+    // 0.176 and 0.099. With the corrected gradient and h = 1.5 dx as well (taylor_green_tvf_kgc.toml): 0.022 and
+    // 0.033 (0.0098 and 0.012 at 50^2). Bounds: the lattice's breakdown halfway to the relaxed values, the relaxed
+    // runs' measured values with a 30 % margin (as above).
+    const Errors lattice = runScene("taylor_green_tvf.toml", 25, 0.5);
+    const Errors relaxed =
+        runScene("taylor_green_tvf.toml", 25, 0.5, {"particles.0.jitter=0.2", "particles.0.relax=true"});
+    const Errors corrected = runScene("taylor_green_tvf_kgc.toml", 25, 0.5);
+    std::printf("t = 0.5, 25^2: lattice energy error %.3f, L1 %.3f; relaxed %.3f, %.3f; relaxed + corrected "
+                "gradient, h = 1.5 dx: %.4f, %.4f\n",
+                lattice.energy, lattice.l1, relaxed.energy, relaxed.l1, corrected.energy, corrected.l1);
+    EXPECT_GT(lattice.energy, 0.35);
+    EXPECT_GT(lattice.l1, 0.17);
+    EXPECT_LT(relaxed.energy, 0.176 * 1.3);
+    EXPECT_LT(relaxed.l1, 0.099 * 1.3);
+    EXPECT_LT(corrected.energy, 0.022 * 1.3);
+    EXPECT_LT(corrected.l1, 0.033 * 1.3);
+}
