@@ -84,12 +84,16 @@ SimulationSetup<2> setupAt(int n, bool shifting) {
     return setup;
 }
 
-Errors run(int n, bool shifting, double end = 1.0) {
-    Simulation<2> sim(setupAt(n, shifting));
+Errors runTo(SimulationSetup<2> setup, double end) {
+    Simulation<2> sim(std::move(setup));
     const double e0 = kineticEnergy(sim.particles());
     while (sim.time() < end - 1e-12)
         sim.step(end - sim.time());
     return errorsAt(sim, e0);
+}
+
+Errors run(int n, bool shifting, double end = 1.0) {
+    return runTo(setupAt(n, shifting), end);
 }
 
 } // namespace
@@ -177,11 +181,7 @@ namespace {
 // A Taylor-Green scene file at n x n, run to t = end; the errors as above.
 Errors runScene(const char* scene, int n, double end, std::vector<std::string> sets = {}) {
     sets.push_back("particles.0.spacing=" + std::to_string(1.0 / n));
-    Simulation<2> sim(buildSetup<2>(loadScene(std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / scene, sets)));
-    const double e0 = kineticEnergy(sim.particles());
-    while (sim.time() < end - 1e-12)
-        sim.step(end - sim.time());
-    return errorsAt(sim, e0);
+    return runTo(buildSetup<2>(loadScene(std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / scene, sets)), end);
 }
 
 } // namespace
