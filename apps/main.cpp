@@ -296,6 +296,12 @@ int runScene(const Scene& scene, const RunOptions& opt) {
         h5.replace_filename(h5.stem().string() + "_from_step_" + std::to_string(sim->stepCount()) +
                             h5.extension().string());
     const fs::path checkpointFile = opt.out / kCheckpointFile;
+    // Ctrl-C (SIGINT) or SIGTERM: finish the step under way, write the state reached (attribute interrupted = 1),
+    // print the summary and exit 130, so nothing computed is lost. Installed before the output file is created, so
+    // that a signal while it or the initial snapshot is written is not fatal either (the run then stops at step 0).
+    g_stop = 0;
+    std::signal(SIGINT, onStopSignal);
+    std::signal(SIGTERM, onStopSignal);
     std::optional<SnapshotWriter<Dim, double>> writer;
     try {
         RunInfo info{scene.name, std::string(kernelName(setup.kernel)), {}, {}};
@@ -387,11 +393,6 @@ int runScene(const Scene& scene, const RunOptions& opt) {
         }
     }
     double dt = 0;
-    // Ctrl-C (SIGINT) or SIGTERM: finish the step under way, write the state reached (attribute interrupted = 1),
-    // print the summary and exit 130, so nothing computed is lost.
-    g_stop = 0;
-    std::signal(SIGINT, onStopSignal);
-    std::signal(SIGTERM, onStopSignal);
     bool interrupted = false;
     while (true) {
         const double t = sim->time();

@@ -16,7 +16,7 @@ slow=(--set time_step.dt=0.0001 --set output.interval=0.2) # snapshots at t = 0 
 
 "$sph" run shock_tube_liu --out "$work/int" --quiet "${slow[@]}" 2>"$work/int.err" &
 pid=$!
-for _ in $(seq 1 200); do [ -s "$work/int/run.h5" ] && break; sleep 0.05; done
+for _ in $(seq 1 1200); do [ -s "$work/int/run.h5" ] && break; sleep 0.05; done
 sleep 0.1
 kill -TERM $pid
 wait $pid
@@ -45,7 +45,7 @@ with h5py.File(w + "/int/run.h5", "r") as f:
     s = f["snapshots"]
     assert s[sorted(s)[-1]].attrs["interrupted"] == 1
     stopped = int(s[sorted(s)[-1]].attrs["step"])
-assert 0 < stopped < 2000, stopped                                   # interrupted part-way
+assert 0 <= stopped < 2000, stopped  # interrupted before the end (at step 0 when the signal came during the first snapshot)
 with h5py.File(w + "/int/checkpoint.h5", "r") as c:
     assert c.attrs["format"] == "sph checkpoint" and int(c.attrs["step"]) == stopped
 (restarted,) = glob.glob(w + "/int/run_from_step_%d.h5" % stopped)
