@@ -7,6 +7,8 @@
 // rule (adaptive mode, C_cfl = 0.3). The initial density is hydrostatic, so the column starts in equilibrium with
 // the walls and collapses only sideways.
 #include <fstream>
+#include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -81,6 +83,45 @@ inline SimulationSetup<3> damBreak3d(std::size_t fluidCount, KernelType kernel =
     s.timestep.dt = 0.3 * 1.3 * dx / c0;
     if (geometry) *geometry = {a, dx, fluid.size(), wall.size()};
     return s;
+}
+
+/// @brief The dam break after two steps of its simulation, with a stored full neighbour list of it: the state on which
+/// the pass benchmarks time their parts (pass_bench.cpp, step_bench.cpp).
+struct DamBed {
+    Particles<3> p{0};
+    Box<3> box = Box<3>::unbounded();
+    NeighbourList list;
+    AlignedVector<double> radius;
+    std::size_t fluid = 0;
+    ContinuityDensity continuity;
+    Momentum momentum;
+    KernelType kernel = KernelType::WendlandC2;
+};
+
+/// @brief damBreak3d(n) stepped twice and its list built (sorted cells, Wendland C2's support 2h), once per size for the
+/// whole process.
+inline DamBed& steppedDamBed(std::size_t n) {
+    static std::map<std::size_t, std::unique_ptr<DamBed>> beds;
+    auto& b = beds[n];
+    if (b) return *b;
+    b = std::make_unique<DamBed>();
+    auto setup = damBreak3d(n);
+    b->box = setup.box;
+    b->fluid = setup.particles.size() - setup.boundaryCount;
+    b->continuity = std::get<ContinuityDensity>(setup.passes[0]);
+    b->momentum = std::get<Momentum>(setup.passes[2]);
+    b->kernel = setup.kernel;
+    Simulation<3> sim(std::move(setup));
+    for (int k = 0; k < 2; ++k)
+        sim.step();
+    b->p = sim.particles();
+    b->radius.assign(b->p.size(), 0.0);
+    for (std::size_t i = 0; i < b->p.size(); ++i)
+        b->radius[i] = 2.0 * b->p.data(field::smoothing_length)[i]; // Wendland C2: support 2h
+    NeighbourSearch<3> search(SearchType::SortedCells);
+    search.build(PointSet<3, double>::of(b->p, b->radius), b->box);
+    search.neighbours(b->list, ListKind::Full);
+    return *b;
 }
 
 /// @brief The peak resident set of this process so far (VmHWM of /proc/self/status), in bytes; 0 if unreadable.

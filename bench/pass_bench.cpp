@@ -143,49 +143,13 @@ BENCHMARK(BM_Pass_StressMomentumCorrected)->Apply(passSizes);
 #include "bench/float_walk.hpp"
 #include "physics/continuity_momentum.hpp"
 
-#include <map>
-#include <memory>
-
 namespace {
 
-struct DamBed {
-    Particles<3> p{0};
-    Box<3> box = Box<3>::unbounded();
-    NeighbourList list;
-    AlignedVector<double> radius;
-    std::size_t fluid = 0;
-    ContinuityDensity continuity;
-    Momentum momentum;
-    KernelType kernel = KernelType::WendlandC2;
-};
-
-DamBed& damBed(std::size_t n) {
-    static std::map<std::size_t, std::unique_ptr<DamBed>> beds;
-    auto& b = beds[n];
-    if (b) return *b;
-    b = std::make_unique<DamBed>();
-    auto setup = bench::damBreak3d(n);
-    b->box = setup.box;
-    b->fluid = setup.particles.size() - setup.boundaryCount;
-    b->continuity = std::get<ContinuityDensity>(setup.passes[0]);
-    b->momentum = std::get<Momentum>(setup.passes[2]);
-    b->kernel = setup.kernel;
-    Simulation<3> sim(std::move(setup));
-    for (int k = 0; k < 2; ++k)
-        sim.step();
-    b->p = sim.particles();
-    b->radius.assign(b->p.size(), 0.0);
-    for (std::size_t i = 0; i < b->p.size(); ++i)
-        b->radius[i] = 2.0 * b->p.data(field::smoothing_length)[i]; // Wendland C2: support 2h
-    NeighbourSearch<3> search(SearchType::SortedCells);
-    search.build(PointSet<3, double>::of(b->p, b->radius), b->box);
-    search.neighbours(b->list, ListKind::Full);
-    return *b;
-}
+using bench::DamBed;
 
 template <class F>
 void timeDamPart(benchmark::State& state, F&& part) {
-    DamBed& b = damBed(static_cast<std::size_t>(state.range(0)));
+    DamBed& b = bench::steppedDamBed(static_cast<std::size_t>(state.range(0)));
     part(b); // warm-up
     for (auto _ : state)
         part(b);
@@ -222,7 +186,7 @@ void BM_DamBreak3D_ContinuityMomentum(benchmark::State& s) {
 
 // The fast row kernel in float (16 lanes): the same loop over the same list, on float copies of the fields.
 void BM_DamBreak3D_ContinuityMomentumFloat(benchmark::State& s) {
-    DamBed& b = damBed(static_cast<std::size_t>(s.range(0)));
+    DamBed& b = bench::steppedDamBed(static_cast<std::size_t>(s.range(0)));
     bench::FloatContinuityMomentum walk(b.p, b.momentum);
     walk.run(b.list, b.p.size());
     for (auto _ : s)

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <map>
 #include <memory>
 #include <random>
 #include <string>
@@ -188,39 +187,7 @@ void BM_Step_DamBreak3D(benchmark::State& state) {
 // issue's measure of it: fluid-pair-interactions/s, the ordered pairs of the fluid rows (each once for both passes)
 // per second. Double: the engine's own call (runContinuityAndMomentum: whatever rows it computes, wall rows included
 // where it computes them). Float: the fast row kernel over the fluid rows of float copies of the fields.
-struct DamState {
-    Particles<3> p{0};
-    Box<3> box = Box<3>::unbounded();
-    NeighbourList list;
-    std::size_t fluid = 0;
-    ContinuityDensity continuity;
-    Momentum momentum;
-};
-
-const DamState& damState(std::size_t n) {
-    static std::map<std::size_t, std::unique_ptr<DamState>> states;
-    auto& s = states[n];
-    if (s) return *s;
-    s = std::make_unique<DamState>();
-    auto setup = bench::damBreak3d(n);
-    s->box = setup.box;
-    s->fluid = setup.particles.size() - setup.boundaryCount;
-    s->continuity = std::get<ContinuityDensity>(setup.passes[0]);
-    s->momentum = std::get<Momentum>(setup.passes[2]);
-    Simulation<3> sim(std::move(setup));
-    for (int k = 0; k < 2; ++k)
-        sim.step();
-    s->p = sim.particles();
-    AlignedVector<double> radius(s->p.size());
-    for (std::size_t i = 0; i < s->p.size(); ++i)
-        radius[i] = 2.0 * s->p.data(field::smoothing_length)[i]; // Wendland C2: support 2h
-    NeighbourSearch<3> search(SearchType::SortedCells);
-    search.build(PointSet<3, double>::of(s->p, radius), s->box);
-    search.neighbours(s->list, ListKind::Full);
-    return *s;
-}
-
-void fluidPairCounters(benchmark::State& state, const DamState& s) {
+void fluidPairCounters(benchmark::State& state, const bench::DamBed& s) {
     const double fluidPairs = double(s.list.offsets[s.fluid] - s.list.offsets[0]);
     state.counters["fluid-pair-interactions/s"] =
         benchmark::Counter(fluidPairs * double(state.iterations()), benchmark::Counter::kIsRate);
@@ -229,9 +196,9 @@ void fluidPairCounters(benchmark::State& state, const DamState& s) {
 }
 
 void BM_DamBreak3D_ContinuityMomentumFluid(benchmark::State& state) {
-    const DamState& s = damState(static_cast<std::size_t>(state.range(0)));
+    const bench::DamBed& s = bench::steppedDamBed(static_cast<std::size_t>(state.range(0)));
     Particles<3> p = s.p; // the rates are written into a copy
-    const PassContext<3, double> ctx{p, s.list, s.box, KernelType::WendlandC2, HSymmetrisation::ArithmeticMean, s.fluid};
+    const PassContext<3, double> ctx{p, s.list, s.box, s.kernel, HSymmetrisation::ArithmeticMean, s.fluid};
     runContinuityAndMomentum(s.continuity, s.momentum, ctx); // warm-up
     for (auto _ : state)
         runContinuityAndMomentum(s.continuity, s.momentum, ctx);
@@ -239,7 +206,7 @@ void BM_DamBreak3D_ContinuityMomentumFluid(benchmark::State& state) {
 }
 
 void BM_DamBreak3D_ContinuityMomentumFluidFloat(benchmark::State& state) {
-    const DamState& s = damState(static_cast<std::size_t>(state.range(0)));
+    const bench::DamBed& s = bench::steppedDamBed(static_cast<std::size_t>(state.range(0)));
     bench::FloatContinuityMomentum walk(s.p, s.momentum);
     walk.run(s.list, s.fluid);
     for (auto _ : state)

@@ -215,11 +215,12 @@ TEST(LidDrivenCavity, Re100CentrelinesMatchGhia) {
 TEST(LidDrivenCavity, Re100EdacCentrelinesMatchGhia) {
     // cavity_re100_edac.toml: the same with EDAC's pressure (Ramachandran & Puri 2019) in place of the Tait equation
     // of state, the walls' pressure extrapolated from it (wall_pressure after edac). Measured at 25 x 25: L2 2.37 %
-    // with this average (every 0.5), 1.68 % with tools/cavity_ghia.py's (every 1.0 from t = 6): EDAC's pressure is
-    // noisier here than Tait's (0.92 %), and at this resolution it does not meet the 2 % by a margin, so the bound is
-    // 3 %: what it checks is that EDAC works with dummy walls (a wall pressure that did not hold the fluid, or an
-    // EDAC pressure the walls did not see, leaves the lid's vortex far off: > 10 %). No crossings.
+    // with this average (every 0.5), 1.68 % with tools/cavity_ghia.py's (every 1.0 from t = 6; 1.73 % at 40 x 40,
+    // 1.59 % at 50 x 50). EDAC does not meet the 2 % with this average (the Tait scene above does); the bound
+    // is the measured value with the 30 % margin of the project's other measured bounds (TaylorGreen.*). What it
+    // guards is that EDAC works with dummy walls: a wall pressure that did not hold the fluid, or an EDAC pressure the
+    // walls did not see, leaves the lid's vortex far off (> 10 %). No crossings.
     std::int64_t crossings = 0;
-    EXPECT_LT(cavityError("cavity_re100_edac.toml", crossings), 0.03);
+    EXPECT_LT(cavityError("cavity_re100_edac.toml", crossings), 0.0237 * 1.3);
     EXPECT_EQ(crossings, 0);
 }
