@@ -33,6 +33,14 @@ public:
             a_.g[d] = float(momentum.bodyForce[d]);
         }
         a_.h = h_.data(), a_.m = m_.data(), a_.rho = rho_.data(), a_.c = c_.data(), a_.q = q_.data();
+        packed_.assign(8 * n_, 0.0f); // x, v, rho, c of each particle in 32 bytes, as the double pass packs 64
+        for (std::size_t i = 0; i < n_; ++i) {
+            float* r = packed_.data() + 8 * i;
+            for (std::size_t d = 0; d < 3; ++d)
+                r[d] = x_[d][i], r[3 + d] = v_[d][i];
+            r[6] = rho_[i], r[7] = c_[i];
+        }
+        a_.packed = packed_.data();
         a_.uniformH = a_.uniformMass = true; // one h, one mass, as in the double run
         a_.drho = drho_.data();
         a_.av = true;
@@ -53,6 +61,9 @@ public:
         }
     }
 
+    const AlignedVector<float>& densityRate() const { return drho_; }
+    const AlignedVector<float>& acceleration(int d) const { return acc_[static_cast<std::size_t>(d)]; }
+
 private:
     AlignedVector<float> toFloat(const double* x) const {
         AlignedVector<float> f(n_);
@@ -63,7 +74,7 @@ private:
 
     std::size_t n_;
     std::array<AlignedVector<float>, 3> x_, v_, acc_;
-    AlignedVector<float> h_, m_, rho_, c_, q_, drho_;
+    AlignedVector<float> h_, m_, rho_, c_, q_, drho_, packed_;
     ContinuityMomentumArgs<3, float> a_;
     ContinuityMomentumRow<3, float> row_ = nullptr;
 };

@@ -18,7 +18,7 @@
 ///   at run time); without FMA contraction both give the same bits, and the rows do not depend on the thread count.
 ///   In double on AVX-512 the neighbours' x, v, rho and c come from one packed array of 64 bytes per particle (filled
 ///   before the walk): eight aligned loads and an 8 x 8 transpose instead of eight gathers (the same values, so the
-///   same bits).
+///   same bits); the remaining per-neighbour values (p/rho^2, and h or m where they vary) by scalar loads.
 /// Both compute only the moving particles' rows (PassContext::movingCount, Rows::Moving): the density rate and the
 /// acceleration of a fixed wall particle are never integrated (its row is left as it was; the walls stay neighbours).
 #include <array>
@@ -39,8 +39,9 @@ struct ContinuityMomentumArgs {
     std::array<const Real*, Dim> x, v;
     const Real *h, *m, *rho, *c;    // c is read only with artificial viscosity
     const Real* q;                  // pressure factor: p / rho^2 (symmetric form) or p (average form)
-    // The neighbours' x, v, rho, c packed per particle (8 Reals, 64 bytes: x[0..Dim), v[0..Dim), rho, c), for the
-    // AVX-512 double kernel: 8 aligned loads and a transpose replace 2 Dim + 2 gathers (nullptr: the gathers).
+    // The neighbours' x, v, rho, c packed per particle (8 Reals, 64 bytes in double, 32 in float: x[0..Dim),
+    // v[0..Dim), rho, c), for the AVX-512 kernels: aligned loads and a transpose replace 2 Dim + 2 gathers (nullptr:
+    // the gathers). The engine fills it in double (fastArgs); the float benchmark walk fills its own.
     const Real* packed = nullptr;
     Real* drho;                     // density_rate
     std::array<Real*, Dim> acc;     // acceleration

@@ -7,6 +7,8 @@
 //     one mass, with varying h and mass (other code paths), and with a periodic axis (minimum image);
 //   - the fast kernel gives the same bits on AVX-512 and on the portable path, for 1 and 2 threads, and with the rows
 //     taken straight from the sorted-cell search instead of a stored list;
+//   - the float kernel of the benchmarks (bench/float_walk.hpp: packed 32-byte records on AVX-512) gives the same bits
+//     as the portable float path and agrees with double within the rounding of float inputs and sums;
 //   - the engine runs the fused loop for continuity, equation of state, momentum, and the state after a few steps
 //     agrees with separate loops (fusePasses = false) to round-off.
 #include <gtest/gtest.h>
@@ -23,6 +25,7 @@
 #include <vector>
 
 #include "bench/dam_break_3d.hpp"
+#include "bench/float_walk.hpp"
 #include "physics/continuity_momentum.hpp"
 #include "physics/force_bodies.hpp"
 #include "search/neighbour_search.hpp"
@@ -227,6 +230,42 @@ TEST(ContinuityMomentum, FastPathOnlyWhereItApplies) {
     EXPECT_FALSE(fastContinuityMomentum(c, m, KernelType::WendlandC2, HSymmetrisation::HarmonicMean));
     m.viscosity = 1e-3;
     EXPECT_FALSE(fastContinuityMomentum(c, m, KernelType::WendlandC2, HSymmetrisation::ArithmeticMean));
+}
+
+// The float row kernel (the benchmarks' "float beside it"): on AVX-512 it loads 16 packed 32-byte records and
+// transposes them, on the portable path it gathers field by field; the values are the same, so must be the bits. Against
+// double: the inputs are rounded to float (relative eps_f / 2 = 6e-8) and the position differences lose up to
+// max|x| / dx = 4.3 / 0.11 = 40 times that, 2.4e-6 of a term; the float sums add (2 n_i + 10) eps_f with n_i <= 100,
+// 2.5e-5. So 1e-4 M_i per row (M_i as in expectRoundOff), a margin of 4; measured worst in the report.
+TEST(ContinuityMomentum, FloatKernelSameBitsOnEveryPathAndCloseToDouble) {
+    State s = makeState(Variant::Uniform);
+    const Rates ref = separate(s); // also leaves p and c of the equation of state in the store
+    const std::size_t n = s.p.size();
+    forcePortablePairKernel(false);
+    bench::FloatContinuityMomentum fast(s.p, s.momentum);
+    fast.run(s.list, n);
+    forcePortablePairKernel(true);
+    bench::FloatContinuityMomentum portable(s.p, s.momentum);
+    portable.run(s.list, n);
+    forcePortablePairKernel(false);
+    const Magnitudes mag = magnitudes(s);
+    double worst = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        ASSERT_EQ(fast.densityRate()[i], portable.densityRate()[i]) << "particle " << i;
+        const double ec = std::abs(double(fast.densityRate()[i]) - ref.drho[i]);
+        ASSERT_LE(ec, 1e-4 * mag.c[i] + 1e-30) << "density rate of particle " << i;
+        if (mag.c[i] > 0) worst = std::max(worst, ec / mag.c[i]);
+        for (int d = 0; d < 3; ++d) {
+            ASSERT_EQ(fast.acceleration(d)[i], portable.acceleration(d)[i]) << "particle " << i << " axis " << d;
+            // the body force is added in float after the sum: its rounding, 9.81 eps_f
+            const double ea = std::abs(double(fast.acceleration(d)[i]) - ref.a[d][i]);
+            ASSERT_LE(ea, 1e-4 * mag.a[i] + 9.81 * 1.2e-7) << "acceleration of particle " << i << " axis " << d;
+            if (mag.a[i] > 0) worst = std::max(worst, ea / mag.a[i]);
+        }
+    }
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", worst);
+    RecordProperty("worst_error_over_magnitude", buf);
 }
 
 // The engine fuses continuity, equation of state, momentum (here without storing a neighbour list); after 5 steps of
