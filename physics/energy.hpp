@@ -31,6 +31,7 @@ struct Energy {
     /// Viscous heating to match the momentum pass's viscous form: mu/(2 rho) eps:eps ("strain_rate"), or for
     /// "morris" -1/2 sum_j m_j K_ij |v_ij|^2 with K_ij the Morris coefficient (the exact work of that force).
     ViscousForm viscousForm = ViscousForm::StrainRate;
+    double viscousEta = 0.1; ///< the Morris guard, as Momentum::viscousEta (give both the same for exact heating)
     /// The corrected gradient of the momentum pass; give both passes the same choice to conserve total energy.
     bool correctedGradient = false;
 

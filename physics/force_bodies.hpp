@@ -51,6 +51,14 @@ ContinuityBody<Dim, Real> makeContinuityBody(const ContinuityDensity& c, Particl
             p.data(field::density_rate), c.form == ContinuityForm::RhoWeighted};
 }
 
+/// x.grad W / (r^2 + eta2 h^2) of the Morris viscous term; 0 for a coincident pair without a guard (r = 0, eta2 = 0:
+/// x.grad W is 0 there, and (1/r) dW/dr stays finite for every kernel here).
+template <int Dim, class Real>
+inline Real morrisRatio(Real xdotg, const PairGeometry<Dim, Real>& g, Real eta2) {
+    const Real denom = g.r2 + eta2 * g.h * g.h;
+    return denom > 0 ? xdotg / denom : Real(0);
+}
+
 template <int Dim, class Real>
 struct MomentumBody {
     struct Acc {
@@ -68,6 +76,7 @@ struct MomentumBody {
     std::array<const Real*, Dim * Dim> L; // gradient_correction, when corrected
     ArtificialViscosity pi;
     Real mu;
+    Real eta2; // the Morris guard (eta h)^2 over h^2
     Real g[Dim];
     bool symmetric, av, viscous, morris, corrected;
     Acc begin(std::size_t) const { return Acc{}; }
@@ -103,12 +112,12 @@ struct MomentumBody {
             }
         }
     }
-    /// Morris et al. (1997): (mu_i + mu_j) / (rho_i rho_j) x_ij . grad W / (r^2 + 0.01 h^2).
+    /// Morris et al. (1997): (mu_i + mu_j) / (rho_i rho_j) x_ij . grad W / (r^2 + eta^2 h^2).
     Real morrisCoefficient(std::size_t i, std::size_t j, const PairGeometry<Dim, Real>& g) const {
         Real xdotg = 0;
         for (int d = 0; d < Dim; ++d)
             xdotg += g.dx[d] * g.gradW[d];
-        return 2 * mu / (rho[i] * rho[j]) * xdotg / (g.r2 + Real(0.01) * g.h * g.h);
+        return 2 * mu / (rho[i] * rho[j]) * morrisRatio(xdotg, g, eta2);
     }
     void end(std::size_t i, const Acc& a) const {
         for (int d = 0; d < Dim; ++d)
@@ -147,6 +156,7 @@ MomentumBody<Dim, Real> makeMomentumBody(const Momentum& mom, Particles<Dim, Rea
         for (int k = 0; k < Dim * Dim; ++k)
             b.L[k] = p.data(field::gradient_correction, k);
     b.mu = Real(mom.viscosity);
+    b.eta2 = Real(mom.viscousEta * mom.viscousEta);
     for (int d = 0; d < Dim; ++d)
         b.g[d] = Real(mom.bodyForce[static_cast<std::size_t>(d)]);
     b.symmetric = mom.form == PressureForm::Symmetric;
@@ -168,6 +178,7 @@ struct EnergyBody {
     ArtificialViscosity pi;
     ArtificialHeat heat;
     Real mu;
+    Real eta2; // the Morris guard (eta h)^2 over h^2
     bool symmetric, av, viscous, conduct, morris, corrected;
     Real begin(std::size_t) const { return Real(0); }
     void pair(std::size_t i, std::size_t j, const PairGeometry<Dim, Real>& g, Real& acc) const {
@@ -191,7 +202,7 @@ struct EnergyBody {
             Real v2 = 0;
             for (int d = 0; d < Dim; ++d)
                 v2 += (v[d][i] - v[d][j]) * (v[d][i] - v[d][j]);
-            acc -= Real(0.5) * m[j] * 2 * mu / (rho[i] * rho[j]) * xdotg / (g.r2 + Real(0.01) * g.h * g.h) * v2;
+            acc -= Real(0.5) * m[j] * 2 * mu / (rho[i] * rho[j]) * morrisRatio(xdotg, g, eta2) * v2;
         }
         if (conduct) {
             const Real eta = Real(pi.eta) * g.h;
@@ -241,6 +252,7 @@ EnergyBody<Dim, Real> makeEnergyBody(const Energy& en, Particles<Dim, Real>& pm,
         for (int k = 0; k < Dim * Dim; ++k)
             b.eps[k] = p.data(field::strain_rate, k);
     b.mu = Real(en.viscosity);
+    b.eta2 = Real(en.viscousEta * en.viscousEta);
     b.corrected = en.correctedGradient;
     if (b.corrected)
         for (int k = 0; k < Dim * Dim; ++k)

@@ -311,11 +311,11 @@ std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
             return {"type", "eos"};
         }
         if (type == "momentum")
-            return {"type", "form", "artificial_viscosity", "viscosity", "viscous_form", "body_force",
+            return {"type", "form", "artificial_viscosity", "viscosity", "viscous_form", "viscous_eta", "body_force",
                     "corrected_gradient"};
         if (type == "energy")
             return {"type",          "form",           "artificial_viscosity", "viscosity", "viscous_form",
-                    "artificial_heat", "corrected_gradient"};
+                    "viscous_eta",   "artificial_heat", "corrected_gradient"};
         if (type == "smoothing_length") return {"type", "mode"};
         if (type == "strain_rate") return {"type", "corrected_gradient"};
         if (type == "gradient_correction") return {"type", "form"};
@@ -1126,6 +1126,8 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
         constexpr std::string_view viscousForms[] = {"strain_rate", "morris"};
         const ViscousForm vform =
             r.choice("viscous_form", viscousForms, "strain_rate") == 0 ? ViscousForm::StrainRate : ViscousForm::Morris;
+        const double viscousEta = r.number("viscous_eta", 0.1);
+        nonNegative(r, "viscous_eta", viscousEta);
         const bool corrected = r.optBoolean("corrected_gradient").value_or(false);
         if (type == "momentum") {
             Momentum p;
@@ -1133,6 +1135,7 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
             p.artificialViscosity = av;
             p.viscosity = mu;
             p.viscousForm = vform;
+            p.viscousEta = viscousEta;
             p.correctedGradient = corrected;
             if (const auto g = r.optNumbers("body_force", dim, kDimWhat)) {
                 for (std::size_t d = 0; d < dim; ++d) {
@@ -1148,6 +1151,7 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
         p.artificialViscosity = av;
         p.viscosity = mu;
         p.viscousForm = vform;
+        p.viscousEta = viscousEta;
         p.correctedGradient = corrected;
         if (const auto heat = r.sub("artificial_heat", Kind::ArtificialHeat)) {
             ArtificialHeat ah;

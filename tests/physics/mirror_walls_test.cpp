@@ -121,6 +121,7 @@ type = "continuity_density"
 type = "momentum"
 viscosity = 1.0e-3
 viscous_form = "morris"
+viscous_eta = 0.0
 body_force = [1.0e-4, 0.0]
 )";
 
@@ -329,15 +330,18 @@ TEST(MirrorWalls, ThreeDimensionalTankIsHydrostaticToo) {
 
 TEST(MirrorWalls, PoiseuilleBetweenMirrorPlatesFollowsTheSeries) {
     // 40 rows across the channel (8 columns, periodic), quintic h = dx, no-slip mirror plates (ghost velocity -v),
-    // Morris viscosity. Measured: L2 error 0.33 % at t = 0.1 s, 0.50 % at 0.2, 0.60 % at 0.3, 0.69 % at 0.5 (the
-    // steady state); the dummy walls of walls_test at this resolution: 0.35 % to 0.73 %. At 20 rows: 0.59 % to 1.00 %
-    // (dummy walls 0.64 % to 1.08 %, measured in the same run). The issue's bound: 1 %.
+    // Morris viscosity without its guard (viscous_eta = 0, as poiseuille_2d.toml). Measured: L2 error 0.077 % at
+    // t = 0.1 s, 0.058 % at 0.2, 0.053 % at 0.3, 0.051 % at 0.5 (the steady state); the dummy walls of walls_test at
+    // this resolution: 0.105 % to 0.089 %. With Morris's guard (0.1) both were 0.33-0.35 % rising to 0.69-0.73 %.
+    // The issue's bound: 1 %.
     const std::vector<std::string> sets{"particles.0.spacing=2.5e-5", "particles.0.hi=[2e-4, 1e-3]",
                                         "particles.1.hi=[2e-4, 1e-3]", "domain.hi=[2e-4, 1.5e-3]"};
     Simulation<2> mirror(buildSetup<2>(parseScene(kPoiseuilleMirror, "poiseuille_2d_mirror", sets)));
     for (double t : {0.1, 0.2, 0.3, 0.5}) {
         runTo(mirror, t);
-        EXPECT_LT(poiseuilleL2(mirror, t), 0.01) << "t = " << t;
+        const double err = poiseuilleL2(mirror, t);
+        std::printf("Poiseuille between mirror plates, 40 rows: L2 error %.3f %% at t = %.1f s\n", 100 * err, t);
+        EXPECT_LT(err, 0.01) << "t = " << t;
     }
     EXPECT_EQ(mirror.wallCrossings(), 0);
 }

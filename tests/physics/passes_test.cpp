@@ -675,6 +675,64 @@ void checkMomentumConservation(int n) {
     }
 }
 
+// Morris's viscous term on a quadratic shear, u = y^2 (Laplacian 2, so a_x = 2 nu exactly in the continuum), interior
+// particles of a lattice: with the guard off (viscous_eta = 0) the pair sum is -2 nu V sum_j (W'/r) y_j^2, which by
+// the lattice's symmetry is 2 nu G, G the gradient lattice sum above (-> 1): exact to round-off against a sum taken
+// from the kernel alone. With Morris's eta = 0.1 every pair's weight is r^2 / (r^2 + 0.01 h^2) of that, the nearest
+// neighbours' most (2.2 % at r = dx = h / 1.5): the viscosity comes out 0.6 to 1.3 % weak at every resolution
+// (printed); the test asserts it is below G by more than 0.5 %, the bias that viscous_eta = 0 removes.
+TEST(MomentumPass, MorrisLaplacianOfAQuadraticShearIsExactWithoutTheGuard) {
+    const double dx = 0.1, rho0 = 1000.0, mu = 10.0, nu = mu / rho0;
+    const std::array<int, 2> n{16, 30};
+    for (KernelType kernel : {KernelType::QuinticSpline, KernelType::WendlandC2}) {
+        for (double hFactor : {1.0, 1.5}) {
+            const double h = hFactor * dx;
+            Momentum guarded;
+            guarded.viscosity = mu;
+            guarded.viscousForm = ViscousForm::Morris;
+            Momentum exact = guarded;
+            exact.viscousEta = 0;
+            Scene<2> s = lattice<2>(n, dx, {true, false});
+            s.kernel = kernel;
+            s.declare(exact);
+            const auto x = s.p.positions();
+            for (std::size_t i = 0; i < s.p.size(); ++i) {
+                s.f(field::mass)[i] = rho0 * dx * dx;
+                s.f(field::smoothing_length)[i] = h;
+                s.f(field::density)[i] = rho0;
+                s.f(field::pressure)[i] = 0;
+                s.f(field::velocity, 0)[i] = x[1][i] * x[1][i];
+                s.f(field::velocity, 1)[i] = 0;
+            }
+            s.findNeighbours();
+            const double G = latticeSums<2>(kernel, h, dx).g;
+            const int reach = reachOf(kernel, h, dx);
+            double ratioGuarded = 0;
+            for (const Momentum* m : {&exact, &guarded}) {
+                s.run(*m);
+                for (std::size_t i = 0; i < s.p.size(); ++i) {
+                    if (!interior(s, i, n, reach)) continue;
+                    const double ax = s.f(field::acceleration, 0)[i], ay = s.f(field::acceleration, 1)[i];
+                    EXPECT_NEAR(ay, 0.0, kRoundOff * 2 * nu * 100) << i; // y^2 ~ 10: the terms' size
+                    if (m == &exact)
+                        EXPECT_NEAR(ax, 2 * nu * G, kRoundOff * 2 * nu * 100)
+                            << kernelName(kernel) << " h = " << hFactor << " dx, particle " << i;
+                    else
+                        ratioGuarded = ax / (2 * nu);
+                }
+            }
+            std::printf("Morris Laplacian %-14s h = %.1f dx: G - 1 = %+.2e; with eta = 0.1: %+.2e\n",
+                        std::string(kernelName(kernel)).c_str(), hFactor, G - 1, ratioGuarded - 1);
+            // The lattice's own moment error: small for the quintic (1.6e-4 at h = 1.5 dx), larger for Wendland C2
+            // (-2.4e-2 at h = dx, -2.6e-3 at 1.5 dx; printed), whose gradient is known to need h >= 1.5 dx or so.
+            if (kernel == KernelType::QuinticSpline) {
+                EXPECT_LT(std::abs(G - 1), 1e-3);
+            }
+            EXPECT_LT(ratioGuarded, G - 0.005) << kernelName(kernel) << " h = " << hFactor << " dx";
+        }
+    }
+}
+
 TEST(MomentumPass, TotalForceIsMassTimesGravityToRoundOffForEveryFormAndHRule) {
     checkMomentumConservation<1>(32);
     checkMomentumConservation<2>(16);

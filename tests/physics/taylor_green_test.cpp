@@ -191,9 +191,10 @@ TEST(TaylorGreen, TransportVelocityFollowsTheDecayFromARelaxedStartNotFromALatti
     // arrangement at the hyperbolic points and breaks it down by t ~ 0.1 (README, Accurate water: an independent
     // replica of PySPH's equations does the same); from a 0.2 dx jitter relaxed before the run ([relaxation],
     // engine/particle_relaxation.hpp) it follows the decay. Measured: lattice energy error 0.53, L1 0.25; relaxed
-    // 0.176 and 0.099. With the corrected gradient and h = 1.5 dx as well (taylor_green_tvf_kgc.toml): 0.022 and
-    // 0.033 (0.0098 and 0.012 at 50^2). Bounds: the lattice's breakdown halfway to the relaxed values, the relaxed
-    // runs' measured values with a 30 % margin (as above).
+    // 0.176 and 0.099. With the corrected gradient, h = 1.5 dx and Morris's viscosity without its guard as well
+    // (taylor_green_tvf_kgc.toml): 0.0156 and 0.0317 (with the guard, viscous_eta = 0.1: 0.022 and 0.033). Bounds:
+    // the lattice's breakdown halfway to the relaxed values, the relaxed runs' measured values with a 30 % margin (as
+    // above).
     const Errors lattice = runScene("taylor_green_tvf.toml", 25, 0.5);
     const Errors relaxed =
         runScene("taylor_green_tvf.toml", 25, 0.5, {"particles.0.jitter=0.2", "particles.0.relax=true"});
@@ -205,6 +206,6 @@ TEST(TaylorGreen, TransportVelocityFollowsTheDecayFromARelaxedStartNotFromALatti
     EXPECT_GT(lattice.l1, 0.17);
     EXPECT_LT(relaxed.energy, 0.176 * 1.3);
     EXPECT_LT(relaxed.l1, 0.099 * 1.3);
-    EXPECT_LT(corrected.energy, 0.022 * 1.3);
-    EXPECT_LT(corrected.l1, 0.033 * 1.3);
+    EXPECT_LT(corrected.energy, 0.0156 * 1.3);
+    EXPECT_LT(corrected.l1, 0.0317 * 1.3);
 }

@@ -160,9 +160,11 @@ TEST(HydrostaticTank, ThreeDimensionalTankIsHydrostaticToo) {
 }
 
 TEST(ChannelFlow, PoiseuilleFromRestFollowsTheSeries) {
-    // 40 rows across the channel (8 columns, periodic), quintic h = dx, dummy no-slip walls, Morris viscosity.
-    // Measured: L2 error 0.35 % at t = 0.1 s rising to 0.73 % in the steady state (the peak velocity 0.6 % high);
-    // with 20 rows 0.64 % to 1.1 % (poiseuille_2d.toml as shipped). The bound: 1 %.
+    // 40 rows across the channel (8 columns, periodic), quintic h = dx, dummy no-slip walls, Morris viscosity without
+    // its guard (viscous_eta = 0). Measured: L2 error 0.105 % at t = 0.1 s, 0.089 % from t = 0.2 s (the steady
+    // state). With Morris's guard (viscous_eta = 0.1) it was 0.35 % rising to 0.73 %, the peak velocity 0.6 % high:
+    // the guard's 0.6 % weaker viscosity (MomentumPass.MorrisLaplacianOfAQuadraticShearIsExactWithoutTheGuard). The
+    // issue's bound: 1 %.
     const std::vector<std::string> sets{"particles.0.spacing=2.5e-5", "particles.1.spacing=2.5e-5",
                                         "particles.0.hi=[2e-4, 1e-3]", "particles.1.hi=[2e-4, 1e-3]",
                                         "domain.hi=[2e-4, 1.5e-3]"};
@@ -170,18 +172,21 @@ TEST(ChannelFlow, PoiseuilleFromRestFollowsTheSeries) {
     for (double t : {0.1, 0.2, 0.3, 0.5}) {
         runTo(sim, t);
         const double err = relativeL2(fluidProfile(sim), poiseuille, t);
+        std::printf("Poiseuille, 40 rows: L2 error %.3f %% at t = %.1f s\n", 100 * err, t);
         EXPECT_LT(err, 0.01) << "t = " << t;
     }
     EXPECT_EQ(sim.wallCrossings(), 0);
 }
 
 TEST(ChannelFlow, CouetteFromRestFollowsTheSeries) {
-    // 20 rows as shipped (the upper plate a moving dummy wall). Measured: L2 error 0.41 % at t = 0.1 s, 0.13 % at
-    // 0.3 s, 0.02 % in the steady state.
+    // 20 rows as shipped (the upper plate a moving dummy wall, viscous_eta = 0). Measured: L2 error 0.32 % at
+    // t = 0.05 s, 0.16 % at 0.1 s, 0.045 % at 0.3 s, 0.02 % in the steady state (with Morris's guard 0.1: 0.56, 0.41,
+    // 0.13, 0.02 %; the steady linear profile has no Laplacian for the guard to weaken).
     Simulation<2> sim(buildSetup<2>(loadScene(scenePath("couette_2d.toml"))));
     for (double t : {0.05, 0.1, 0.3, 1.0}) {
         runTo(sim, t);
         const double err = relativeL2(fluidProfile(sim), couette, t);
+        std::printf("Couette, 20 rows: L2 error %.3f %% at t = %.2f s\n", 100 * err, t);
         EXPECT_LT(err, 0.01) << "t = " << t;
     }
 }
