@@ -144,7 +144,9 @@ std::string describePass(const Pass& pass) {
             } else if constexpr (std::is_same_v<P, Momentum> || std::is_same_v<P, Energy>) {
                 s += p.form == PressureForm::Symmetric ? " (symmetric" : " (average";
                 s += describeViscosity(p.artificialViscosity);
-                if (p.viscosity > 0) s += ", viscosity mu=" + num(p.viscosity);
+                if (p.viscosity > 0)
+                    s += ", viscosity mu=" + num(p.viscosity) +
+                         (p.viscousForm == ViscousForm::Morris ? " morris eta=" + num(p.viscousEta) : " strain_rate");
                 if constexpr (std::is_same_v<P, Momentum>) {
                     if (p.bodyForce != std::array<double, 3>{0, 0, 0})
                         s += ", body force [" + num(p.bodyForce[0]) + ", " + num(p.bodyForce[1]) + ", " +
