@@ -1128,6 +1128,8 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
             r.choice("viscous_form", viscousForms, "strain_rate") == 0 ? ViscousForm::StrainRate : ViscousForm::Morris;
         const double viscousEta = r.number("viscous_eta", 0.1);
         nonNegative(r, "viscous_eta", viscousEta);
+        r.check("viscous_eta", !r.find("viscous_eta") || vform == ViscousForm::Morris,
+                "is the guard of the Morris viscous term: it needs viscous_form = \"morris\" (and a viscosity)");
         const bool corrected = r.optBoolean("corrected_gradient").value_or(false);
         if (type == "momentum") {
             Momentum p;
