@@ -19,19 +19,10 @@
 #include <vector>
 
 #include "engine/simulation.hpp"
+#include "kernels/quintic_spline.hpp"
 #include "scenes/scene.hpp"
 
 using namespace sph;
-
-namespace {
-
-// The quintic spline (Morris 1997) in q = r / h, support q < 3, without its normalisation (the Shepard ratio cancels it).
-double quintic(double q) {
-    auto cube5 = [](double v) { return v > 0 ? v * v * v * v * v : 0.0; };
-    return cube5(3 - q) - 6 * cube5(2 - q) + 15 * cube5(1 - q);
-}
-
-} // namespace
 
 TEST(DamBreakLobovsky, ArrivalAtTheOppositeWallSensors) {
     const double H = 0.3, g = 9.81, rho0 = 1000, dx = 0.01, h = dx, wall = 1.61;
@@ -52,9 +43,9 @@ TEST(DamBreakLobovsky, ArrivalAtTheOppositeWallSensors) {
         const auto* pp = p.data(field::pressure);
         double sw = 0, swp = 0;
         for (std::size_t i = 0; i < fluid; ++i) {
-            const double q = std::hypot(px[i] - wall, py[i] - y) / h;
-            if (q >= 3) continue;
-            const double w = quintic(q);
+            const double r = std::hypot(px[i] - wall, py[i] - y);
+            if (r >= QuinticSpline<2>::kappa * h) continue;
+            const double w = QuinticSpline<2>::W(r, h); // the scene's kernel
             sw += w, swp += w * pp[i];
         }
         wet = sw > 0;
