@@ -163,6 +163,9 @@ std::string describePass(const Pass& pass) {
             } else if constexpr (std::is_same_v<P, DensityDiffusion>) {
                 s += std::string(p.form == DiffusionForm::Fourtakas ? " (fourtakas" : " (molteni") + ", delta=" +
                      num(p.delta) + " c0=" + num(p.c0) + ")";
+            } else if constexpr (std::is_same_v<P, EulerianAdvection>) {
+                s += std::string(" (fixed nodes, convective terms") + (p.correctedGradient ? ", corrected gradient" : "") +
+                     ")";
             } else if constexpr (std::is_same_v<P, RepulsiveWall>) {
                 s += " (D=" + num(p.strength) + " r0=" + num(p.range) + " n=" + std::to_string(p.n1) + "," +
                      std::to_string(p.n2) + ", " + std::to_string(p.points ? p.points->size() : 0) + " wall points)";

@@ -157,6 +157,12 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
     }
     if (available.count(std::string(field::xsph_correction)) && available.count(std::string(field::shifting_velocity)))
         throw InvalidArgument("the passes 'xsph' and 'particle_shifting' both correct the drift velocity; use one");
+    if (available.count(std::string(kMassRate)))
+        for (const std::string_view moving : {field::xsph_correction, field::shifting_velocity, kTransportAcceleration})
+            if (available.count(std::string(moving)))
+                throw InvalidArgument("the eulerian pass keeps the particles fixed, and the field '" +
+                                      std::string(moving) + "' (xsph, particle_shifting or transport_velocity) would "
+                                      "move them; drop that pass (the fixed arrangement needs no regularising)");
 
     const double kappa = visitKernel<Dim>(setup_.kernel, [](auto k) { return decltype(k)::kappa; });
     double skin = setup_.verletSkin;
@@ -332,7 +338,8 @@ Integrand<Real> Simulation<Dim, Real>::integrand() {
                                    : p.hasField(field::shifting_velocity) ? field::shifting_velocity
                                                                           : std::string_view{};
     const bool transport = p.hasField(kTransportAcceleration);
-    for (int d = 0; d < Dim; ++d)
+    const bool eulerian = p.hasField(kMassRate); // fixed nodes: the positions are not integrated, the masses are
+    for (int d = 0; d < Dim && !eulerian; ++d)
         y.positions.push_back({p.data(field::position, d), p.data(field::velocity, d),
                                drift.empty() ? nullptr : p.data(drift, d),
                                transport ? p.data(kTransportAcceleration, d) : nullptr});
@@ -350,6 +357,7 @@ Integrand<Real> Simulation<Dim, Real>::integrand() {
         y.others.push_back({p.data(field::density), p.data(field::density_rate)});
     if (p.hasField(field::smoothing_length_rate))
         y.others.push_back({p.data(field::smoothing_length), p.data(field::smoothing_length_rate)});
+    if (eulerian) y.others.push_back({p.data(field::mass), p.data(kMassRate)});
     if (p.hasField(kPressureRate)) // EDAC's pressure
         y.others.push_back({p.data(field::pressure), p.data(kPressureRate)});
     if (p.hasField(kViscosityAlphaRate)) // the viscosity switch's alpha_i

@@ -8,8 +8,9 @@
 /// with R = 0.2 and n = 4 (the anti-clumping term). Sun et al.'s shift per step, -CFL Ma (2h)^2 sum ..., over the
 /// step dt = CFL h / c0 is this with C = 4 and U = Ma c0, the largest flow speed. The pass writes du to the vector
 /// field `shifting_velocity`; the integrator adds it to the velocity when it moves the particles (as XSPH's
-/// correction; a scene uses one of the two). The velocity and the other fields are not corrected for the shift
-/// (an error of order du . grad v).
+/// correction; a scene uses one of the two). The velocity is corrected for the shift: the particle drifts with
+/// v + du, so dv/dt gains (du . grad) v (grad v the plain SPH gradient); the density is not (a summation density
+/// needs no correction).
 ///
 /// Free surfaces (`freeSurface`): at a free surface the concentration gradient would push particles outwards and
 /// diffuse the surface. With the option on, a particle whose divergence of position div r = -sum_j V_j x_ij . grad_i W_ij

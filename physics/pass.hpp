@@ -8,6 +8,7 @@
 #include "physics/edac.hpp"
 #include "physics/elastic_stress.hpp"
 #include "physics/energy.hpp"
+#include "physics/eulerian.hpp"
 #include "physics/equation_of_state.hpp"
 #include "physics/gas_force.hpp"
 #include "physics/godunov_force.hpp"
@@ -32,7 +33,7 @@ using Pass = std::variant<SummationDensity, NormalisedDensity, ContinuityDensity
                           EquationOfState, GradientCorrection, StrainRate, Momentum, Energy, SmoothingLengthUpdate,
                           ElasticStress, StressMomentum, Xsph, ParticleShifting, GradhDensity, GasForce,
                           ViscositySwitch, WallPressure, DensityDiffusion, RepulsiveWall, SmoothedPressure,
-                          TransportVelocity, Edac, GodunovForce>;
+                          TransportVelocity, Edac, GodunovForce, EulerianAdvection>;
 
 inline std::string_view passName(const Pass& pass) {
     return std::visit([](const auto& p) { return std::decay_t<decltype(p)>::name; }, pass);

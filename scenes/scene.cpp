@@ -247,7 +247,8 @@ constexpr std::string_view kPassTypes[] = {"summation_density",
                                            "gas_force",
                                            "transport_velocity",
                                            "edac",
-                                           "godunov_force"};
+                                           "godunov_force",
+                                           "eulerian"};
 constexpr std::string_view kEosTypes[] = {"ideal_gas", "tait", "isothermal"};
 constexpr std::string_view kGenerators[] = {"lattice", "random", "container"};
 // boundary = true is "dynamic"; in BoundaryKind's order.
@@ -337,6 +338,7 @@ std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
             return {"type", "alpha", "beta", "viscosity_switch", "conductivity", "conductivity_signal", "formulation",
                     "gamma"};
         if (type == "godunov_force") return {"type", "gamma", "order"};
+        if (type == "eulerian") return {"type", "corrected_gradient"};
         return {"type"};
     }
     case Kind::ArtificialViscosity:
@@ -1050,6 +1052,11 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
             r.choice("form", forms, "morris_monaghan") == 0 ? SwitchForm::MorrisMonaghan : SwitchForm::CullenDehnen;
         return p;
     }
+    if (type == "eulerian") {
+        EulerianAdvection p;
+        p.correctedGradient = r.optBoolean("corrected_gradient").value_or(false);
+        return p;
+    }
     if (type == "godunov_force") {
         GodunovForce p;
         p.gamma = r.number("gamma", s.idealGamma.value_or(1.4));
@@ -1718,6 +1725,29 @@ void completePasses(Spec& s) {
         throw InvalidArgument(joinIndex("passes", static_cast<std::size_t>(repulsive)) +
                               " (repulsive_wall): it adds to the acceleration that a momentum pass computes; put it "
                               "after the momentum pass");
+    // The Eulerian frame: the pass adds the convective terms to every rate, so it comes last, and the density of the
+    // fixed nodes has to be integrated (a kernel sum over particles that do not move never changes).
+    const std::ptrdiff_t eulerian = indexOf([](const Pass& q) { return std::holds_alternative<EulerianAdvection>(q); });
+    if (eulerian >= 0) {
+        const std::string at = joinIndex("passes", static_cast<std::size_t>(eulerian)) + " (eulerian)";
+        if (eulerian + 1 != static_cast<std::ptrdiff_t>(s.passes.size()))
+            throw InvalidArgument(at + ": it adds the convective terms to the rates every other pass computes; make "
+                                       "it the last pass (" + joinIndex("passes", s.passes.size() - 1) + " is '" +
+                                       std::string(passName(s.passes.back())) + "')");
+        if (indexOf([](const Pass& q) { return std::holds_alternative<ContinuityDensity>(q); }) < 0)
+            throw InvalidArgument(at + ": the particles stay fixed, so their density must be integrated; add a "
+                                       "continuity_density pass (and no summation_density, normalised_density or "
+                                       "reconstructed_density)");
+        const std::ptrdiff_t summed = indexOf([](const Pass& q) {
+            return std::holds_alternative<SummationDensity>(q) || std::holds_alternative<NormalisedDensity>(q) ||
+                   std::holds_alternative<ReconstructedDensity>(q) || std::holds_alternative<GradhDensity>(q);
+        });
+        if (summed >= 0)
+            throw InvalidArgument(joinIndex("passes", static_cast<std::size_t>(summed)) + " (" +
+                                  std::string(passName(s.passes[static_cast<std::size_t>(summed)])) + "): with the " +
+                                  "eulerian pass the particles stay fixed and a kernel sum would hold the density "
+                                  "constant; use continuity_density alone");
+    }
     auto needPass = [&](BoundaryKind k, std::string_view pass, const char* what) {
         if (!has(k)) return;
         const bool found = std::ranges::any_of(s.passes, [&](const Pass& q) { return passName(q) == pass; });

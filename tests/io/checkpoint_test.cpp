@@ -114,6 +114,7 @@ INSTANTIATE_TEST_SUITE_P(
                     6},
         RestartCase{
             "taylor_green_shifting", "taylor_green.toml", {"particles.0.spacing=0.05", "passes.3.spacing=0.05"}, 5},
+        RestartCase{"taylor_green_eulerian", "taylor_green_eulerian.toml", {"particles.0.spacing=0.05"}, 5},
         RestartCase{"sedov_kd_tree",
                     "sedov_3d.toml",
                     {"particles.0.spacing=0.125", "particles.0.energy_deposit.radius=0.24"},

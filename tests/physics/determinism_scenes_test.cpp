@@ -3,7 +3,8 @@
 // chunks and combine per-thread partials in thread order, so no result may depend on the thread count or on
 // scheduling. Scenes: Liu's tube (leap-frog, wall particles), Sod (adaptive_rk, h following the density), the
 // Taylor-Green vortex (velocity Verlet, particle shifting, adaptive step), the Sedov blast (k-d tree), a 3-D periodic
-// gas with spatial re-sorting every 3 steps, and the hydrostatic tank (continuity density, density diffusion, walls).
+// gas with spatial re-sorting every 3 steps, the hydrostatic tank (continuity density, density diffusion, walls) and
+// the Eulerian Taylor-Green vortex (fixed nodes, the masses integrated).
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -86,5 +87,6 @@ INSTANTIATE_TEST_SUITE_P(
                  {"particles.0.spacing=0.0625", "particles.0.energy_deposit.radius=0.12"},
                  4},
         SceneRun{"gas_3d_resort", "gas_lattice_3d.toml", {"particles.0.spacing=0.1", "search.reorder_every=3"}, 7},
-        SceneRun{"hydrostatic_tank", "hydrostatic_tank_2d.toml", {}, 5}),
+        SceneRun{"hydrostatic_tank", "hydrostatic_tank_2d.toml", {}, 5},
+        SceneRun{"taylor_green_eulerian", "taylor_green_eulerian.toml", {"particles.0.spacing=0.05"}, 8}),
     [](const auto& info) { return std::string(info.param.name); });

@@ -40,6 +40,8 @@
 #include "physics/density.hpp"
 #include "physics/energy.hpp"
 #include "physics/equation_of_state.hpp"
+#include "physics/eulerian.hpp"
+#include "physics/gradient_correction.hpp"
 #include "physics/momentum.hpp"
 #include "physics/pass_context.hpp"
 #include "physics/smoothing_length.hpp"
@@ -467,6 +469,55 @@ TEST(ContinuityDensityPass, LinearVelocityFieldGivesMinusRhoDivergenceTimesTheGr
     checkLinearVelocityField<1>(40, {{{-0.7}}});
     // compression, shear and rotation at once: tr A = 0.3, the off-diagonal parts must drop out
     checkLinearVelocityField<2>(20, {{{-0.3, 0.8}, {-0.5, 0.6}}});
+}
+
+// The Eulerian frame's convective terms (physics/eulerian.hpp) of linear fields on a lattice with free edges: with the
+// corrected gradient (L_i = B_i^{-1}) the gradient of a linear field is exact at every particle, edges included, so
+// dv/dt gains exactly -(v . grad) v and drho/dt exactly -v . grad rho (to round-off); without it the interior's
+// gradient carries the lattice sum G (as the continuity test above). The mass of a fixed node follows its density:
+// dm/dt = (m / rho) drho/dt.
+TEST(EulerianPass, ConvectiveTermsOfLinearFieldsAreExactWithTheCorrectedGradient) {
+    const double dx = 0.1, h = 1.3 * dx, rho0 = 1000.0;
+    const int n = 16;
+    const double A[2][2] = {{0.2, -0.7}, {0.5, 0.1}}, v0[2] = {0.3, -0.4}; // v = v0 + A x
+    const double gRho[2] = {2.0, -3.0};                                      // rho = rho0 + gRho . x
+    for (bool corrected : {true, false}) {
+        EulerianAdvection pass;
+        pass.correctedGradient = corrected;
+        GradientCorrection correction;
+        Scene<2> s = lattice<2>({n, n}, dx, {false, false});
+        s.kernel = KernelType::QuinticSpline;
+        s.declare(correction, pass);
+        const auto x = s.p.positions();
+        for (std::size_t i = 0; i < s.p.size(); ++i) {
+            const double rho = rho0 + gRho[0] * x[0][i] + gRho[1] * x[1][i];
+            s.f(field::density)[i] = rho;
+            s.f(field::mass)[i] = rho * dx * dx;
+            s.f(field::smoothing_length)[i] = h;
+            for (int a = 0; a < 2; ++a)
+                s.f(field::velocity, a)[i] = v0[a] + A[a][0] * x[0][i] + A[a][1] * x[1][i];
+        }
+        s.findNeighbours();
+        s.run(correction);
+        s.run(pass); // adds to the zero rates
+        const double G = latticeSums<2>(s.kernel, h, dx).g;
+        const int reach = reachOf(s.kernel, h, dx);
+        int checked = 0;
+        for (std::size_t i = 0; i < s.p.size(); ++i) {
+            if (!corrected && !interior(s, i, {n, n}, reach)) continue;
+            const double v[2] = {s.f(field::velocity, 0)[i], s.f(field::velocity, 1)[i]};
+            const double factor = corrected ? 1.0 : G;
+            for (int a = 0; a < 2; ++a)
+                EXPECT_NEAR(s.f(field::acceleration, a)[i], -factor * (v[0] * A[a][0] + v[1] * A[a][1]), 1e-12)
+                    << "corrected " << corrected << ", particle " << i << ", component " << a;
+            const double drho = -factor * (v[0] * gRho[0] + v[1] * gRho[1]);
+            EXPECT_NEAR(s.f(field::density_rate)[i], drho, 1e-11) << "corrected " << corrected << ", particle " << i;
+            EXPECT_NEAR(s.f(kMassRate)[i], s.f(field::mass)[i] / s.f(field::density)[i] * s.f(field::density_rate)[i],
+                        1e-15);
+            ++checked;
+        }
+        EXPECT_GT(checked, corrected ? n * n - 1 : 4);
+    }
 }
 
 // ---- 4. Equations of state -------------------------------------------------------------------------------------

@@ -28,6 +28,8 @@
 // two measured behaviours.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -50,6 +52,7 @@ struct Errors {
     double energyRatio; // E(t) / E(0)
     double energy;      // |E(t)/E(0) - e^{2bt}| / e^{2bt}
     double l1;          // mean |v - v_exact| / (U e^{bt})
+    double maxVelocity; // |max_i |v_i| - U e^{bt}| / (U e^{bt}) (issue 8's measure)
 };
 
 double kineticEnergy(const Particles<2>& p) {
@@ -61,18 +64,22 @@ double kineticEnergy(const Particles<2>& p) {
     return e;
 }
 
-Errors errorsAt(const Simulation<2>& sim, double e0) {
+// drift: a uniform velocity added to the vortex, which then is the exact vortex carried along, v(x - drift t) + drift
+// (the kinetic-energy error is then that of the whole flow, not meaningful; the others are of v - drift).
+Errors errorsAt(const Simulation<2>& sim, double e0, std::array<double, 2> drift = {0, 0}) {
     const auto& p = sim.particles();
     const double t = sim.time(), amp = kU * std::exp(kB * t), k = 2 * std::numbers::pi;
-    double l1 = 0;
+    double l1 = 0, vmax = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
-        const double x = p.component("position", 0)[i], y = p.component("position", 1)[i];
-        const double du = p.component("velocity", 0)[i] + amp * std::cos(k * x) * std::sin(k * y);
-        const double dv = p.component("velocity", 1)[i] - amp * std::sin(k * x) * std::cos(k * y);
+        const double u = p.component("velocity", 0)[i] - drift[0], w = p.component("velocity", 1)[i] - drift[1];
+        vmax = std::max(vmax, std::hypot(u, w));
+        const double x = p.component("position", 0)[i] - drift[0] * t, y = p.component("position", 1)[i] - drift[1] * t;
+        const double du = u + amp * std::cos(k * x) * std::sin(k * y);
+        const double dv = w - amp * std::sin(k * x) * std::cos(k * y);
         l1 += std::hypot(du, dv);
     }
     const double ratio = kineticEnergy(p) / e0, decay = std::exp(2 * kB * t);
-    return {ratio, std::abs(ratio - decay) / decay, l1 / double(p.size()) / amp};
+    return {ratio, std::abs(ratio - decay) / decay, l1 / double(p.size()) / amp, std::abs(vmax - amp) / amp};
 }
 
 SimulationSetup<2> setupAt(int n, bool shifting) {
@@ -84,12 +91,12 @@ SimulationSetup<2> setupAt(int n, bool shifting) {
     return setup;
 }
 
-Errors runTo(SimulationSetup<2> setup, double end) {
+Errors runTo(SimulationSetup<2> setup, double end, std::array<double, 2> drift = {0, 0}) {
     Simulation<2> sim(std::move(setup));
     const double e0 = kineticEnergy(sim.particles());
     while (sim.time() < end - 1e-12)
         sim.step(end - sim.time());
-    return errorsAt(sim, e0);
+    return errorsAt(sim, e0, drift);
 }
 
 Errors run(int n, bool shifting, double end = 1.0) {
@@ -208,4 +215,66 @@ TEST(TaylorGreen, TransportVelocityFollowsTheDecayFromARelaxedStartNotFromALatti
     EXPECT_LT(relaxed.l1, 0.099 * 1.3);
     EXPECT_LT(corrected.energy, 0.0156 * 1.3);
     EXPECT_LT(corrected.l1, 0.0317 * 1.3);
+}
+
+TEST(TaylorGreen, EulerianFrameMeetsTheMaximumVelocityTargetsAndConvergesAtSecondOrder) {
+    // Eulerian weakly compressible SPH (taylor_green_eulerian.toml, physics/eulerian.hpp): the particles stay on the
+    // lattice, so no disorder noise; what is left is the kernel's smooth O((kh)^2) error (of the viscous term above
+    // all), second order at fixed h / dx. Issue 8's targets at 50 x 50: the maximum speed within 0.5 % of U e^{bt} at
+    // t = 0.5 and 2 % at t = 2; measured 0.059 % and 0.41 %. Measured orders over 25^2 -> 50^2 at t = 2: L1 2.01
+    // (1.64e-2 -> 4.05e-3), kinetic energy 2.03 (4.89e-2 -> 1.20e-2); bounds: second order within 0.2.
+    // The positions must not have moved at all, and the total mass (each node's m follows its density) is conserved.
+    // The vortex alone hardly tests the convective term: its (v . grad) v is a gradient, balanced by the pressure, and
+    // a run without the term still decays to 0.27 % / 0.29 % (only the orders, 2.46 and 2.30, and the pass test show
+    // it). Carried through the fixed nodes by a uniform drift U0 = (0.5, 0.25) the vortex needs it: L1 against the
+    // carried exact vortex at t = 1 measured 6.87e-2 (25^2) and 1.60e-2 (50^2), order 2.10 (the centred convective
+    // term's phase error); bounds: second order within 0.3, and the 50^2 value with the 30 % margin.
+    auto setup = [](int n, std::vector<std::string> sets = {}) {
+        sets.push_back("particles.0.spacing=" + std::to_string(1.0 / n));
+        return buildSetup<2>(
+            loadScene(std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / "taylor_green_eulerian.toml", sets));
+    };
+    Simulation<2> sim(setup(50));
+    const auto& p = sim.particles();
+    // The positions by particle id (the store may be re-sorted).
+    auto positionsById = [&] {
+        std::vector<std::array<double, 2>> at(p.size());
+        for (std::size_t i = 0; i < p.size(); ++i)
+            at[p.ids()[i]] = {p.component("position", 0)[i], p.component("position", 1)[i]};
+        return at;
+    };
+    const auto x0 = positionsById();
+    double mass0 = 0;
+    for (double m : p.scalar("mass"))
+        mass0 += m;
+    const double e0 = kineticEnergy(p);
+    auto to = [&](double end) {
+        while (sim.time() < end - 1e-12)
+            sim.step(end - sim.time());
+        return errorsAt(sim, e0);
+    };
+    const Errors half = to(0.5), two = to(2.0);
+    const Errors coarse = runTo(setup(25), 2.0);
+    const double orderL1 = std::log2(coarse.l1 / two.l1), orderEnergy = std::log2(coarse.energy / two.energy);
+    std::printf("Eulerian 50^2: max-velocity error %.3e at t = 0.5, %.3e at t = 2 (L1 %.3e, energy %.3e); 25^2 at "
+                "t = 2: L1 %.3e, energy %.3e; orders %.2f, %.2f\n",
+                half.maxVelocity, two.maxVelocity, two.l1, two.energy, coarse.l1, coarse.energy, orderL1, orderEnergy);
+    EXPECT_LE(half.maxVelocity, 0.005);
+    EXPECT_LE(two.maxVelocity, 0.02);
+    EXPECT_NEAR(orderL1, 2.0, 0.2);
+    EXPECT_NEAR(orderEnergy, 2.0, 0.2);
+    EXPECT_TRUE(positionsById() == x0) << "the Eulerian nodes moved";
+    double mass = 0;
+    for (double m : p.scalar("mass"))
+        mass += m;
+    EXPECT_NEAR(mass, mass0, 1e-12 * mass0);
+
+    const std::vector<std::string> drift{"particles.0.velocity=[0.5, 0.25]"};
+    const Errors carried50 = runTo(setup(50, drift), 1.0, {0.5, 0.25});
+    const Errors carried25 = runTo(setup(25, drift), 1.0, {0.5, 0.25});
+    const double orderCarried = std::log2(carried25.l1 / carried50.l1);
+    std::printf("carried by U0 = (0.5, 0.25), t = 1: L1 %.3e (25^2), %.3e (50^2), order %.2f\n", carried25.l1,
+                carried50.l1, orderCarried);
+    EXPECT_NEAR(orderCarried, 2.0, 0.3);
+    EXPECT_LT(carried50.l1, 1.60e-2 * 1.3);
 }

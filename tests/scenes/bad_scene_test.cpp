@@ -314,5 +314,30 @@ INSTANTIATE_TEST_SUITE_P(
                  "type = \"summation_density\"",
                  "",
                  {"('momentum') reads 'pressure'", "add an equation_of_state pass before it"}},
+        BadScene{"eulerian_not_last",
+                 "[[passes]]\ntype = \"momentum\"",
+                 "[[passes]]\ntype = \"eulerian\"\n\n[[passes]]\ntype = \"momentum\"",
+                 "",
+                 {"passes[2] (eulerian)", "make it the last pass", "'energy'"}},
+        BadScene{"eulerian_without_continuity_density",
+                 "",
+                 "\n[[passes]]\ntype = \"eulerian\"\n",
+                 "",
+                 {"passes[4] (eulerian)", "add a continuity_density pass"}},
+        BadScene{"eulerian_with_summation_density",
+                 "type = \"energy\"\n",
+                 "type = \"energy\"\n\n[[passes]]\ntype = \"continuity_density\"\n\n[[passes]]\ntype = \"eulerian\"\n",
+                 "",
+                 {"passes[0] (summation_density)", "use continuity_density alone"}},
+        BadScene{"eulerian_with_xsph",
+                 "type = \"summation_density\"\n\n[[passes]]\ntype = \"equation_of_state\"\ngamma = 1.4\n\n"
+                 "[[passes]]\ntype = \"momentum\"\nartificial_viscosity = { alpha = 1.0, beta = 1.0 }\n\n"
+                 "[[passes]]\ntype = \"energy\"\n",
+                 "type = \"continuity_density\"\n\n[[passes]]\ntype = \"equation_of_state\"\ngamma = 1.4\n\n"
+                 "[[passes]]\ntype = \"momentum\"\nartificial_viscosity = { alpha = 1.0, beta = 1.0 }\n\n"
+                 "[[passes]]\ntype = \"energy\"\n\n[[passes]]\ntype = \"xsph\"\n\n[[passes]]\ntype = "
+                 "\"eulerian\"\n",
+                 "",
+                 {"eulerian pass keeps the particles fixed", "'xsph_correction'"}},
         BadScene{"toml_syntax", "dt = 0.001", "dt = = 0.001", "dt = = 0.001", {"TOML syntax error"}}),
     [](const auto& info) { return std::string(info.param.name); });
