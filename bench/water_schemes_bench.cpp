@@ -1,8 +1,11 @@
 // BM_WaterScheme: the cost of one step of each weakly compressible scheme beside plain WCSPH, on the Taylor-Green
 // vortex of scenes/taylor_green.toml (50 x 50 periodic, quintic spline h = dx, Morris viscosity; issue 8): 0 plain
 // (summation density, Tait, momentum), 1 + particle_shifting (delta+-SPH), 2 transport velocity (Tait gamma = 1 and the
-// transport_velocity pass with p_b = rho0 c0^2, Adami et al. 2013). Reports the time of 50 steps (the construction and
-// the first evaluation excluded) and particle-steps/s; the accuracy of each is in README.md (Accurate water).
+// transport_velocity pass with p_b = rho0 c0^2, Adami et al. 2013), 3 scenes/taylor_green_tvf_kgc.toml (the best
+// Lagrangian scheme: transport velocity, corrected gradient, h = 1.5 dx, from a relaxed start), 4
+// scenes/taylor_green_eulerian.toml (Eulerian WCSPH: fixed nodes, continuity density, the eulerian pass, h = dx).
+// Reports the time of 50 steps (the construction, the relaxation and the first evaluation excluded) and
+// particle-steps/s; the accuracy of each is in README.md (Accurate water).
 // Run: OMP_NUM_THREADS=2 OMP_WAIT_POLICY=PASSIVE ./build/sph_bench --benchmark_filter=BM_WaterScheme
 #include <benchmark/benchmark.h>
 
@@ -18,11 +21,16 @@ namespace {
 
 using namespace sph;
 
+constexpr const char* kLabels[] = {"plain", "particle_shifting", "transport_velocity", "tvf_kgc_relaxed", "eulerian"};
+
 std::string sceneText(int scheme) {
-    std::ifstream in(std::string(SPH_SOURCE_DIR) + "/scenes/taylor_green.toml");
+    const char* file = scheme == 3 ? "taylor_green_tvf_kgc.toml" : scheme == 4 ? "taylor_green_eulerian.toml"
+                                                                             : "taylor_green.toml";
+    std::ifstream in(std::string(SPH_SOURCE_DIR) + "/scenes/" + file);
     std::stringstream buffer;
     buffer << in.rdbuf();
     std::string text = buffer.str();
+    if (scheme >= 3) return text;
     const std::string shifting = "[[passes]]\ntype = \"particle_shifting\"";
     const auto cut = text.find(shifting);
     if (cut == std::string::npos) throw std::runtime_error("scenes/taylor_green.toml has no particle_shifting pass");
@@ -45,14 +53,14 @@ void BM_WaterScheme(benchmark::State& state) {
         for (int k = 0; k < steps; ++k)
             sim->step();
     }
-    state.SetLabel(scheme == 0 ? "plain" : scheme == 1 ? "particle_shifting" : "transport_velocity");
+    state.SetLabel(kLabels[scheme]);
     state.counters["particle_steps_per_s"] =
         benchmark::Counter(static_cast<double>(steps * particles), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 } // namespace
 
-BENCHMARK(BM_WaterScheme)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_WaterScheme)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(3)
     ->Repetitions(3)

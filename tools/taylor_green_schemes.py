@@ -12,6 +12,7 @@ Schemes (scene files; the resolution set with --set particles.0.spacing=1/n, and
   tvf_jitter          the same with the lattice jittered by 0.01 dx (breaks the lattice's symmetry)
   tvf_relaxed         the same jittered by 0.2 dx and relaxed before the run (particles.relax, [relaxation])
   tvf_kgc_relaxed     scenes/taylor_green_tvf_kgc.toml (relaxed start + the corrected pressure gradient)
+  eulerian            scenes/taylor_green_eulerian.toml (Eulerian WCSPH: fixed lattice, convective terms)
 Rows of schemes not run this time are kept from the existing docs/taylor_green_schemes.csv (--schemes runs a subset).
 Errors at t = 0.5 and t = end (tools/taylor_green_error.py): max_velocity_error = |max|v| - U e^{bt}| / U e^{bt},
 l1_velocity_error, kinetic_energy_error. Convergence orders are the slopes of log(error) over log(n) between sizes.
@@ -32,6 +33,7 @@ SCHEMES = {
     "tvf_jitter": ("scenes/taylor_green_tvf.toml", ["--set", "particles.0.jitter=0.01"]),
     "tvf_relaxed": ("scenes/taylor_green_tvf.toml", ["--set", "particles.0.jitter=0.2", "--set", "particles.0.relax=true"]),
     "tvf_kgc_relaxed": ("scenes/taylor_green_tvf_kgc.toml", []),
+    "eulerian": ("scenes/taylor_green_eulerian.toml", []),
 }
 
 
