@@ -55,7 +55,7 @@ struct AdvectionBody {
                 a.gs[s][b] += df * g.gradW[b];
         }
     }
-    // v_i . (L_i^T-corrected) gradient: grad f = L_i g, so v . grad f = sum_a v_a sum_b L_ab g_b.
+    // v_i . grad f_i from the raw sum g = sum_j V_j (f_j - f_i) grad_i W_ij: grad f = g, or L_i g when corrected.
     Real along(std::size_t i, const Real* Li, const Real* g) const {
         Real out = 0;
         for (int a = 0; a < Dim; ++a) {

@@ -224,3 +224,15 @@ TEST(LidDrivenCavity, Re100EdacCentrelinesMatchGhia) {
     EXPECT_LT(cavityError("cavity_re100_edac.toml", crossings), 0.0237 * 1.3);
     EXPECT_EQ(crossings, 0);
 }
+
+TEST(LidDrivenCavity, Re100EulerianCentrelinesMatchGhia) {
+    // cavity_re100_eulerian.toml: Eulerian weakly compressible SPH (physics/eulerian.hpp): the fluid particles are
+    // fixed nodes, continuity density, the convective terms written out. Measured at 25 x 25 with this average: L2
+    // 0.62 % (the transport velocity: 0.92 %; with delta-SPH added 0.78 %). Bound: the measured value with the 30 %
+    // margin of the project's other measured bounds, well inside the 2 %. What it guards is the frame with
+    // walls: the convective gradients reach into the dummy walls (their ghost pressure and density, the lid's U), and
+    // a wrong wall term or a node that moved leaves the lid's vortex far off. Nothing moves, so nothing crosses.
+    std::int64_t crossings = 0;
+    EXPECT_LT(cavityError("cavity_re100_eulerian.toml", crossings), 0.0062 * 1.3);
+    EXPECT_EQ(crossings, 0);
+}
