@@ -9,7 +9,11 @@
 ///   de_i/dt   = (the energy pass's de/dt)         - v_i . grad e_i       (with an energy pass),
 /// with grad f_i = sum_j V_j (f_j - f_i) grad_i W_ij (V = m / rho), corrected by L_i of the gradient_correction pass
 /// with `corrected_gradient`. A particle is then a fixed control volume: its mass follows its density,
-/// dm_i/dt = V_i drho_i/dt, so m_i / rho_i stays the volume it started with.
+/// dm_i/dt = V_i drho_i/dt, so m_i / rho_i stays the volume it started with. The total mass is not conserved
+/// exactly: sum_i V_i drho_i/dt = 2 sum_i V_i rho_i v_i . sum_j V_j grad_i W_ij, zero on a full lattice of equal
+/// volumes (a periodic box: to round-off) but not next to walls, whose volumes m_w / rho_w differ (a closed cavity
+/// stays within +1.2 % with delta-SPH, README.md, Lid-driven cavity). The sum form of the density term, which would
+/// conserve it, has a zeroth-order error there and was 17 % off in the cavity.
 ///
 /// Why: a Lagrangian arrangement is strained by the flow (a vortex's hyperbolic points pull it into lines) and what
 /// the particle shifting or the transport velocity does against it leaves a noise of the disorder's size. The fixed

@@ -169,9 +169,18 @@ walls = ["x_lo", "x_hi", "y_lo"]
 // error of its centreline profiles, averaged over t = 6 ... 10 every 0.5 (9 samples; Ghia's solution is steady),
 // against Ghia's: sqrt(mean over the 15 + 15 interior points of (u_sph - u_ghia)^2) / U. `crossings` gets the wall
 // guard's count.
-double cavityError(const char* scene, std::int64_t& crossings) {
+// fluidMassChange, when given, gets (M(10) - M(0)) / M(0) of the fluid (the moving particles).
+double cavityError(const char* scene, std::int64_t& crossings, double* fluidMassChange = nullptr) {
     const std::vector<std::string> sets{"particles.0.spacing=0.04", "particles.1.spacing=0.04"};
     Simulation<2> sim(buildSetup<2>(loadScene(sourcePath("scenes", scene), sets)));
+    auto fluidMass = [&] {
+        double m = 0;
+        const auto mass = sim.particles().scalar("mass");
+        for (std::size_t i = 0; i + sim.setup().boundaryCount < mass.size(); ++i)
+            m += mass[i];
+        return m;
+    };
+    const double mass0 = fluidMass();
     const GhiaLine u = ghia("u", "re100"), v = ghia("v", "re100");
     EXPECT_EQ(u.coord.size(), 15u);
     EXPECT_EQ(v.coord.size(), 15u);
@@ -193,6 +202,7 @@ double cavityError(const char* scene, std::int64_t& crossings) {
         sumV += (vMean[k] - v.value[k]) * (vMean[k] - v.value[k]);
     const double l2 = std::sqrt((sumU + sumV) / 30);
     crossings = sim.wallCrossings();
+    if (fluidMassChange) *fluidMassChange = fluidMass() / mass0 - 1;
     std::printf("%s, 25 x 25, t = 6..10: L2 %.4f (u %.4f, v %.4f), %lld wall crossings\n", scene, l2,
                 std::sqrt(sumU / 15), std::sqrt(sumV / 15), static_cast<long long>(crossings));
     return l2;
@@ -227,12 +237,18 @@ TEST(LidDrivenCavity, Re100EdacCentrelinesMatchGhia) {
 
 TEST(LidDrivenCavity, Re100EulerianCentrelinesMatchGhia) {
     // cavity_re100_eulerian.toml: Eulerian weakly compressible SPH (physics/eulerian.hpp): the fluid particles are
-    // fixed nodes, continuity density, the convective terms written out. Measured at 25 x 25 with this average: L2
-    // 0.62 % (the transport velocity: 0.92 %; with delta-SPH added 0.78 %). Bound: the measured value with the 30 %
-    // margin of the project's other measured bounds, well inside the 2 %. What it guards is the frame with
-    // walls: the convective gradients reach into the dummy walls (their ghost pressure and density, the lid's U), and
-    // a wrong wall term or a node that moved leaves the lid's vortex far off. Nothing moves, so nothing crosses.
+    // fixed nodes, continuity density with delta-SPH, the convective terms written out. Measured at 25 x 25 with this
+    // average: L2 0.78 % (the transport velocity: 0.92 %; without delta-SPH 0.62 %). Bound: the measured value with
+    // the 30 % margin of the project's other measured bounds, well inside the 2 %. What it guards is the frame
+    // with walls: the convective gradients reach into the dummy walls (their ghost pressure and density, the lid's U),
+    // and a wrong wall term or a node that moved leaves the lid's vortex far off. Nothing moves, so nothing crosses.
+    // The convective density equation does not conserve the mass in a closed box (README.md, Lid-driven cavity): the
+    // fluid's mass measured +0.73 % at t = 10 (within +1.0 % all along; up to +4.6 % without delta-SPH at 50 x 50);
+    // bound: the measured change with the 30 % margin, so that a scheme drifting further fails.
     std::int64_t crossings = 0;
-    EXPECT_LT(cavityError("cavity_re100_eulerian.toml", crossings), 0.0062 * 1.3);
+    double massChange = 0;
+    EXPECT_LT(cavityError("cavity_re100_eulerian.toml", crossings, &massChange), 0.0078 * 1.3);
+    std::printf("fluid mass change by t = 10: %+.4f\n", massChange);
+    EXPECT_LT(std::abs(massChange), 0.0073 * 1.3);
     EXPECT_EQ(crossings, 0);
 }
