@@ -10,10 +10,11 @@
 /// with grad f_i = sum_j V_j (f_j - f_i) grad_i W_ij (V = m / rho), corrected by L_i of the gradient_correction pass
 /// with `corrected_gradient`. A particle is then a fixed control volume: its mass follows its density,
 /// dm_i/dt = V_i drho_i/dt, so m_i / rho_i stays the volume it started with. The total mass is not conserved
-/// exactly: sum_i V_i drho_i/dt = 2 sum_i V_i rho_i v_i . sum_j V_j grad_i W_ij, zero on a full lattice of equal
-/// volumes (a periodic box: to round-off) but not next to walls, whose volumes m_w / rho_w differ (a closed cavity
-/// stays within +1.2 % with delta-SPH, README.md, Lid-driven cavity). The sum form of the density term, which would
-/// conserve it, has a zeroth-order error there and was 17 % off in the cavity.
+/// exactly: with the continuity pass's term the density rate is sum_j V_j (rho_i v_i - rho_j v_j) . grad_i W_ij, whose
+/// pair terms do not cancel in sum_i V_i drho_i/dt. Over all the pairs of a periodic lattice of equal volumes they
+/// sum to 2 sum_i V_i rho_i v_i . sum_j V_j grad_i W_ij = 0 (to round-off); next to walls they do not (a closed
+/// cavity stays within +1.2 % with delta-SPH, README.md, Lid-driven cavity). The sum form of the density term, which
+/// would make them cancel, has a zeroth-order error there and put the cavity 17 % off.
 ///
 /// Why: a Lagrangian arrangement is strained by the flow (a vortex's hyperbolic points pull it into lines) and what
 /// the particle shifting or the transport velocity does against it leaves a noise of the disorder's size. The fixed
