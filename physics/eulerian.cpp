@@ -1,5 +1,7 @@
 #include "physics/eulerian.hpp"
 
+#include <algorithm>
+
 #include "physics/edac.hpp"
 #include "physics/gradient_correction.hpp"
 
@@ -57,16 +59,14 @@ struct AdvectionBody {
     }
     // v_i . grad f_i from the raw sum g = sum_j V_j (f_j - f_i) grad_i W_ij: grad f = g, or L_i g when corrected.
     Real along(std::size_t i, const Real* Li, const Real* g) const {
+        Real grad[Dim];
+        if (corrected)
+            applyCorrection<Dim>(Li, g, grad);
+        else
+            std::copy(g, g + Dim, grad);
         Real out = 0;
-        for (int a = 0; a < Dim; ++a) {
-            Real ga = g[a];
-            if (corrected) {
-                ga = 0;
-                for (int b = 0; b < Dim; ++b)
-                    ga += Li[a * Dim + b] * g[b];
-            }
-            out += v[a][i] * ga;
-        }
+        for (int a = 0; a < Dim; ++a)
+            out += v[a][i] * grad[a];
         return out;
     }
     void end(std::size_t i, const Acc& a) const {
