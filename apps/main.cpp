@@ -542,6 +542,9 @@ int infoScene(const Scene& scene, const fs::path& file) {
     std::printf("fields       %s\n", join(sim->liveFields()).c_str());
     for (std::size_t k = 0; k < setup.passes.size(); ++k)
         std::printf("%-13s%zu. %s\n", k == 0 ? "passes" : "", k + 1, describePass(setup.passes[k]).c_str());
+    const auto plan = sim->describePlan();
+    for (std::size_t k = 0; k < plan.size(); ++k)
+        std::printf("%-13s%s\n", k == 0 ? "plan" : "", plan[k].c_str());
     std::printf("kernel       %s (h symmetrisation %s)\n", std::string(kernelName(setup.kernel)).c_str(),
                 hsymName(setup.hsym));
     std::printf("search       %s (reorder every %d steps%s)\n", std::string(searchName(setup.search)).c_str(),

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/pipeline_plan.hpp"
 #include "physics/continuity_momentum.hpp"
 #include "physics/force_bodies.hpp"
 
@@ -26,6 +27,7 @@ struct Simulation<Dim, Real>::Impl {
     std::size_t visitedPairs = 0; // pairs of the last evaluation run without a stored list (listFreePipeline)
     MirrorGhosts<Dim, Real> ghosts{};       // the mirror walls' ghosts of the step under way (SimulationSetup::mirror)
     std::vector<std::uint32_t> realOrder{}; // mirror walls: the search's cell order without the ghosts
+    PipelinePlan plan{};                    // how evaluate() runs the passes, decided at construction
 };
 
 namespace {
@@ -52,15 +54,6 @@ double searchScale(const std::vector<Pass>& passes) {
     for (const auto& pass : passes)
         if (std::holds_alternative<GradhDensity>(pass)) s = std::max(s, GradhDensity::kSearchScale);
     return s;
-}
-
-// The pipeline continuity_density, equation_of_state, momentum and nothing else, on the fast fused kernel: its one
-// walk over the pairs takes the rows straight from the sorted-cell search, and no neighbour list is stored.
-bool listFreePipeline(const std::vector<Pass>& passes, KernelType kernel, HSymmetrisation hsym) {
-    if (passes.size() != 3) return false;
-    const auto* c = std::get_if<ContinuityDensity>(&passes[0]);
-    const auto* m = std::get_if<Momentum>(&passes[2]);
-    return c && m && std::holds_alternative<EquationOfState>(passes[1]) && fastContinuityMomentum(*c, *m, kernel, hsym);
 }
 
 // How far from a mirror wall a fluid particle gets a ghost: the largest search radius of the fluid, and 10 % for the
@@ -176,6 +169,8 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
     impl_ = std::unique_ptr<Impl>(new Impl{NeighbourSearch<Dim, Real>(setup_.search, Real(skin)), NeighbourList{},
                                            AlignedVector<Real>{}, Integrator<Real>(setup_.integrator, setup_.adaptive),
                                            kappa * searchScale(setup_.passes), mu});
+    impl_->plan = PipelinePlan::make(setup_.passes, setup_.kernel, setup_.hsym, impl_->search.sortedCells() != nullptr,
+                                     setup_.fusePasses);
     if (!setup_.mirror.empty()) {
         if (std::ranges::any_of(setup_.passes, [](const Pass& q) { return std::holds_alternative<WallPressure>(q); }))
             throw InvalidArgument("mirror walls cannot be mixed with dummy walls: the wall_pressure pass sets every "
@@ -237,54 +232,46 @@ void Simulation<Dim, Real>::evaluate() {
                                real - setup_.boundaryCount};
     ctx.stepDt = stepDt_;
     const auto& passes = setup_.passes;
-    const auto* sorted = impl_->search.sortedCells();
-    if (setup_.fusePasses && sorted && listFreePipeline(passes, setup_.kernel, setup_.hsym)) {
+    const PipelinePlan& plan = impl_->plan;
+    auto diffusion = [&](const PlanStep& s) {
+        return s.diffusion == PlanStep::none ? nullptr : &std::get<DensityDiffusion>(passes[s.diffusion]);
+    };
+    if (plan.listFree) {
         // No stored pairs: the rows come from the search (the same rows, the same bits). The list keeps only its
         // offsets (8 bytes per particle), so the row lengths stay checkable (checkNeighbours); no pass reads it.
+        const PlanStep& s = plan.steps[0];
         if (!impl_->list.indices.empty()) impl_->list.indices = AlignedVector<std::uint32_t>{};
         impl_->list.kind = ListKind::Full;
-        std::get<EquationOfState>(passes[1]).run(ctx);
-        impl_->visitedPairs =
-            runContinuityAndMomentumOverCells(std::get<ContinuityDensity>(passes[0]), std::get<Momentum>(passes[2]),
-                                              ctx, *sorted, &impl_->list.offsets);
+        std::get<EquationOfState>(passes[s.eos]).run(ctx);
+        impl_->visitedPairs = runContinuityAndMomentumOverCells(
+            std::get<ContinuityDensity>(passes[s.first]), std::get<Momentum>(passes[s.second]), ctx,
+            *impl_->search.sortedCells(), &impl_->list.offsets, diffusion(s));
         ++evaluations_;
         return;
     }
     impl_->visitedPairs = 0;
     impl_->search.neighbours(impl_->list, ListKind::Full);
-    for (std::size_t k = 0; k < passes.size(); ++k) {
-        // A momentum pass directly followed by an energy pass of the same form shares one walk over the pairs
-        // (geometry and kernel once); the result is bit-identical to running them in turn.
-        const auto* m = std::get_if<Momentum>(&passes[k]);
-        const auto* e = k + 1 < passes.size() ? std::get_if<Energy>(&passes[k + 1]) : nullptr;
-        if (setup_.fusePasses && m && e && canFuse(*m, *e)) {
-            runMomentumAndEnergy(*m, *e, ctx);
-            ++k;
-            continue;
+    for (const PlanStep& s : plan.steps) {
+        switch (s.kind) {
+        case PlanStep::Kind::MomentumEnergy:
+            runMomentumAndEnergy(std::get<Momentum>(passes[s.first]), std::get<Energy>(passes[s.second]), ctx);
+            break;
+        case PlanStep::Kind::ContinuityMomentum:
+            if (s.eos != PlanStep::none) std::get<EquationOfState>(passes[s.eos]).run(ctx);
+            runContinuityAndMomentum(std::get<ContinuityDensity>(passes[s.first]),
+                                     std::get<Momentum>(passes[s.second]), ctx, true, diffusion(s));
+            break;
+        case PlanStep::Kind::Single:
+            std::visit([&](const auto& p) { p.run(ctx); }, passes[s.first]);
+            break;
         }
-        // continuity_density, equation_of_state, momentum (not followed by energy): the equation of state first (it
-        // reads only density, which continuity does not write), then continuity and momentum in one walk over the
-        // pairs (physics/continuity_momentum.hpp; equal to separate loops to round-off).
-        const auto* c = std::get_if<ContinuityDensity>(&passes[k]);
-        const auto* eos = c && k + 2 < passes.size() ? std::get_if<EquationOfState>(&passes[k + 1]) : nullptr;
-        const auto* cm = eos ? std::get_if<Momentum>(&passes[k + 2]) : nullptr;
-        if (setup_.fusePasses && cm && !(k + 3 < passes.size() && std::holds_alternative<Energy>(passes[k + 3]))) {
-            eos->run(ctx);
-            runContinuityAndMomentum(*c, *cm, ctx);
-            k += 2;
-            continue;
-        }
-        // continuity_density directly followed by momentum (the water pipelines: equation_of_state and wall_pressure
-        // before them, density_diffusion after): the same one walk over the pairs.
-        const auto* cm2 = c && k + 1 < passes.size() ? std::get_if<Momentum>(&passes[k + 1]) : nullptr;
-        if (setup_.fusePasses && cm2 && !(k + 2 < passes.size() && std::holds_alternative<Energy>(passes[k + 2]))) {
-            runContinuityAndMomentum(*c, *cm2, ctx);
-            k += 1;
-            continue;
-        }
-        std::visit([&](const auto& p) { p.run(ctx); }, passes[k]);
     }
     ++evaluations_;
+}
+
+template <int Dim, class Real>
+std::vector<std::string> Simulation<Dim, Real>::describePlan() const {
+    return impl_->plan.describe(setup_.passes, setup_.kernel, setup_.hsym);
 }
 
 void HealthChecks::validate() const {

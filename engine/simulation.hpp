@@ -198,6 +198,8 @@ public:
     std::size_t pairCount() const;
     /// @brief Total pass-evaluations of the pipeline so far (integrator stages included).
     std::int64_t evaluations() const { return evaluations_; }
+    /// @brief How evaluate() runs the passes (engine/pipeline_plan.hpp), one line per walk or pass, for `sph info`.
+    std::vector<std::string> describePlan() const;
     /// @brief Moving particles stopped at a wall face so far (SimulationSetup::walls); 0 in a healthy run.
     std::int64_t wallCrossings() const { return wallCrossings_; }
     Totals totals() const;

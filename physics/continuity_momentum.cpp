@@ -16,7 +16,8 @@
 namespace sph {
 
 // The 64-byte vectors below never cross a call boundary of this file (everything is inlined into the row functions),
-// so GCC's note that passing them changes the ABI without AVX-512 does not apply.
+// so GCC's note that passing them changes the ABI without AVX-512 does not apply. (Popped at the end of the file: the
+// templates are instantiated there.)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 
@@ -138,14 +139,8 @@ struct Isa<float> {
     }
 };
 #include "physics/continuity_momentum_rows.inc"
-template <int Dim, class Real>
-ContinuityMomentumRow<Dim, Real> pick(KernelType k, const ContinuityMomentumArgs<Dim, Real>& a) {
-    return k == KernelType::WendlandC2 ? pickRow<WendlandC2<Dim>>(a) : nullptr;
-}
 } // namespace avx512
 #pragma GCC pop_options
-
-#pragma GCC diagnostic pop
 
 namespace {
 
@@ -176,7 +171,7 @@ bool allEqual(const Real* x, std::size_t n) {
 template <int Dim, class Real>
 ContinuityMomentumRow<Dim, Real> continuityMomentumRow(KernelType k, const ContinuityMomentumArgs<Dim, Real>& a) {
     if (useAvx512()) return avx512::pick<Dim, Real>(k, a);
-    return k == KernelType::WendlandC2 ? portable::pickRow<WendlandC2<Dim>>(a) : nullptr;
+    return portable::pick<Dim, Real>(k, a);
 }
 
 void forcePortablePairKernel(bool on) {
@@ -184,7 +179,7 @@ void forcePortablePairKernel(bool on) {
 }
 
 bool fastContinuityMomentum(const ContinuityDensity&, const Momentum& m, KernelType k, HSymmetrisation s) {
-    return k == KernelType::WendlandC2 && s == HSymmetrisation::ArithmeticMean && m.viscosity == 0 &&
+    return k != KernelType::Gaussian && s == HSymmetrisation::ArithmeticMean && m.viscosity == 0 &&
            !m.correctedGradient;
 }
 
@@ -200,9 +195,10 @@ AlignedVector<Real>& packedBuffer() {
 
 template <int Dim, class Real>
 ContinuityMomentumArgs<Dim, Real> fastArgs(const ContinuityDensity& c, const Momentum& m,
-                                           const PassContext<Dim, Real>& ctx, Real* q) {
+                                           const PassContext<Dim, Real>& ctx, Real* q, const DensityDiffusion* dd,
+                                           const HydrostaticOffset* offset) {
     if (!fastContinuityMomentum(c, m, ctx.kernel, ctx.hsym))
-        throw InvalidArgument("continuity + momentum: the fast row kernel needs the Wendland C2 kernel, "
+        throw InvalidArgument("continuity + momentum: the fast row kernel needs a kernel other than the Gaussian, "
                               "h_symmetrisation arithmetic_mean, no viscosity and no corrected gradient");
     auto& p = ctx.particles;
     const auto& cp = std::as_const(p);
@@ -258,6 +254,19 @@ ContinuityMomentumArgs<Dim, Real> fastArgs(const ContinuityDensity& c, const Mom
     }
     a.symmetric = m.form == PressureForm::Symmetric;
     a.weighted = c.form == ContinuityForm::RhoWeighted;
+    if (dd) { // the parameters of DensityDiffusion::run, in the same precision
+        dd->validate();
+        a.diffusion = true;
+        a.hydrostatic = dd->form == DiffusionForm::Fourtakas;
+        a.ddScale = Real(dd->delta * dd->c0);
+        a.ddRho0 = Real(dd->rho0);
+        a.ddGamma = Real(dd->gamma);
+        a.ddRho0OverB = Real(dd->gamma / (dd->c0 * dd->c0));
+        for (int d = 0; d < Dim; ++d)
+            a.ddG[d] = Real(dd->gravity[static_cast<std::size_t>(d)]);
+        a.fluid = ctx.movingCount();
+        a.offset = offset;
+    }
     return a;
 }
 
@@ -265,16 +274,18 @@ ContinuityMomentumArgs<Dim, Real> fastArgs(const ContinuityDensity& c, const Mom
 
 template <int Dim, class Real>
 void runContinuityAndMomentum(const ContinuityDensity& c, const Momentum& m, const PassContext<Dim, Real>& ctx,
-                              bool allowFast) {
+                              bool allowFast, const DensityDiffusion* dd) {
     auto& p = ctx.particles;
     if (!(allowFast && fastContinuityMomentum(c, m, ctx.kernel, ctx.hsym))) {
         const PressureFactors<Real> factors(p, m.form);
         ContinuityMomentumBody<Dim, Real> body{makeContinuityBody(c, p), makeMomentumBody(m, p, factors)};
         runPairPass(ctx, body, Rows::Moving);
+        if (dd) dd->run(ctx);
         return;
     }
     const std::unique_ptr<Real[]> q(new Real[p.size()]); // no zero-fill: every entry is written
-    const auto a = fastArgs(c, m, ctx, q.get());
+    const HydrostaticOffset offset(dd ? 1 / dd->gamma : 1.0 / 7);
+    const auto a = fastArgs(c, m, ctx, q.get(), dd, &offset);
     const auto row = continuityMomentumRow<Dim, Real>(ctx.kernel, a);
     const NeighbourList& list = ctx.neighbours;
     if (list.kind != ListKind::Full)
@@ -298,7 +309,7 @@ template <int Dim, class Real>
 std::size_t runContinuityAndMomentumOverCells(const ContinuityDensity& c, const Momentum& m,
                                               const PassContext<Dim, Real>& ctx,
                                               const SortedCellSearch<Dim, Real>& search,
-                                              std::vector<std::size_t>* rowOffsets) {
+                                              std::vector<std::size_t>* rowOffsets, const DensityDiffusion* dd) {
     struct Pack {
         ContinuityMomentumArgs<Dim, Real> args;
         ContinuityMomentumRow<Dim, Real> row;
@@ -306,7 +317,8 @@ std::size_t runContinuityAndMomentumOverCells(const ContinuityDensity& c, const 
     } pack{};
     const std::size_t n = ctx.particles.size();
     const std::unique_ptr<Real[]> q(new Real[n]); // no zero-fill: every entry is written
-    pack.args = fastArgs(c, m, ctx, q.get());
+    const HydrostaticOffset offset(dd ? 1 / dd->gamma : 1.0 / 7);
+    pack.args = fastArgs(c, m, ctx, q.get(), dd, &offset);
     pack.row = continuityMomentumRow<Dim, Real>(ctx.kernel, pack.args);
     if (rowOffsets) {
         rowOffsets->assign(n + 1, 0); // the rows not visited (fixed walls) stay empty
@@ -331,12 +343,16 @@ template ContinuityMomentumRow<3, float> continuityMomentumRow<3, float>(KernelT
     template ContinuityMomentumRow<DIM, double> continuityMomentumRow<DIM, double>(                                    \
         KernelType, const ContinuityMomentumArgs<DIM, double>&);                                                       \
     template void runContinuityAndMomentum<DIM, double>(const ContinuityDensity&, const Momentum&,                     \
-                                                        const PassContext<DIM, double>&, bool);                        \
+                                                        const PassContext<DIM, double>&, bool,                         \
+                                                        const DensityDiffusion*);                                      \
     template std::size_t runContinuityAndMomentumOverCells<DIM, double>(const ContinuityDensity&, const Momentum&,     \
                                                                         const PassContext<DIM, double>&,               \
-                                                                        const SortedCellSearch<DIM, double>&, std::vector<std::size_t>*)
+                                                                        const SortedCellSearch<DIM, double>&,          \
+                                                                        std::vector<std::size_t>*, const DensityDiffusion*)
 SPH_CM_INSTANTIATE(1);
 SPH_CM_INSTANTIATE(2);
 SPH_CM_INSTANTIATE(3);
 
 } // namespace sph
+
+#pragma GCC diagnostic pop

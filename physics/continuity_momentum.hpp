@@ -7,12 +7,13 @@
 /// Two paths:
 /// - the generic one: the bodies of the two passes (force_bodies.hpp) in one runPairPass, bit-identical to running
 ///   the passes in turn (every combination of forms, viscosity, corrected gradient, kernel and h rule);
-/// - the fast one (fastContinuityMomentum() says when): the Wendland C2 kernel, h_ij = (h_i + h_j)/2, pressure and
-///   artificial viscosity without a physical viscosity or gradient correction. Each row is cut into chunks of one
+/// - the fast one (fastContinuityMomentum() says when): every kernel but the Gaussian (cubic and quintic splines,
+///   Wendland C2/C4/C6), h_ij = (h_i + h_j)/2, pressure and artificial viscosity without a physical viscosity or
+///   gradient correction, and optionally the delta-SPH density diffusion (molteni or fourtakas) in the same walk. Each row is cut into chunks of one
 ///   512-bit register (8 doubles or 16 floats), the neighbours' fields gathered, and each lane sums its own share of
 ///   the row; the lanes are added in lane order at the end of the row. Per pair it saves what the generic path
 ///   spends on divisions: (1/r) dW/dr in closed form (no dW/dr / r), 1/h and sigma/h^d once per row when all h are
-///   equal, the pressure factor p/rho^2 in one array (1/rho only for the average form). The sums run in
+///   equal (for the splines one division by q in the outer piece), the pressure factor p/rho^2 in one array (1/rho only for the average form). The sums run in
 ///   another order and a few products are rounded differently, so the two paths agree to round-off
 ///   (tests/physics/continuity_momentum_test.cpp). The same source is compiled for AVX-512 and for any x86-64 (chosen
 ///   at run time); without FMA contraction both give the same bits, and the rows do not depend on the thread count.
@@ -27,6 +28,8 @@
 #include <vector>
 
 #include "physics/density.hpp"
+#include "physics/density_diffusion.hpp"
+#include "physics/hydrostatic_offset.hpp"
 #include "physics/momentum.hpp"
 #include "physics/pass_context.hpp"
 #include "search/sorted_cells.hpp"
@@ -51,6 +54,14 @@ struct ContinuityMomentumArgs {
     Real alpha = 0, beta = 0, eta = 0; // artificial viscosity
     bool av = false, symmetric = true, weighted = false;
     bool uniformH = false, uniformMass = false; // every particle has the same h / the same mass (then not gathered)
+    // delta-SPH density diffusion (density_diffusion.hpp) in the same walk, when diffusion is set: its sum over the
+    // fluid neighbours (j < fluid), times ddScale = delta c0, is added to drho; with hydrostatic, Fourtakas's form, its
+    // offset (1 - u)^(1/gamma) - 1 summed by the series of hydrostatic_offset.hpp (exact beyond its range).
+    bool diffusion = false, hydrostatic = false;
+    Real ddScale = 0, ddRho0 = 1, ddGamma = 7, ddRho0OverB = 0;
+    std::array<Real, Dim> ddG{};
+    std::size_t fluid = 0;
+    const HydrostaticOffset* offset = nullptr;
 };
 
 /// @brief Row kernel: writes drho[i] and acc[.][i] from the neighbours idx[0 .. count).
@@ -58,8 +69,8 @@ template <int Dim, class Real>
 using ContinuityMomentumRow = void (*)(const ContinuityMomentumArgs<Dim, Real>&, std::size_t i,
                                        const std::uint32_t* idx, std::size_t count);
 
-/// @brief The fast row kernel for kernel type k (nullptr unless k is Wendland C2), for the best ISA the CPU
-/// has (AVX-512 or portable; the environment variable SPH_PAIR_ISA = portable forces the portable one).
+/// @brief The fast row kernel for kernel type k (nullptr for the Gaussian, the one kernel without a closed-form
+/// (1/r) dW/dr of polynomials), for the best ISA the CPU has (AVX-512 or portable; the environment variable SPH_PAIR_ISA = portable forces the portable one).
 template <int Dim, class Real>
 ContinuityMomentumRow<Dim, Real> continuityMomentumRow(KernelType k, const ContinuityMomentumArgs<Dim, Real>& a);
 
@@ -69,12 +80,14 @@ void forcePortablePairKernel(bool on);
 /// @brief Whether the fast path handles this combination.
 bool fastContinuityMomentum(const ContinuityDensity& c, const Momentum& m, KernelType k, HSymmetrisation s);
 
-/// @brief Runs a continuity and a momentum pass in one loop over the pairs (the fast path when it applies).
+/// @brief Runs a continuity and a momentum pass in one loop over the pairs (the fast path when it applies), and,
+/// when dd is given, the density diffusion pass that follows them (in the same walk on the fast path; after it, as
+/// its own pass, on the generic one).
 /// The caller runs whatever lies between them in the pipeline (the equation of state) first: it must neither read
 /// density_rate nor write what continuity reads.
 template <int Dim, class Real>
 void runContinuityAndMomentum(const ContinuityDensity& c, const Momentum& m, const PassContext<Dim, Real>& ctx,
-                              bool allowFast = true);
+                              bool allowFast = true, const DensityDiffusion* dd = nullptr);
 
 /// @brief The fast path without a stored neighbour list: the rows come straight from the sorted-cell search
 /// (SortedCellSearch::forEachRow, the rows neighbours() would store, in the same order), so the result has the same
@@ -87,6 +100,7 @@ template <int Dim, class Real>
 std::size_t runContinuityAndMomentumOverCells(const ContinuityDensity& c, const Momentum& m,
                                               const PassContext<Dim, Real>& ctx,
                                               const SortedCellSearch<Dim, Real>& search,
-                                              std::vector<std::size_t>* rowOffsets = nullptr);
+                                              std::vector<std::size_t>* rowOffsets = nullptr,
+                                              const DensityDiffusion* dd = nullptr);
 
 } // namespace sph

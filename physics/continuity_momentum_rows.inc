@@ -26,19 +26,86 @@ inline Vec<Real> vsel(decltype(Vec<Real>{}.v < Vec<Real>{}.v) m, Vec<Real> a, Ve
     return Vec<Real>(m ? a.v : b.v);
 }
 
-/// (1/r) dW/dr of Wendland C2 (kernels/wendland.hpp) without a division: with q = r/h, t = q/2, u = 1 - t,
-/// dW/dr = sigma/h^d (1/h) df/dq and df/dq = -10 t u^3 (d = 2, 3) or -6 t u^2 (d = 1), so
-/// (1/r) dW/dr = sigma/h^d (1/h^2) (-5 u^3) (or -3 u^2): finite at r = 0, where grad W = 0 anyway. u is clamped to
-/// 0 outside the support, so the value vanishes there as the kernel's does.
-template <int Dim, class Real>
-inline Vec<Real> wendlandC2GradFactor(Vec<Real> u, Vec<Real> normOverH2) {
-    if constexpr (Dim == 1)
-        return normOverH2 * (Vec<Real>(Real(-3)) * (u * u));
-    else
-        return normOverH2 * (Vec<Real>(Real(-5)) * (u * u * u));
+/// Lane l of x where idx[l] < bound, else 0 (the indices widened to N's lane width for the mask: exact).
+template <class Real>
+inline Vec<Real> keepBelow(const std::uint32_t* idx, std::uint32_t bound, Vec<Real> x) {
+    constexpr int W = Isa<Real>::W;
+    using I = std::conditional_t<sizeof(Real) == 8, std::uint64_t, std::uint32_t>;
+    typedef std::uint32_t U __attribute__((vector_size(4 * W)));
+    typedef I Wide __attribute__((vector_size(64)));
+    U raw;
+    std::memcpy(&raw, idx, sizeof raw);
+    const Wide wide = __builtin_convertvector(raw, Wide);
+    return Vec<Real>(wide < (Wide{} + I(bound)) ? x.v : Vec<Real>(Real(0)).v);
 }
 
-template <class K, int Dim, class Real, bool Av, bool UniformH, bool Periodic>
+/// (1 - u)^a - 1 by the binomial series of HydrostaticOffset (its coefficients, the same Horner order, so the same
+/// bits as its scalar series()), in lanes.
+template <class Real>
+inline Vec<Real> hydrostaticSeries(const HydrostaticOffset& h, Vec<Real> u) {
+    Vec<Real> s(Real(h.coeff[HydrostaticOffset::kTerms - 1]));
+    for (int k = HydrostaticOffset::kTerms - 2; k >= 0; --k)
+        s = Vec<Real>(Real(h.coeff[static_cast<std::size_t>(k)])) + u * s;
+    return u * s;
+}
+
+template <class Real>
+inline Vec<Real> vmax0(Vec<Real> a) {
+    return vsel<Real>(a.v > Vec<Real>(Real(0)).v, a, Vec<Real>(Real(0)));
+}
+
+/// (1/r) dW/dr = sigma/h^d (1/h^2) (1/q) df/dq for each kernel but the Gaussian, from q = r/h and normOverH2 =
+/// sigma/h^(d+2), 0 at and beyond the support (the kernels' shape(), kernels/*.hpp, divided by q in closed form):
+/// - Wendland (t = q/2, u = max(1 - t, 0)): df/dq carries the factor t, so (1/q) df/dq is a polynomial in u and t,
+///   finite at r = 0 (where grad W = 0 anyway): C2 -5 u^3 (1-D: -3 u^2); C4 -(14/3) u^5 (1 + 5t) (1-D: -7/2 u^4 (1 +
+///   4t)); C6 -11/2 u^7 (1 + t (7 + 16 t)) (1-D: -3/2 u^6 (3 + t (18 + 35 t)));
+/// - the splines: the inner piece (q < 1) is a polynomial with no constant term (cubic -3 + 9/4 q, quintic
+///   -120 + q^2 (120 - 50 q)); the outer pieces are divided by q >= 1 (cubic -3/4 (2-q)^2 / q, quintic
+///   -5 ((3-q)^4 - 6 (2-q)^4) / q with both terms clamped at 0).
+template <class K, int Dim, class Real>
+inline Vec<Real> gradFactor(Vec<Real> q, Vec<Real> normOverH2) {
+    using V = Vec<Real>;
+    if constexpr (std::is_same_v<K, CubicSpline<Dim>> || std::is_same_v<K, QuinticSpline<Dim>>) {
+        V inner, outer;
+        if constexpr (std::is_same_v<K, CubicSpline<Dim>>) {
+            inner = V(Real(-3)) + V(Real(2.25)) * q;
+            const V a = vmax0(V(Real(2)) - q);
+            outer = V(Real(-0.75)) * (a * a) / q;
+        } else {
+            const V q2 = q * q;
+            inner = V(Real(-120)) + q2 * (V(Real(120)) - V(Real(50)) * q);
+            const V a = vmax0(V(Real(3)) - q), b = vmax0(V(Real(2)) - q);
+            const V a4 = (a * a) * (a * a), b4 = (b * b) * (b * b);
+            outer = V(Real(-5)) * (a4 - V(Real(6)) * b4) / q;
+        }
+        return normOverH2 * vsel<Real>(q.v < V(Real(1)).v, inner, outer); // q = 0 (padding) takes the inner piece
+    } else {
+        const V t = V(Real(0.5)) * q;
+        const V u = vmax0(V(Real(1)) - t); // 0 at and beyond the support
+        const V u2 = u * u;
+        if constexpr (std::is_same_v<K, WendlandC2<Dim>>) {
+            if constexpr (Dim == 1)
+                return normOverH2 * (V(Real(-3)) * u2);
+            else
+                return normOverH2 * (V(Real(-5)) * (u2 * u));
+        } else if constexpr (std::is_same_v<K, WendlandC4<Dim>>) {
+            if constexpr (Dim == 1)
+                return normOverH2 * (V(Real(-3.5)) * (u2 * u2) * (V(Real(1)) + V(Real(4)) * t));
+            else
+                return normOverH2 * (V(Real(-14.0 / 3.0)) * (u2 * u2 * u) * (V(Real(1)) + V(Real(5)) * t));
+        } else {
+            static_assert(std::is_same_v<K, WendlandC6<Dim>>, "gradFactor: no closed form for this kernel");
+            if constexpr (Dim == 1)
+                return normOverH2 * (V(Real(-1.5)) * (u2 * u2 * u2) *
+                                     (V(Real(3)) + t * (V(Real(18)) + V(Real(35)) * t)));
+            else
+                return normOverH2 * (V(Real(-5.5)) * (u2 * u2 * u2 * u) *
+                                     (V(Real(1)) + t * (V(Real(7)) + V(Real(16)) * t)));
+        }
+    }
+}
+
+template <class K, int Dim, class Real, bool Av, bool UniformH, bool Periodic, bool Diffusion>
 void continuityMomentumRowT(const ContinuityMomentumArgs<Dim, Real>& a, std::size_t i, const std::uint32_t* idx,
                             std::size_t count) {
     using V = Vec<Real>;
@@ -63,7 +130,11 @@ void continuityMomentumRowT(const ContinuityMomentumArgs<Dim, Real>& a, std::siz
     for (int d = 0; d < K::dim; ++d)
         normRow *= hInvRow;
     const V hInvI(hInvRow), normOverH2I(normRow * hInvRow * hInvRow);
-    V accC = zero;
+    V accC = zero, accD = zero;
+    // Density diffusion: u = uPerGdx g . dx of the hydrostatic offset (density_diffusion.cpp), once per row.
+    const V uPerGdx(Diffusion && a.hydrostatic ? a.ddRho0OverB / std::pow(a.rho[i] / a.ddRho0, a.ddGamma) : Real(0));
+    const auto fluid = static_cast<std::uint32_t>(std::min<std::size_t>(a.fluid, UINT32_MAX));
+    const V uMax(Real(HydrostaticOffset::kMaxU));
     alignas(64) std::uint32_t tail[W];
     for (std::size_t k = 0; k < count; k += W) {
         const std::uint32_t* jj = idx + k;
@@ -115,10 +186,7 @@ void continuityMomentumRowT(const ContinuityMomentumArgs<Dim, Real>& a, std::siz
                 norm = norm * hInv;
             normOverH2 = norm * hInv * hInv;
         }
-        const V t = half * (r * hInv);
-        const V u0 = one - t;
-        const V u = vsel<Real>(u0.v > zero.v, u0, zero); // 0 at and beyond the support
-        const V fr = wendlandC2GradFactor<Dim>(u, normOverH2);
+        const V fr = gradFactor<K, Dim>(r * hInv, normOverH2);
         V gradW[Dim];
         for (int d = 0; d < Dim; ++d) {
             gradW[d] = fr * dx[d];
@@ -155,12 +223,41 @@ void continuityMomentumRowT(const ContinuityMomentumArgs<Dim, Real>& a, std::siz
         const V mP = mj * P;
         for (int d = 0; d < Dim; ++d)
             accA[d] = accA[d] - mP * gradW[d];
+        if constexpr (Diffusion) { // DensityDiffusion's pair body (density_diffusion.cpp), x_ji . grad W = -r^2 fr
+            V drho = rhoj - rhoi;
+            if (a.hydrostatic) {
+                V gdx = zero;
+                for (int d = 0; d < Dim; ++d)
+                    gdx = gdx + V(a.ddG[d]) * dx[d];
+                const V u = uPerGdx * gdx;
+                V off = hydrostaticSeries(*a.offset, u);
+                const auto far = vsel<Real>(u.v < zero.v, -u, u).v > uMax.v;
+                bool anyFar = false;
+                for (int l = 0; l < W; ++l)
+                    anyFar = anyFar || far[l];
+                if (anyFar) // beyond the series' range (never in water at Mach 0.1): the exact form, lane by lane
+                    for (int l = 0; l < W; ++l)
+                        if (far[l]) off.v[l] = a.offset->exact(u.v[l]);
+                drho = drho - rhoi * off;
+            }
+            const V xg = -(fr * r2);
+            const V term = V(Real(2)) * drho * xg / (r2 + V(Real(0.01)) * h * h) * h * mj / rhoj;
+            // only fluid neighbours (walls carry an extrapolated density)
+            accD = accD + keepBelow<Real>(jj, fluid, term);
+        }
     }
     // The lanes in lane order: the same sum on every instruction set and thread count.
     Real c = 0;
     for (int l = 0; l < W; ++l)
         c += accC.v[l];
-    a.drho[i] = weighted ? a.rho[i] * c : c;
+    Real rate = weighted ? a.rho[i] * c : c;
+    if constexpr (Diffusion) {
+        Real s = 0;
+        for (int l = 0; l < W; ++l)
+            s += accD.v[l];
+        rate += a.ddScale * s;
+    }
+    a.drho[i] = rate;
     for (int d = 0; d < Dim; ++d) {
         Real s = 0;
         for (int l = 0; l < W; ++l)
@@ -171,15 +268,36 @@ void continuityMomentumRowT(const ContinuityMomentumArgs<Dim, Real>& a, std::siz
 
 template <class K, int Dim, class Real, int... Keys>
 constexpr std::array<ContinuityMomentumRow<Dim, Real>, sizeof...(Keys)> rowTable(std::integer_sequence<int, Keys...>) {
-    return {&continuityMomentumRowT<K, Dim, Real, (Keys & 4) != 0, (Keys & 2) != 0, (Keys & 1) != 0>...};
+    return {&continuityMomentumRowT<K, Dim, Real, (Keys & 4) != 0, (Keys & 2) != 0, (Keys & 1) != 0,
+                                    (Keys & 8) != 0>...};
 }
 
-/// The instantiation for what is fixed during a call: artificial viscosity, one h, a periodic axis.
+/// The instantiation for what is fixed during a call: artificial viscosity, one h, a periodic axis, diffusion.
 template <class K, int Dim, class Real>
 ContinuityMomentumRow<Dim, Real> pickRow(const ContinuityMomentumArgs<Dim, Real>& a) {
-    static constexpr auto table = rowTable<K, Dim, Real>(std::make_integer_sequence<int, 8>{});
+    static constexpr auto table = rowTable<K, Dim, Real>(std::make_integer_sequence<int, 16>{});
     bool periodic = false;
     for (int d = 0; d < Dim; ++d)
         periodic = periodic || a.periodic[d];
-    return table[static_cast<std::size_t>((a.av ? 4 : 0) + (a.uniformH ? 2 : 0) + (periodic ? 1 : 0))];
+    return table[static_cast<std::size_t>((a.diffusion ? 8 : 0) + (a.av ? 4 : 0) + (a.uniformH ? 2 : 0) +
+                                          (periodic ? 1 : 0))];
+}
+
+/// The row kernel for kernel type k; nullptr for the Gaussian.
+template <int Dim, class Real>
+ContinuityMomentumRow<Dim, Real> pick(KernelType k, const ContinuityMomentumArgs<Dim, Real>& a) {
+    switch (k) {
+    case KernelType::CubicSpline:
+        return pickRow<CubicSpline<Dim>>(a);
+    case KernelType::QuinticSpline:
+        return pickRow<QuinticSpline<Dim>>(a);
+    case KernelType::WendlandC2:
+        return pickRow<WendlandC2<Dim>>(a);
+    case KernelType::WendlandC4:
+        return pickRow<WendlandC4<Dim>>(a);
+    case KernelType::WendlandC6:
+        return pickRow<WendlandC6<Dim>>(a);
+    default:
+        return nullptr;
+    }
 }

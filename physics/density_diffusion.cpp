@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string>
 
+#include "physics/hydrostatic_offset.hpp"
+
 namespace sph {
 
 std::vector<FieldUse> DensityDiffusion::fields() const {
@@ -33,10 +35,17 @@ void DensityDiffusion::run(const PassContext<Dim, Real>& ctx) const {
         std::size_t fluid;
         Real scale; // delta c0
         bool hydrostatic;
-        Real rho0, invGamma, invB;
+        Real rho0, gamma, rho0OverB;
+        HydrostaticOffset offset;
         Real g[Dim];
-        Real begin(std::size_t) const { return Real(0); }
-        void pair(std::size_t i, std::size_t j, const PairGeometry<Dim, Real>& geo, Real& acc) const {
+        struct Acc {
+            Real sum;
+            Real uPerGdx; // u = uPerGdx g . dx (hydrostaticOffset.hpp): rho0 / (B (rho_i / rho0)^gamma), once per row
+        };
+        Acc begin(std::size_t i) const {
+            return {Real(0), hydrostatic ? rho0OverB / std::pow(rho[i] / rho0, gamma) : Real(0)};
+        }
+        void pair(std::size_t i, std::size_t j, const PairGeometry<Dim, Real>& geo, Acc& acc) const {
             if (j >= fluid || geo.r2 <= 0) return;
             Real drho = rho[j] - rho[i];
             if (hydrostatic) { // rho^H_j - rho^H_i with p^H_j - p^H_i = rho0 g . (x_j - x_i) = -rho0 g . dx
@@ -44,18 +53,18 @@ void DensityDiffusion::run(const PassContext<Dim, Real>& ctx) const {
                 for (int d = 0; d < Dim; ++d)
                     gdx += g[d] * geo.dx[d];
                 // The hydrostatic density at x_j given rho_i at x_i, (rho^H_j / rho0)^gamma = (rho_i / rho0)^gamma
-                // + (p^H_j - p^H_i) / B: exact for any depth (Fourtakas's rho0 [(1 + rho0 g z_ij / B)^(1/gamma) - 1]
-                // is its value at the surface, rho_i = rho0, and leaves a residual that grows with depth).
-                const Real base = std::pow(rho[i] / rho0, Real(1) / invGamma) - invB * rho0 * gdx;
-                drho -= rho0 * std::pow(std::max(base, Real(0)), invGamma) - rho[i];
+                // + (p^H_j - p^H_i) / B, exact for any depth (Fourtakas's rho0 [(1 + rho0 g z_ij / B)^(1/gamma) - 1]
+                // is its value at the surface, rho_i = rho0, and leaves a residual that grows with depth), written
+                // rho^H_j - rho_i = rho_i [(1 - u)^(1/gamma) - 1] and summed as a series (hydrostatic_offset.hpp).
+                drho -= rho[i] * offset(acc.uPerGdx * gdx);
             }
             Real xg = 0; // (x_j - x_i) . grad_i W = -dx . grad W
             for (int d = 0; d < Dim; ++d)
                 xg -= geo.dx[d] * geo.gradW[d];
-            acc += 2 * drho * xg / (geo.r2 + Real(0.01) * geo.h * geo.h) * geo.h * m[j] / rho[j];
+            acc.sum += 2 * drho * xg / (geo.r2 + Real(0.01) * geo.h * geo.h) * geo.h * m[j] / rho[j];
         }
-        void end(std::size_t i, Real acc) const {
-            if (i < fluid) rate[i] += scale * acc;
+        void end(std::size_t i, const Acc& acc) const {
+            if (i < fluid) rate[i] += scale * acc.sum;
         }
     };
     Body body{p.data(field::mass),
@@ -65,8 +74,9 @@ void DensityDiffusion::run(const PassContext<Dim, Real>& ctx) const {
               Real(delta * c0),
               form == DiffusionForm::Fourtakas,
               Real(rho0),
-              Real(1 / gamma),
-              Real(gamma / (c0 * c0 * rho0)),
+              Real(gamma),
+              Real(gamma / (c0 * c0)), // rho0 / B with B = c0^2 rho0 / gamma
+              HydrostaticOffset(1 / gamma),
               {}};
     for (int d = 0; d < Dim; ++d)
         body.g[d] = Real(gravity[static_cast<std::size_t>(d)]);

@@ -9,8 +9,13 @@
 //     taken straight from the sorted-cell search instead of a stored list;
 //   - the float kernel of the benchmarks (bench/float_walk.hpp: packed 32-byte records on AVX-512) gives the same bits
 //     as the portable float path and agrees with double within the rounding of float inputs and sums;
+//   - the same for every kernel with a closed-form (1/r) dW/dr (cubic and quintic splines, Wendland C2/C4/C6), and with
+//     the delta-SPH density diffusion (Fourtakas's hydrostatic form and Molteni's) in the same walk: only fluid
+//     neighbours enter it, so the wall particles are fixed boundaries there (fluidCount set);
+//   - the hydrostatic offset's series (physics/hydrostatic_offset.hpp) against the exact power in long double;
 //   - the engine runs the fused loop for continuity, equation of state, momentum, and the state after a few steps
-//     agrees with separate loops (fusePasses = false) to round-off.
+//     agrees with separate loops (fusePasses = false) to round-off; with density diffusion too; and it plans the
+//     walks once (describePlan).
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -19,6 +24,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <utility>
@@ -28,6 +34,7 @@
 #include "bench/float_walk.hpp"
 #include "physics/continuity_momentum.hpp"
 #include "physics/force_bodies.hpp"
+#include "physics/hydrostatic_offset.hpp"
 #include "search/neighbour_search.hpp"
 
 namespace sph {
@@ -41,18 +48,32 @@ struct State {
     EquationOfState eos;
     Momentum momentum;
     std::unique_ptr<NeighbourSearch<3>> search; // built on the state, for the rows without a stored list
+    KernelType kernel = KernelType::WendlandC2;
+    std::optional<DensityDiffusion> diffusion;
+    std::size_t fluid = static_cast<std::size_t>(-1); // the moving rows (set with diffusion: the walls are fixed)
 };
 
 enum class Variant { Uniform, VaryingHAndMass, Periodic };
+enum class Diffusion { None, Fourtakas, Molteni };
 
-State makeState(Variant variant) {
+State makeState(Variant variant, KernelType kernel = KernelType::WendlandC2, Diffusion diffusion = Diffusion::None) {
     State s;
+    s.kernel = kernel;
     auto setup = bench::damBreak3d(1500); // 9 x 18 x 9 fluid particles and about 9500 wall particles
     s.p = std::move(setup.particles);
     s.box = setup.box;
     s.continuity = std::get<ContinuityDensity>(setup.passes[0]);
     s.eos = std::get<EquationOfState>(setup.passes[1]);
     s.momentum = std::get<Momentum>(setup.passes[2]);
+    if (diffusion != Diffusion::None) {
+        DensityDiffusion dd;
+        dd.form = diffusion == Diffusion::Fourtakas ? DiffusionForm::Fourtakas : DiffusionForm::Molteni;
+        dd.c0 = s.eos.c0, dd.rho0 = s.eos.rho0, dd.gamma = s.eos.gamma, dd.gravity = s.momentum.bodyForce;
+        s.diffusion = dd;
+        s.fluid = s.p.size() - setup.boundaryCount;
+        for (const auto& f : dd.fields())
+            s.p.addField(f.name, f.kind);
+    }
     if (variant == Variant::Periodic) s.box.periodic[2] = true;
     for (const auto& pass : setup.passes)
         for (const auto& f : std::visit([](const auto& q) { return q.fields(); }, pass))
@@ -72,8 +93,9 @@ State makeState(Variant variant) {
     }
     AlignedVector<double> radius(n);
     double rmax = 0;
+    const double kappa = visitKernel<3>(kernel, [](auto k) { return decltype(k)::kappa; });
     for (std::size_t i = 0; i < n; ++i)
-        rmax = std::max(rmax, radius[i] = 2 * s.p.data(field::smoothing_length)[i]);
+        rmax = std::max(rmax, radius[i] = kappa * s.p.data(field::smoothing_length)[i]);
     NeighbourSearch<3> search(SearchType::SortedCells);
     search.build(PointSet<3, double>::of(s.p, radius), s.box);
     search.neighbours(s.list, ListKind::Full);
@@ -82,16 +104,16 @@ State makeState(Variant variant) {
 }
 
 PassContext<3, double> context(State& s) {
-    return {s.p, s.list, s.box, KernelType::WendlandC2, HSymmetrisation::ArithmeticMean};
+    return {s.p, s.list, s.box, s.kernel, HSymmetrisation::ArithmeticMean, s.fluid};
 }
 
 struct Rates {
-    std::vector<double> drho, a[3];
+    std::vector<double> drho, a[3]; // of the moving rows (the fused walk computes only those)
 };
 
 Rates rates(const State& s) {
     Rates r;
-    const std::size_t n = s.p.size();
+    const std::size_t n = std::min(s.p.size(), s.fluid);
     r.drho.assign(s.p.data(field::density_rate), s.p.data(field::density_rate) + n);
     for (int d = 0; d < 3; ++d)
         r.a[d].assign(s.p.data(field::acceleration, d), s.p.data(field::acceleration, d) + n);
@@ -103,13 +125,14 @@ Rates separate(State& s) {
     s.eos.run(ctx);
     s.continuity.run(ctx);
     s.momentum.run(ctx);
+    if (s.diffusion) s.diffusion->run(ctx);
     return rates(s);
 }
 
 Rates fused(State& s, bool fast) {
     const auto ctx = context(s);
     s.eos.run(ctx);
-    runContinuityAndMomentum(s.continuity, s.momentum, ctx, fast);
+    runContinuityAndMomentum(s.continuity, s.momentum, ctx, fast, s.diffusion ? &*s.diffusion : nullptr);
     return rates(s);
 }
 
@@ -127,6 +150,9 @@ Magnitudes magnitudes(State& s) {
     Magnitudes out{std::vector<double>(n), std::vector<double>(n)};
     struct Body {
         const MomentumBody<3, double>* mom;
+        const DensityDiffusion* dd;
+        std::size_t fluid;
+        const double* rho;
         const double* m;
         std::array<const double*, 3> v;
         Magnitudes* out;
@@ -141,13 +167,28 @@ Magnitudes magnitudes(State& s) {
                 g2 += g.gradW[d] * g.gradW[d];
             }
             acc.c += std::abs(m[j] * vdotg);
+            if (dd && j < fluid && g.r2 > 0) { // the diffusion term's magnitude, delta c0 |2 drho xg / (..) h V_j|
+                double drho = rho[j] - rho[i];
+                if (dd->form == DiffusionForm::Fourtakas) {
+                    double gdx = 0;
+                    for (int d = 0; d < 3; ++d)
+                        gdx += dd->gravity[std::size_t(d)] * g.dx[d];
+                    const double u = dd->gamma / (dd->c0 * dd->c0) * gdx / std::pow(rho[i] / dd->rho0, dd->gamma);
+                    drho -= rho[i] * (std::pow(1 - u, 1 / dd->gamma) - 1);
+                }
+                double xg = 0;
+                for (int d = 0; d < 3; ++d)
+                    xg -= g.dx[d] * g.gradW[d];
+                acc.c += dd->delta * dd->c0 * 2 * std::abs(drho * xg) / (g.r2 + 0.01 * g.h * g.h) * g.h * m[j] / rho[j];
+            }
             MomentumBody<3, double>::Acc one{};
             mom->pairWith(i, j, g, one); // -m_j (P + Pi) grad W: its norm is m_j |P + Pi| |grad W|
             acc.a += std::sqrt(one.a[0] * one.a[0] + one.a[1] * one.a[1] + one.a[2] * one.a[2]);
         }
         void end(std::size_t i, const Acc& acc) const { out->c[i] = acc.c, out->a[i] = acc.a; }
-    } body{&momentum, s.p.data(field::mass), std::as_const(s.p).vector(field::velocity), &out};
-    runPairPass(ctx, body);
+    } body{&momentum,         s.diffusion ? &*s.diffusion : nullptr, s.fluid, s.p.data(field::density),
+           s.p.data(field::mass), std::as_const(s.p).vector(field::velocity), &out};
+    runPairPass(ctx, body, Rows::Moving);
     return out;
 }
 
@@ -185,8 +226,8 @@ void expectRoundOff(State& s, const Rates& fast, const Rates& ref) {
     ::testing::Test::RecordProperty("worst_error_over_bound", buf);
 }
 
-void checkVariant(Variant variant) {
-    State s = makeState(variant);
+void checkVariant(Variant variant, KernelType kernel = KernelType::WendlandC2, Diffusion diffusion = Diffusion::None) {
+    State s = makeState(variant, kernel, diffusion);
     const Rates ref = separate(s);
     expectSameBits(fused(s, false), ref);
     forcePortablePairKernel(false);
@@ -200,9 +241,13 @@ void checkVariant(Variant variant) {
     {
         const auto ctx = context(s);
         s.eos.run(ctx);
-        const std::size_t pairs =
-            runContinuityAndMomentumOverCells(s.continuity, s.momentum, ctx, *s.search->sortedCells());
-        EXPECT_EQ(pairs, s.list.pairCount());
+        const std::size_t pairs = runContinuityAndMomentumOverCells(s.continuity, s.momentum, ctx,
+                                                                    *s.search->sortedCells(), nullptr,
+                                                                    s.diffusion ? &*s.diffusion : nullptr);
+        std::size_t listPairs = 0;
+        for (std::size_t i = 0; i < std::min(s.fluid, s.p.size()); ++i)
+            listPairs += s.list.count(i);
+        EXPECT_EQ(pairs, listPairs);
         expectSameBits(rates(s), fast);
     }
     const int threads = omp_get_max_threads();
@@ -221,15 +266,54 @@ TEST(ContinuityMomentum, FastKernelMatchesSeparatePassesVaryingHAndMass) {
 TEST(ContinuityMomentum, FastKernelMatchesSeparatePassesPeriodicAxis) {
     checkVariant(Variant::Periodic);
 }
+TEST(ContinuityMomentum, FastKernelMatchesSeparatePassesQuintic) {
+    checkVariant(Variant::Uniform, KernelType::QuinticSpline);
+    checkVariant(Variant::VaryingHAndMass, KernelType::QuinticSpline);
+}
+TEST(ContinuityMomentum, FastKernelMatchesSeparatePassesCubicAndWendlandC4C6) {
+    for (KernelType k : {KernelType::CubicSpline, KernelType::WendlandC4, KernelType::WendlandC6}) {
+        SCOPED_TRACE(std::string(kernelName(k)));
+        checkVariant(Variant::Uniform, k);
+        checkVariant(Variant::VaryingHAndMass, k);
+    }
+}
+TEST(ContinuityMomentum, FastKernelWithDensityDiffusionMatchesSeparatePasses) {
+    checkVariant(Variant::Uniform, KernelType::QuinticSpline, Diffusion::Fourtakas);
+    checkVariant(Variant::VaryingHAndMass, KernelType::QuinticSpline, Diffusion::Fourtakas);
+    checkVariant(Variant::Periodic, KernelType::WendlandC2, Diffusion::Molteni);
+}
 
 TEST(ContinuityMomentum, FastPathOnlyWhereItApplies) {
     Momentum m;
     const ContinuityDensity c;
-    EXPECT_TRUE(fastContinuityMomentum(c, m, KernelType::WendlandC2, HSymmetrisation::ArithmeticMean));
-    EXPECT_FALSE(fastContinuityMomentum(c, m, KernelType::QuinticSpline, HSymmetrisation::ArithmeticMean));
+    for (KernelType k : {KernelType::CubicSpline, KernelType::QuinticSpline, KernelType::WendlandC2,
+                         KernelType::WendlandC4, KernelType::WendlandC6})
+        EXPECT_TRUE(fastContinuityMomentum(c, m, k, HSymmetrisation::ArithmeticMean)) << kernelName(k);
+    EXPECT_FALSE(fastContinuityMomentum(c, m, KernelType::Gaussian, HSymmetrisation::ArithmeticMean));
     EXPECT_FALSE(fastContinuityMomentum(c, m, KernelType::WendlandC2, HSymmetrisation::HarmonicMean));
     m.viscosity = 1e-3;
     EXPECT_FALSE(fastContinuityMomentum(c, m, KernelType::WendlandC2, HSymmetrisation::ArithmeticMean));
+}
+
+// (1 - u)^a - 1 by the series against long double's pow: within 2 ulp of the result (the series' remainder is below
+// half an ulp for |u| <= kMaxU, hydrostatic_offset.hpp; Horner's rounding adds about one), over the range it serves
+// and for the exponents of water (1/7), air (1/1.4) and an isothermal fluid (1); beyond kMaxU the exact form.
+TEST(HydrostaticOffset, SeriesMatchesTheExactPower) {
+    for (double gamma : {7.0, 1.4, 1.0}) {
+        const HydrostaticOffset off(1 / gamma);
+        double worst = 0;
+        for (int k = -1000; k <= 1000; ++k) {
+            const double u = HydrostaticOffset::kMaxU * k / 1000.0;
+            const long double exact = std::expm1(std::log1p(-static_cast<long double>(u)) / gamma);
+            const double got = off(u);
+            const double ulp = std::nextafter(std::abs(double(exact)), 1e300) - std::abs(double(exact));
+            if (u != 0) worst = std::max(worst, std::abs(double(got - exact)) / ulp);
+            EXPECT_LE(std::abs(double(got - exact)), 2 * ulp + 1e-300) << "gamma " << gamma << " u " << u;
+        }
+        RecordProperty("worst_ulp_gamma_" + std::to_string(int(gamma * 10)), std::to_string(worst));
+        EXPECT_DOUBLE_EQ(off(0.2), std::pow(0.8, 1 / gamma) - 1);
+        EXPECT_EQ(off(1.5), -1.0); // deeper than any fluid can be held: rho^H = 0
+    }
 }
 
 // The float row kernel (the benchmarks' "float beside it"): on AVX-512 it loads 16 packed 32-byte records and
@@ -273,15 +357,33 @@ TEST(ContinuityMomentum, FloatKernelSameBitsOnEveryPathAndCloseToDouble) {
 // carries that forward over 5 steps of a stable run (CFL 0.3) without amplifying it. Measured: 1.1e-16 (density),
 // 2.6e-17 (position), 3.7e-15 (velocity) of the largest value; 1e-12 leaves a factor ~300 for other compilers and
 // instruction sets and is still far below any physical change (the particles move ~1e-3 dx per step).
-TEST(ContinuityMomentum, EngineFusedStepsMatchSeparateLoops) {
-    auto run = [](bool fuse) {
-        auto setup = bench::damBreak3d(1500);
+void engineFusedStepsMatchSeparateLoops(KernelType kernel, bool diffusion) {
+    auto run = [&](bool fuse) {
+        auto setup = bench::damBreak3d(1500, kernel);
+        if (diffusion) { // the water pipeline of the shipped dam breaks: density diffusion right after momentum
+            const auto& eos = std::get<EquationOfState>(setup.passes[1]);
+            DensityDiffusion dd;
+            dd.c0 = eos.c0, dd.rho0 = eos.rho0, dd.gamma = eos.gamma;
+            dd.gravity = std::get<Momentum>(setup.passes[2]).bodyForce;
+            setup.passes.push_back(dd);
+        }
         setup.fusePasses = fuse;
         Simulation<3> sim(std::move(setup));
         for (int k = 0; k < 5; ++k)
             sim.step();
         return std::make_pair(sim.particles(), sim.pairCount());
     };
+    {
+        auto setup = bench::damBreak3d(1500, kernel);
+        if (diffusion) setup.passes.push_back(DensityDiffusion{});
+        const auto plan = Simulation<3>(std::move(setup)).describePlan();
+        ASSERT_EQ(plan.size(), 1u); // one walk, rows straight from the sorted cells
+        EXPECT_NE(plan[0].find(diffusion ? "continuity_density + momentum + density_diffusion (vectorised row kernel, "
+                                         : "continuity_density + momentum (vectorised row kernel, "),
+                  std::string::npos)
+            << plan[0];
+        EXPECT_NE(plan[0].find("no stored list"), std::string::npos) << plan[0];
+    }
     const auto [a, pairsFused] = run(true);
     const auto [b, pairsSeparate] = run(false);
     EXPECT_EQ(pairsFused, pairsSeparate); // the same rows, with or without a stored list
@@ -307,9 +409,9 @@ TEST(ContinuityMomentum, EngineFusedStepsMatchSeparateLoops) {
         std::snprintf(buf, sizeof buf, "%.3g", v);
         return std::string(buf);
     };
-    RecordProperty("worst_relative_density", g3(worstRho));
-    RecordProperty("worst_relative_position", g3(worstX));
-    RecordProperty("worst_relative_velocity", g3(worstV));
+    ::testing::Test::RecordProperty("worst_relative_density", g3(worstRho));
+    ::testing::Test::RecordProperty("worst_relative_position", g3(worstX));
+    ::testing::Test::RecordProperty("worst_relative_velocity", g3(worstV));
     for (std::size_t i = 0; i < a.size(); ++i) {
         EXPECT_NEAR(a.data(field::density)[i], b.data(field::density)[i], 1e-12 * scaleRho) << i;
         for (int d = 0; d < 3; ++d) {
@@ -317,6 +419,15 @@ TEST(ContinuityMomentum, EngineFusedStepsMatchSeparateLoops) {
             EXPECT_NEAR(a.data(field::velocity, d)[i], b.data(field::velocity, d)[i], 1e-12 * scaleV) << i;
         }
     }
+}
+
+TEST(ContinuityMomentum, EngineFusedStepsMatchSeparateLoops) {
+    engineFusedStepsMatchSeparateLoops(KernelType::WendlandC2, false);
+}
+
+// The same for the pipeline of the shipped water scenes: the quintic spline and density diffusion in the same walk.
+TEST(ContinuityMomentum, EngineFusedStepsWithDiffusionMatchSeparateLoops) {
+    engineFusedStepsMatchSeparateLoops(KernelType::QuinticSpline, true);
 }
 
 } // namespace

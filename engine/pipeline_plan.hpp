@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// @brief How the engine runs a scene's passes, decided once at construction (Simulation's constructor): which
+/// consecutive pair passes share one walk over the neighbours, and whether that walk can take its rows straight from
+/// the sorted-cell search with no stored list. evaluate() executes the plan and no longer inspects the pass list.
+///
+/// Walks shared today (each bit-identical to the passes run in turn on the generic path; the fast row kernel of
+/// physics/continuity_momentum.hpp agrees with them to round-off):
+/// - momentum directly followed by energy of the same pressure form (force_bodies.hpp, runMomentumAndEnergy);
+/// - continuity_density, [equation_of_state,] momentum (not followed by energy), with a density_diffusion right
+///   after it in the same walk (the water pipelines);
+/// - list-free: the whole pipeline is continuity_density, equation_of_state, momentum [, density_diffusion] on the
+///   fast kernel and a sorted-cell search.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "physics/pass.hpp"
+
+namespace sph {
+
+struct PlanStep {
+    enum class Kind {
+        Single,             ///< pass `first` on its own
+        MomentumEnergy,     ///< momentum `first` and energy `second` in one walk
+        ContinuityMomentum, ///< continuity `first`, [eos `eos` first,] momentum `second`, [diffusion `diffusion`]
+    };
+    static constexpr std::size_t none = static_cast<std::size_t>(-1);
+    Kind kind = Kind::Single;
+    std::size_t first = 0, second = none, eos = none, diffusion = none;
+};
+
+struct PipelinePlan {
+    std::vector<PlanStep> steps;
+    bool listFree = false; ///< one ContinuityMomentum step is the whole pipeline, on the fast kernel over sorted cells
+
+    /// @brief The plan for these passes. fuse = false (SimulationSetup::fusePasses): every pass on its own.
+    static PipelinePlan make(const std::vector<Pass>& passes, KernelType kernel, HSymmetrisation hsym, bool sortedCells,
+                             bool fuse);
+    /// @brief One line per walk or pass, e.g. "walk: continuity_density + momentum + density_diffusion (fast row
+    /// kernel)", for `sph info`.
+    std::vector<std::string> describe(const std::vector<Pass>& passes, KernelType kernel, HSymmetrisation hsym) const;
+};
+
+} // namespace sph
