@@ -14,9 +14,9 @@ Problems
                 in -0.4 < x < 0.4 at t = 0.2 of |q - q_exact| for q = rho, u, p, e, with the exact Riemann
                 solution evaluated at each particle's position (riemann_exact, checked against the file's `exact`
                 group, which is sampled at 2000 points only: too coarse beside 25 600 particles). With leap_frog
-                the snapshot's u and e are the half-step values the scheme carries (README, Output).
+                the snapshot's u and e are the half-step values the scheme carries (docs/running.md, Output files).
   sod           the issue's standard Sod tube, (1, 0, 1) | (0.125, 0, 0.1), gamma 1.4, in the gas-dynamics schemes
-                (README, Gas dynamics schemes): scenes/sod_gradh.toml (grad-h + Morris & Monaghan switch, the
+                (docs/gas_dynamics.md): scenes/sod_gradh.toml (grad-h + Morris & Monaghan switch, the
                 baseline), the Cullen & Dehnen switch, the conductivity, scenes/sod_pressure_energy.toml and
                 scenes/sod_godunov.toml (second and first order), at 8n + n equal-mass particles, n = 80, 160, 320
                 (--sod-levels; 720 ... 2880), six wall layers beyond each end; adaptive step, CFL 0.3. Error as for
@@ -114,7 +114,7 @@ SOD_VARIANTS = [
 ]
 VARIANTS = {"shock_tube": SHOCK_VARIANTS, "taylor_green": TGV_VARIANTS, "sod": SOD_VARIANTS}
 # Variants swept only up to a level, to keep the default sweep within ~20 minutes on 2 cores: normalised density
-# alone does not converge (its error stays near 0.17 at every N; see README); the adaptive step at C_cfl = 0.6
+# alone does not converge (its error stays near 0.17 at every N; see docs/speed_accuracy.md); the adaptive step at C_cfl = 0.6
 # takes the fixed step's steps and gives its errors; RK4 costs 4 evaluations a step (76 s at 25 600 particles).
 # The Taylor-Green kernels other than the baseline's stop at 71 x 71 (100 x 100 costs ~2 min a run under load).
 MAX_LEVEL = {("shock_tube", "normalised_density"): 8, ("shock_tube", "adaptive_cfl_0.6"): 16,

@@ -9,7 +9,7 @@ Problems (the shipped scenes, changed only through --set and, for the wall treat
               L2 norm of u - u_series over the fluid particles at t = 0.5, relative (Morris et al. 1997, eq. 22).
   dam_break   scenes/dam_break_2d.toml to T = t sqrt(2 g / a) = 3 at a/10, a/15, a/20, a/25; error: the mean of
               |Z - Z_MM| / Z_MM over Martin & Moyce's four points with T <= 3 (the front Z from
-              tools/dam_break_front.py). This error does not go to zero: the experiment lags (README, Walls).
+              tools/dam_break_front.py). This error does not go to zero: the experiment lags (docs/walls.md).
 Methods: the kernel (quintic h = dx, the scenes' choice; Wendland C2 h = 1.3 dx) and, for the channel, the wall
 treatment (`dummy`: Adami's extrapolated pressure and no-slip velocity; `dynamic`: fixed particles at rest).
 Time: the time-stepping loop that `sph run` reports, minus its HDF5 writing; one run per configuration (the
