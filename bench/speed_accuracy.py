@@ -114,8 +114,9 @@ SOD_VARIANTS = [
 ]
 VARIANTS = {"shock_tube": SHOCK_VARIANTS, "taylor_green": TGV_VARIANTS, "sod": SOD_VARIANTS}
 # Variants swept only up to a level, to keep the default sweep within ~20 minutes on 2 cores: normalised density
-# alone does not converge (its error stays near 0.17 at every N; see docs/speed_accuracy.md); the adaptive step at C_cfl = 0.6
-# takes the fixed step's steps and gives its errors; RK4 costs 4 evaluations a step (76 s at 25 600 particles).
+# alone does not converge (its error stays near 0.17 at every N; see docs/speed_accuracy.md); the adaptive step at
+# C_cfl = 0.6 takes the fixed step's steps and gives its errors; RK4 costs 4 evaluations a step (76 s at 25 600
+# particles).
 # The Taylor-Green kernels other than the baseline's stop at 71 x 71 (100 x 100 costs ~2 min a run under load).
 MAX_LEVEL = {("shock_tube", "normalised_density"): 8, ("shock_tube", "adaptive_cfl_0.6"): 16,
              ("shock_tube", "rk4"): 32, ("taylor_green", "wendland_c2"): 71, ("taylor_green", "cubic_spline"): 71}
