@@ -49,12 +49,21 @@ PipelinePlan PipelinePlan::make(const std::vector<Pass>& passes, KernelType kern
         }
         plan.steps.push_back(step);
     }
-    // No stored list when the one walk is the whole pipeline, on the fast kernel, and the search is sorted cells.
-    if (fuse && sortedCells && plan.steps.size() == 1) {
-        const PlanStep& s = plan.steps[0];
-        plan.listFree = s.kind == PlanStep::Kind::ContinuityMomentum && s.eos != PlanStep::none &&
-                        fastContinuityMomentum(std::get<ContinuityDensity>(passes[s.first]),
-                                               std::get<Momentum>(passes[s.second]), kernel, hsym);
+    // No stored list when the one walk is the only pair pass (besides it only equations of state, which read no
+    // neighbours), on the fast kernel, and the search is sorted cells.
+    if (fuse && sortedCells) {
+        std::size_t walks = 0, others = 0;
+        bool fast = false;
+        for (const auto& s : plan.steps) {
+            if (s.kind == PlanStep::Kind::ContinuityMomentum) {
+                ++walks;
+                fast = fastContinuityMomentum(std::get<ContinuityDensity>(passes[s.first]),
+                                              std::get<Momentum>(passes[s.second]), kernel, hsym);
+            } else if (!(s.kind == PlanStep::Kind::Single && at<EquationOfState>(passes, s.first))) {
+                ++others;
+            }
+        }
+        plan.listFree = walks == 1 && others == 0 && fast;
     }
     return plan;
 }

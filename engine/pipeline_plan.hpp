@@ -9,8 +9,8 @@
 /// - momentum directly followed by energy of the same pressure form (force_bodies.hpp, runMomentumAndEnergy);
 /// - continuity_density, [equation_of_state,] momentum (not followed by energy), with a density_diffusion right
 ///   after it in the same walk (the water pipelines);
-/// - list-free: the whole pipeline is continuity_density, equation_of_state, momentum [, density_diffusion] on the
-///   fast kernel and a sorted-cell search.
+/// - list-free: the pipeline is that walk and equations of state only (they read no neighbours), on the fast kernel
+///   and a sorted-cell search.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -32,7 +32,7 @@ struct PlanStep {
 
 struct PipelinePlan {
     std::vector<PlanStep> steps;
-    bool listFree = false; ///< one ContinuityMomentum step is the whole pipeline, on the fast kernel over sorted cells
+    bool listFree = false; ///< one ContinuityMomentum step and equations of state only, fast kernel, sorted cells
 
     /// @brief The plan for these passes. fuse = false (SimulationSetup::fusePasses): every pass on its own.
     static PipelinePlan make(const std::vector<Pass>& passes, KernelType kernel, HSymmetrisation hsym, bool sortedCells,

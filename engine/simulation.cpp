@@ -239,13 +239,18 @@ void Simulation<Dim, Real>::evaluate() {
     if (plan.listFree) {
         // No stored pairs: the rows come from the search (the same rows, the same bits). The list keeps only its
         // offsets (8 bytes per particle), so the row lengths stay checkable (checkNeighbours); no pass reads it.
-        const PlanStep& s = plan.steps[0];
         if (!impl_->list.indices.empty()) impl_->list.indices = AlignedVector<std::uint32_t>{};
         impl_->list.kind = ListKind::Full;
-        std::get<EquationOfState>(passes[s.eos]).run(ctx);
-        impl_->visitedPairs = runContinuityAndMomentumOverCells(
-            std::get<ContinuityDensity>(passes[s.first]), std::get<Momentum>(passes[s.second]), ctx,
-            *impl_->search.sortedCells(), &impl_->list.offsets, diffusion(s));
+        for (const PlanStep& s : plan.steps) {
+            if (s.kind == PlanStep::Kind::Single) { // an equation of state (PipelinePlan::listFree)
+                std::get<EquationOfState>(passes[s.first]).run(ctx);
+                continue;
+            }
+            if (s.eos != PlanStep::none) std::get<EquationOfState>(passes[s.eos]).run(ctx);
+            impl_->visitedPairs = runContinuityAndMomentumOverCells(
+                std::get<ContinuityDensity>(passes[s.first]), std::get<Momentum>(passes[s.second]), ctx,
+                *impl_->search.sortedCells(), &impl_->list.offsets, diffusion(s));
+        }
         ++evaluations_;
         return;
     }

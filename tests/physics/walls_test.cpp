@@ -196,7 +196,7 @@ TEST(DensityDiffusion, FourtakasLeavesAHydrostaticStateAlone) {
     // is the diffusion alone. Molteni & Colagrossi's term diffuses the hydrostatic gradient itself (the free surface
     // and the floor truncate the Laplacian); the Fourtakas form subtracts it exactly: round-off only.
     auto rateWith = [](const char* form) {
-        const std::vector<std::string> sets{std::string("passes.1.form=") + form};
+        const std::vector<std::string> sets{std::string("passes.4.form=") + form};
         Simulation<2> sim(buildSetup<2>(loadScene(scenePath("hydrostatic_tank_2d.toml"), sets)));
         const auto& p = sim.particles();
         double worst = 0;
