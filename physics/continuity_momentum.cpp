@@ -260,7 +260,7 @@ ContinuityMomentumArgs<Dim, Real> fastArgs(const ContinuityDensity& c, const Mom
         a.hydrostatic = dd->form == DiffusionForm::Fourtakas;
         a.ddScale = Real(dd->delta * dd->c0);
         a.ddRho0 = Real(dd->rho0);
-        a.ddGamma = Real(dd->gamma);
+        a.ddPower = RealPower(dd->gamma);
         a.ddRho0OverB = Real(dd->gamma / (dd->c0 * dd->c0));
         for (int d = 0; d < Dim; ++d)
             a.ddG[d] = Real(dd->gravity[static_cast<std::size_t>(d)]);

@@ -30,6 +30,7 @@
 #include "physics/density.hpp"
 #include "physics/density_diffusion.hpp"
 #include "physics/hydrostatic_offset.hpp"
+#include "physics/real_power.hpp"
 #include "physics/momentum.hpp"
 #include "physics/pass_context.hpp"
 #include "search/sorted_cells.hpp"
@@ -58,7 +59,9 @@ struct ContinuityMomentumArgs {
     // fluid neighbours (j < fluid), times ddScale = delta c0, is added to drho; with hydrostatic, Fourtakas's form, its
     // offset (1 - u)^(1/gamma) - 1 summed by the series of hydrostatic_offset.hpp (exact beyond its range).
     bool diffusion = false, hydrostatic = false;
-    Real ddScale = 0, ddRho0 = 1, ddGamma = 7, ddRho0OverB = 0;
+    Real ddScale = 0, ddRho0 = 1, ddRho0OverB = 0;
+    RealPower ddPower{7.0}; // x^gamma
+
     std::array<Real, Dim> ddG{};
     std::size_t fluid = 0;
     const HydrostaticOffset* offset = nullptr;

@@ -132,7 +132,7 @@ void continuityMomentumRowT(const ContinuityMomentumArgs<Dim, Real>& a, std::siz
     const V hInvI(hInvRow), normOverH2I(normRow * hInvRow * hInvRow);
     V accC = zero, accD = zero;
     // Density diffusion: u = uPerGdx g . dx of the hydrostatic offset (density_diffusion.cpp), once per row.
-    const V uPerGdx(Diffusion && a.hydrostatic ? a.ddRho0OverB / std::pow(a.rho[i] / a.ddRho0, a.ddGamma) : Real(0));
+    const V uPerGdx(Diffusion && a.hydrostatic ? a.ddRho0OverB / a.ddPower(a.rho[i] / a.ddRho0) : Real(0));
     const auto fluid = static_cast<std::uint32_t>(std::min<std::size_t>(a.fluid, UINT32_MAX));
     const V uMax(Real(HydrostaticOffset::kMaxU));
     alignas(64) std::uint32_t tail[W];

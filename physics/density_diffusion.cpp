@@ -5,6 +5,7 @@
 #include <string>
 
 #include "physics/hydrostatic_offset.hpp"
+#include "physics/real_power.hpp"
 
 namespace sph {
 
@@ -35,15 +36,16 @@ void DensityDiffusion::run(const PassContext<Dim, Real>& ctx) const {
         std::size_t fluid;
         Real scale; // delta c0
         bool hydrostatic;
-        Real rho0, gamma, rho0OverB;
+        Real rho0, rho0OverB;
+        RealPower power; // x^gamma
         HydrostaticOffset offset;
         Real g[Dim];
         struct Acc {
             Real sum;
-            Real uPerGdx; // u = uPerGdx g . dx (hydrostaticOffset.hpp): rho0 / (B (rho_i / rho0)^gamma), once per row
+            Real uPerGdx; // u = uPerGdx g . dx (hydrostatic_offset.hpp): rho0 / (B (rho_i / rho0)^gamma), once per row
         };
         Acc begin(std::size_t i) const {
-            return {Real(0), hydrostatic ? rho0OverB / std::pow(rho[i] / rho0, gamma) : Real(0)};
+            return {Real(0), hydrostatic ? rho0OverB / power(rho[i] / rho0) : Real(0)};
         }
         void pair(std::size_t i, std::size_t j, const PairGeometry<Dim, Real>& geo, Acc& acc) const {
             if (j >= fluid || geo.r2 <= 0) return;
@@ -74,8 +76,8 @@ void DensityDiffusion::run(const PassContext<Dim, Real>& ctx) const {
               Real(delta * c0),
               form == DiffusionForm::Fourtakas,
               Real(rho0),
-              Real(gamma),
               Real(gamma / (c0 * c0)), // rho0 / B with B = c0^2 rho0 / gamma
+              RealPower(gamma),
               HydrostaticOffset(1 / gamma),
               {}};
     for (int d = 0; d < Dim; ++d)

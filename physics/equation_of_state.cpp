@@ -1,5 +1,7 @@
 #include "physics/equation_of_state.hpp"
 
+#include "physics/real_power.hpp"
+
 #include <cmath>
 #include <string>
 
@@ -41,11 +43,12 @@ void EquationOfState::run(const PassContext<Dim, Real>& ctx) const {
         }
     } else if (type == EosType::Tait) {
         const Real r0 = Real(rho0), cc = Real(c0), B = cc * cc * r0 / g;
+        const RealPower pressurePower(gamma), soundPower(0.5 * (gamma - 1)); // whole numbers for gamma = 7
 #pragma omp parallel for schedule(static)
         for (std::int64_t i = 0; i < n; ++i) {
             const Real ratio = rho[i] / r0;
-            pr[i] = B * (std::pow(ratio, g) - 1);
-            c[i] = cc * std::pow(ratio, Real(0.5) * (g - 1));
+            pr[i] = B * (pressurePower(ratio) - 1);
+            c[i] = cc * soundPower(ratio);
         }
     } else {
         const Real cc = Real(c0);
