@@ -2,8 +2,9 @@
 /// @file
 /// @brief x^e for an exponent fixed during a pass: by repeated squaring when e is a whole number (the Tait equation's
 /// gamma = 7 and its sound speed's (gamma - 1)/2 = 3: four and two multiplications instead of a pow per particle), else
-/// std::pow. A product of k roundings errs by at most k/2 ulp relative (k <= 2 log2(e) + 1: 3 ulp for e = 7), against
-/// std::pow's < 1 ulp; both are far below the density's own error of a weakly compressible step.
+/// std::pow. The product of e factors errs by at most (e - 1) u relative (u = eps / 2, first order; 6.7e-16 for e = 7,
+/// tests/physics/real_power_test.cpp), against std::pow's < 1 ulp: both far below the density's own error in a
+/// weakly compressible step.
 #include <cmath>
 #include <cstdint>
 
