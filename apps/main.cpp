@@ -493,7 +493,7 @@ int runScene(const Scene& scene, const RunOptions& opt) {
                          app::formatDuration(ioSeconds).c_str(), writer->snapshotCount(), h5.string().c_str()));
     progress.summary(fmt("  %zu particles, %d thread(s): %s particle-steps/s, %s pair interactions/s (%zu pairs, %.0f "
                          "evaluations)",
-                         n, omp_get_max_threads(), app::formatRate(wall > 0 ? double(n) * steps / wall : 0).c_str(),
+                         n, sim->stepThreads(), app::formatRate(wall > 0 ? double(n) * steps / wall : 0).c_str(),
                          app::formatRate(wall > 0 ? double(sim->pairCount()) * evaluations / wall : 0).c_str(),
                          sim->pairCount(), evaluations));
     progress.summary(
@@ -589,7 +589,11 @@ int infoScene(const Scene& scene, const fs::path& file) {
                     num(r->left.rho).c_str(), num(r->left.u).c_str(), num(r->left.p).c_str(), num(r->right.rho).c_str(),
                     num(r->right.u).c_str(), num(r->right.p).c_str(), num(r->x0).c_str(), num(r->gamma).c_str());
     std::printf("memory       %.2f MiB\n", static_cast<double>(sim->memoryBytes()) / (1024.0 * 1024.0));
-    std::printf("threads      %d\n", omp_get_max_threads());
+    if (sim->stepThreads() < omp_get_max_threads())
+        std::printf("threads      1 (%zu pairs per evaluation, below the %zu where a second thread pays)\n",
+                    sim->pairCount(), setup.serialBelowPairs);
+    else
+        std::printf("threads      %d\n", omp_get_max_threads());
     return 0;
 }
 

@@ -24,8 +24,10 @@ bool small() {
 }
 
 template <int Dim>
-void runScene(benchmark::State& state, const Scene& scene) {
-    Simulation<Dim> sim(buildSetup<Dim>(scene));
+void runScene(benchmark::State& state, const Scene& scene, bool everyThread) {
+    auto setup = buildSetup<Dim>(scene);
+    if (everyThread) setup.serialBelowPairs = 0; // the small-scene rule off: every thread on every step
+    Simulation<Dim> sim(std::move(setup));
     for (int k = 0; k < 2; ++k)
         sim.step(); // warm-up: buffers reach their size, pages are touched
     double pairs = 0;
@@ -39,18 +41,19 @@ void runScene(benchmark::State& state, const Scene& scene) {
     state.counters["pairs/s"] = benchmark::Counter(pairs, benchmark::Counter::kIsRate);
     state.counters["nb/particle"] = double(sim.pairCount()) / n;
     state.counters["particles"] = n;
-    state.counters["threads"] = omp_get_max_threads();
+    state.counters["threads"] = sim.stepThreads();
 }
 
-void sceneBenchmark(benchmark::State& state, const std::string& name, std::vector<std::string> sets) {
+void sceneBenchmark(benchmark::State& state, const std::string& name, std::vector<std::string> sets,
+                    bool everyThread = false) {
     const Scene scene = loadScene(std::string(SPH_SOURCE_DIR) + "/scenes/" + name + ".toml", sets);
     switch (scene.dimension) {
     case 1:
-        return runScene<1>(state, scene);
+        return runScene<1>(state, scene, everyThread);
     case 2:
-        return runScene<2>(state, scene);
+        return runScene<2>(state, scene, everyThread);
     default:
-        return runScene<3>(state, scene);
+        return runScene<3>(state, scene, everyThread);
     }
 }
 
@@ -73,6 +76,9 @@ const int registered = [] {
         // a / 60 (432,000 water + 482,706 wall particles); a / 20 (as shipped) in the smoke run
         {s ? "dam_break_3d" : "dam_break_3d_a60", "dam_break_3d", s ? std::vector<std::string>{} : spacing(2, "0.0009525")},
         {"hydrostatic_tank_3d", "hydrostatic_tank_3d", {}},
+        {"hydrostatic_tank_2d", "hydrostatic_tank_2d", {}},
+        {"poiseuille_2d", "poiseuille_2d", {}},
+        {"shock_tube_liu", "shock_tube_liu", {}},
         {"taylor_green_eulerian", "taylor_green_eulerian", {}},
         {"cavity_re100", "cavity_re100", {}},
         {"sod_gradh", "sod_gradh", {}},
@@ -86,6 +92,22 @@ const int registered = [] {
                                      [c](benchmark::State& state) { sceneBenchmark(state, c.scene, c.sets); })
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
+    // The evidence for SimulationSetup::serialBelowPairs: small scenes with the rule (BM_Scene above, or with
+    // --threads 1) against every thread on every step (BM_SceneEveryThread). Sizes by their pairs per evaluation.
+    const std::vector<Case> small = {
+        {"shock_tube_liu", "shock_tube_liu", {}},
+        {"sod_gradh", "sod_gradh", {}},
+        {"hydrostatic_tank_2d", "hydrostatic_tank_2d", {}},
+        {"poiseuille_2d", "poiseuille_2d", {}},
+        {"dam_break_2d", "dam_break_2d", {}},
+        {"taylor_green_eulerian", "taylor_green_eulerian", {}},
+    };
+    for (auto& c : small) {
+        benchmark::RegisterBenchmark(("BM_SceneEveryThread/" + c.label).c_str(),
+                                     [c](benchmark::State& state) { sceneBenchmark(state, c.scene, c.sets, true); })
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
+    }
     return 0;
 }();
 

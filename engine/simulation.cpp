@@ -39,6 +39,22 @@ std::string join(const std::set<std::string>& names) {
     return s;
 }
 
+// While alive (and on), the parallel regions this thread starts run on one thread; the old count is restored after.
+class OneThreadScope {
+public:
+    explicit OneThreadScope(bool on) : saved_(on ? omp_get_max_threads() : 0) {
+        if (on) omp_set_num_threads(1);
+    }
+    ~OneThreadScope() {
+        if (saved_ > 0) omp_set_num_threads(saved_);
+    }
+    OneThreadScope(const OneThreadScope&) = delete;
+    OneThreadScope& operator=(const OneThreadScope&) = delete;
+
+private:
+    int saved_;
+};
+
 // The health checks' O(N) loops run in parallel from this many particles on (below it a team costs more than the loop).
 constexpr std::int64_t kParallelChecks = 4096;
 
@@ -272,6 +288,11 @@ void Simulation<Dim, Real>::evaluate() {
         }
     }
     ++evaluations_;
+}
+
+template <int Dim, class Real>
+int Simulation<Dim, Real>::stepThreads() const {
+    return setup_.serialBelowPairs > 0 && pairCount() < setup_.serialBelowPairs ? 1 : omp_get_max_threads();
 }
 
 template <int Dim, class Real>
@@ -588,6 +609,7 @@ std::string Simulation<Dim, Real>::likelyCause() const {
 template <int Dim, class Real>
 double Simulation<Dim, Real>::step(double maxDt) {
     if (!(maxDt > 0)) throw InvalidArgument("Simulation::step: maxDt must be > 0, got " + std::to_string(maxDt));
+    const OneThreadScope serial(stepThreads() == 1);
     sortStore();
     if (!scanCurrent_) {
         scan_ = scan(limitDue());

@@ -112,6 +112,10 @@ struct SimulationSetup {
     /// the whole pipeline on the sorted-cell search, without storing a neighbour list). Off only to measure the
     /// difference.
     bool fusePasses = true;
+    /// A step whose last evaluation had fewer pair interactions than this (Simulation::pairCount) runs on one thread:
+    /// below it the second thread's fork and join in every parallel region cost more than its share of the work
+    /// (docs/performance.md, small scenes). The results do not depend on the thread count. 0: always every thread.
+    std::size_t serialBelowPairs = 12000;
     IntegratorType integrator = IntegratorType::LeapFrog;
     AdaptiveSettings adaptive;
     TimeStepPolicy timestep;
@@ -198,6 +202,8 @@ public:
     std::size_t pairCount() const;
     /// @brief Total pass-evaluations of the pipeline so far (integrator stages included).
     std::int64_t evaluations() const { return evaluations_; }
+    /// @brief The threads a step runs on now: 1 below SimulationSetup::serialBelowPairs, else omp_get_max_threads().
+    int stepThreads() const;
     /// @brief How evaluate() runs the passes (engine/pipeline_plan.hpp), one line per walk or pass, for `sph info`.
     std::vector<std::string> describePlan() const;
     /// @brief Moving particles stopped at a wall face so far (SimulationSetup::walls); 0 in a healthy run.

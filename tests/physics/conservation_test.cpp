@@ -76,7 +76,9 @@ TEST(Determinism, OneAndTwoThreadsGiveIdenticalStates) {
     const int saved = omp_get_max_threads();
     auto runWith = [](int threads) {
         omp_set_num_threads(threads);
-        Simulation<1> sim(test::liuTube(0.005));
+        auto setup = test::liuTube(0.005);
+        setup.serialBelowPairs = 0; // every thread on every step, however small the scene
+        Simulation<1> sim(std::move(setup));
         for (int k = 0; k < 40; ++k)
             sim.step();
         sim.synchronise();
@@ -129,6 +131,7 @@ TEST(Determinism, OutputWrittenWithOneAndTwoThreadsIsIdentical) {
         s.integrator = IntegratorType::VelocityVerlet;
         s.timestep.dt = 2e-3;
         s.reorderEvery = 3;
+        s.serialBelowPairs = 0; // every thread on every step, however small the scene
         Simulation<3> sim(std::move(s));
         const auto file = dir / ("run" + std::to_string(threads) + ".h5");
         SnapshotWriter<3, double> writer(file, RunInfo{"determinism", "cubic_spline", {}, {}});

@@ -35,7 +35,9 @@ template <int Dim>
 Particles<Dim> runWith(const Scene& scene, int steps, int threads) {
     const int saved = omp_get_max_threads();
     omp_set_num_threads(threads);
-    Simulation<Dim> sim(buildSetup<Dim>(scene));
+    auto setup = buildSetup<Dim>(scene);
+    setup.serialBelowPairs = 0; // every thread on every step, however small the scene (SimulationSetup)
+    Simulation<Dim> sim(std::move(setup));
     for (int k = 0; k < steps; ++k)
         sim.step();
     sim.synchronise();

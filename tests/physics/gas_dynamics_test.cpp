@@ -415,7 +415,9 @@ TEST(GasDynamics, ResultsDoNotDependOnTheThreadCount) {
         auto run = [&](int threads) {
             const int saved = omp_get_max_threads();
             omp_set_num_threads(threads);
-            Simulation<1> sim(test::sodGas(512, *scheme));
+            auto setup = test::sodGas(512, *scheme);
+            setup.serialBelowPairs = 0; // every thread on every step, however small the scene
+            Simulation<1> sim(std::move(setup));
             for (int k = 0; k < 40; ++k)
                 sim.step();
             omp_set_num_threads(saved);

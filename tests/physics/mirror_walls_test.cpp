@@ -370,7 +370,9 @@ TEST(MirrorWalls, OneAndTwoThreadsGiveTheSameBits) {
     auto run = [&](int threads) {
         const int saved = omp_get_max_threads();
         omp_set_num_threads(threads);
-        Simulation<2> sim(buildSetup<2>(scene));
+        auto setup = buildSetup<2>(scene);
+        setup.serialBelowPairs = 0; // every thread on every step, however small the scene
+        Simulation<2> sim(std::move(setup));
         for (int k = 0; k < 20; ++k)
             sim.step();
         sim.synchronise();
