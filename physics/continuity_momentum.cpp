@@ -179,8 +179,8 @@ void forcePortablePairKernel(bool on) {
 }
 
 bool fastContinuityMomentum(const ContinuityDensity&, const Momentum& m, KernelType k, HSymmetrisation s) {
-    return k != KernelType::Gaussian && s == HSymmetrisation::ArithmeticMean && m.viscosity == 0 &&
-           !m.correctedGradient;
+    return k != KernelType::Gaussian && s == HSymmetrisation::ArithmeticMean &&
+           (m.viscosity == 0 || m.viscousForm == ViscousForm::Morris) && !m.correctedGradient;
 }
 
 namespace {
@@ -199,7 +199,7 @@ ContinuityMomentumArgs<Dim, Real> fastArgs(const ContinuityDensity& c, const Mom
                                            const HydrostaticOffset* offset) {
     if (!fastContinuityMomentum(c, m, ctx.kernel, ctx.hsym))
         throw InvalidArgument("continuity + momentum: the fast row kernel needs a kernel other than the Gaussian, "
-                              "h_symmetrisation arithmetic_mean, no viscosity and no corrected gradient");
+                              "h_symmetrisation arithmetic_mean, no strain-rate viscosity and no corrected gradient");
     auto& p = ctx.particles;
     const auto& cp = std::as_const(p);
     ContinuityMomentumArgs<Dim, Real> a;
@@ -254,6 +254,12 @@ ContinuityMomentumArgs<Dim, Real> fastArgs(const ContinuityDensity& c, const Mom
     }
     a.symmetric = m.form == PressureForm::Symmetric;
     a.weighted = c.form == ContinuityForm::RhoWeighted;
+    if (m.viscosity != 0) { // Morris (fastContinuityMomentum): as makeMomentumBody
+        a.morris = true;
+        a.mu2 = Real(2) * Real(m.viscosity); // MomentumBody::morrisCoefficient's 2 * mu
+        a.morrisEta2 = Real(m.viscousEta * m.viscousEta);
+        a.vv = cp.hasField(field::viscous_velocity) ? cp.vector(field::viscous_velocity) : a.v;
+    }
     if (dd) { // the parameters of DensityDiffusion::run, in the same precision
         dd->validate();
         a.diffusion = true;

@@ -8,8 +8,9 @@
 /// - the generic one: the bodies of the two passes (force_bodies.hpp) in one runPairPass, bit-identical to running
 ///   the passes in turn (every combination of forms, viscosity, corrected gradient, kernel and h rule);
 /// - the fast one (fastContinuityMomentum() says when): every kernel but the Gaussian (cubic and quintic splines,
-///   Wendland C2/C4/C6), h_ij = (h_i + h_j)/2, pressure and artificial viscosity without a physical viscosity or
-///   gradient correction, and optionally the delta-SPH density diffusion (molteni or fourtakas) in the same walk. Each row is cut into chunks of one
+///   Wendland C2/C4/C6), h_ij = (h_i + h_j)/2, pressure, artificial viscosity and Morris's viscous term (not the
+///   strain-rate form, not the corrected gradient), and optionally the delta-SPH density diffusion (molteni or
+///   fourtakas) in the same walk. Each row is cut into chunks of one
 ///   512-bit register (8 doubles or 16 floats), the neighbours' fields gathered, and each lane sums its own share of
 ///   the row; the lanes are added in lane order at the end of the row. Per pair it saves what the generic path
 ///   spends on divisions: (1/r) dW/dr in closed form (no dW/dr / r), 1/h and sigma/h^d once per row when all h are
@@ -53,6 +54,11 @@ struct ContinuityMomentumArgs {
     std::array<Real, Dim> length{}; // box lengths of the periodic axes (0 elsewhere)
     std::array<bool, Dim> periodic{};
     Real alpha = 0, beta = 0, eta = 0; // artificial viscosity
+    // Morris et al.'s (1997) viscous term (force_bodies.hpp, MomentumBody): 2 mu / (rho_i rho_j) x.grad W /
+    // (r^2 + eta^2 h^2) (v_i - vv_j), vv the walls' ghost velocity where they set one (viscous_velocity), else v.
+    bool morris = false;
+    Real mu2 = 0, morrisEta2 = 0; // 2 mu, and the guard eta^2
+    std::array<const Real*, Dim> vv{};
     bool av = false, symmetric = true, weighted = false;
     bool uniformH = false, uniformMass = false; // every particle has the same h / the same mass (then not gathered)
     // delta-SPH density diffusion (density_diffusion.hpp) in the same walk, when diffusion is set: its sum over the

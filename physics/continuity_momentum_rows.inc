@@ -120,7 +120,8 @@ void continuityMomentumRowT(const ContinuityMomentumArgs<Dim, Real>& a, std::siz
         hlen[d] = V(Real(0.5) * a.length[d]);
         mhlen[d] = V(-(Real(0.5) * a.length[d]));
     }
-    const bool symmetric = a.symmetric, weighted = a.weighted, uniformM = a.uniformMass;
+    const bool symmetric = a.symmetric, weighted = a.weighted, uniformM = a.uniformMass, morris = a.morris;
+    const V mu2(a.mu2), morrisEta2(a.morrisEta2);
     // Pressure factors (pressure_factors.hpp): q = p / rho^2 (symmetric form) or p with w = 1 / rho (average form).
     const V hi(a.h[i]), rhoi(a.rho[i]), invi(Real(1) / a.rho[i]), ci(a.c[i]), mUniform(a.m[i]), qi(a.q[i]);
     const V alpha(-a.alpha), beta(a.beta), eta(a.eta), sigma(K::template sigma<Real>());
@@ -223,6 +224,13 @@ void continuityMomentumRowT(const ContinuityMomentumArgs<Dim, Real>& a, std::siz
         const V mP = mj * P;
         for (int d = 0; d < Dim; ++d)
             accA[d] = accA[d] - mP * gradW[d];
+        if (morris) { // MomentumBody's Morris term: m_j 2 mu / (rho_i rho_j) x.grad W / (r^2 + eta^2 h^2) (v_i - vv_j)
+            const V denom = r2 + morrisEta2 * h * h;
+            const V ratio = vsel<Real>(denom.v > zero.v, (fr * r2) / denom, zero); // x.grad W = fr r^2
+            const V mK = mj * (mu2 / (rhoi * rhoj) * ratio);
+            for (int d = 0; d < Dim; ++d)
+                accA[d] = accA[d] + mK * (vi[d] - V(Isa<Real>::gather(a.vv[d], jj)));
+        }
         if constexpr (Diffusion) { // DensityDiffusion's pair body (density_diffusion.cpp), x_ji . grad W = -r^2 fr
             V drho = rhoj - rhoi;
             if (a.hydrostatic) {

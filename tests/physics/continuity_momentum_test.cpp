@@ -12,6 +12,7 @@
 //   - the same for every kernel with a closed-form (1/r) dW/dr (cubic and quintic splines, Wendland C2/C4/C6), and with
 //     the delta-SPH density diffusion (Fourtakas's hydrostatic form and Molteni's) in the same walk: only fluid
 //     neighbours enter it, so the wall particles are fixed boundaries there (fluidCount set);
+//   - and with Morris's viscous term (the walls' ghost velocity where they set one);
 //   - the hydrostatic offset's series (physics/hydrostatic_offset.hpp) against the exact power in long double;
 //   - the engine runs the fused loop for continuity, equation of state, momentum, and the state after a few steps
 //     agrees with separate loops (fusePasses = false) to round-off; with density diffusion too; and it plans the
@@ -56,7 +57,8 @@ struct State {
 enum class Variant { Uniform, VaryingHAndMass, Periodic };
 enum class Diffusion { None, Fourtakas, Molteni };
 
-State makeState(Variant variant, KernelType kernel = KernelType::WendlandC2, Diffusion diffusion = Diffusion::None) {
+State makeState(Variant variant, KernelType kernel = KernelType::WendlandC2, Diffusion diffusion = Diffusion::None,
+                bool morris = false) {
     State s;
     s.kernel = kernel;
     auto setup = bench::damBreak3d(1500); // 9 x 18 x 9 fluid particles and about 9500 wall particles
@@ -65,6 +67,10 @@ State makeState(Variant variant, KernelType kernel = KernelType::WendlandC2, Dif
     s.continuity = std::get<ContinuityDensity>(setup.passes[0]);
     s.eos = std::get<EquationOfState>(setup.passes[1]);
     s.momentum = std::get<Momentum>(setup.passes[2]);
+    if (morris) { // water's viscosity, 1e-3 Pa s, in Morris's form with its guard
+        s.momentum.viscosity = 1e-3;
+        s.momentum.viscousForm = ViscousForm::Morris;
+    }
     if (diffusion != Diffusion::None) {
         DensityDiffusion dd;
         dd.form = diffusion == Diffusion::Fourtakas ? DiffusionForm::Fourtakas : DiffusionForm::Molteni;
@@ -226,8 +232,9 @@ void expectRoundOff(State& s, const Rates& fast, const Rates& ref) {
     ::testing::Test::RecordProperty("worst_error_over_bound", buf);
 }
 
-void checkVariant(Variant variant, KernelType kernel = KernelType::WendlandC2, Diffusion diffusion = Diffusion::None) {
-    State s = makeState(variant, kernel, diffusion);
+void checkVariant(Variant variant, KernelType kernel = KernelType::WendlandC2, Diffusion diffusion = Diffusion::None,
+                  bool morris = false) {
+    State s = makeState(variant, kernel, diffusion, morris);
     const Rates ref = separate(s);
     expectSameBits(fused(s, false), ref);
     forcePortablePairKernel(false);
@@ -283,6 +290,12 @@ TEST(ContinuityMomentum, FastKernelWithDensityDiffusionMatchesSeparatePasses) {
     checkVariant(Variant::Periodic, KernelType::WendlandC2, Diffusion::Molteni);
 }
 
+TEST(ContinuityMomentum, FastKernelWithMorrisViscosityMatchesSeparatePasses) {
+    checkVariant(Variant::Uniform, KernelType::QuinticSpline, Diffusion::None, true);
+    checkVariant(Variant::VaryingHAndMass, KernelType::QuinticSpline, Diffusion::Fourtakas, true);
+    checkVariant(Variant::Periodic, KernelType::WendlandC2, Diffusion::None, true);
+}
+
 TEST(ContinuityMomentum, FastPathOnlyWhereItApplies) {
     Momentum m;
     const ContinuityDensity c;
@@ -291,7 +304,11 @@ TEST(ContinuityMomentum, FastPathOnlyWhereItApplies) {
         EXPECT_TRUE(fastContinuityMomentum(c, m, k, HSymmetrisation::ArithmeticMean)) << kernelName(k);
     EXPECT_FALSE(fastContinuityMomentum(c, m, KernelType::Gaussian, HSymmetrisation::ArithmeticMean));
     EXPECT_FALSE(fastContinuityMomentum(c, m, KernelType::WendlandC2, HSymmetrisation::HarmonicMean));
-    m.viscosity = 1e-3;
+    m.viscosity = 1e-3; // the strain-rate form needs the strain_rate pass's field: generic path
+    EXPECT_FALSE(fastContinuityMomentum(c, m, KernelType::WendlandC2, HSymmetrisation::ArithmeticMean));
+    m.viscousForm = ViscousForm::Morris;
+    EXPECT_TRUE(fastContinuityMomentum(c, m, KernelType::WendlandC2, HSymmetrisation::ArithmeticMean));
+    m.correctedGradient = true;
     EXPECT_FALSE(fastContinuityMomentum(c, m, KernelType::WendlandC2, HSymmetrisation::ArithmeticMean));
 }
 
