@@ -1,0 +1,105 @@
+// BM_SnapshotSequence: the cost of snapshot output (issue 18, "output that costs what it writes"). One writer writes a
+// sequence of snapshots of a 3-D store holding the live fields of the sedov_3d scene (taken from the scene itself,
+// built at its own 32^3 resolution), in the sph command's default mode (atomic = true); each snapshot is timed
+// alone and the counters report the first one, the last one and the median of the sequence, in seconds.
+// range(0) = particles, range(1) = snapshots in the sequence, range(2) = 1 for atomic (the default), 0 for not.
+// The files go to a scratch directory under TMPDIR (default /tmp), removed after each repetition.
+// Run: OMP_NUM_THREADS=2 OMP_WAIT_POLICY=PASSIVE ./build/sph_bench --benchmark_filter=BM_SnapshotSequence
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/simulation.hpp"
+#include "io/snapshot_writer.hpp"
+#include "scenes/scene.hpp"
+
+namespace {
+
+using namespace sph;
+namespace fs = std::filesystem;
+
+// The names and kinds of the fields a sedov_3d run writes (every live field of the simulation's store).
+const std::vector<std::pair<std::string, FieldKind>>& sedovFields() {
+    static const auto fields = [] {
+        const Scene scene = loadScene(fs::path(SPH_SOURCE_DIR) / "scenes" / "sedov_3d.toml");
+        const Simulation<3> sim(buildSetup<3>(scene));
+        std::vector<std::pair<std::string, FieldKind>> out;
+        for (const std::string& name : sim.particles().fieldNames())
+            out.emplace_back(name, sim.particles().kind(name));
+        return out;
+    }();
+    return fields;
+}
+
+// n particles with the sedov_3d fields, every value distinct (no compression or sparse-file effects).
+Particles<3> sedovStore(std::size_t n) {
+    Particles<3> p(n);
+    for (const auto& [name, kind] : sedovFields())
+        if (!p.hasField(name)) p.addField(name, kind);
+    double v = 0;
+    for (const std::string& name : p.fieldNames())
+        for (int c = 0; c < componentCount(p.kind(name), 3); ++c)
+            for (double& x : p.component(name, c))
+                x = (v += 1e-3);
+    return p;
+}
+
+void BM_SnapshotSequence(benchmark::State& state) {
+    const auto n = static_cast<std::size_t>(state.range(0));
+    const auto count = static_cast<std::size_t>(state.range(1));
+    const bool atomic = state.range(2) != 0;
+    const Particles<3> p = sedovStore(n);
+    const fs::path dir = fs::temp_directory_path() / ("sph_bench_snapshots_" + std::to_string(::getpid()));
+    std::vector<double> seconds(count);
+    for (auto _ : state) {
+        fs::remove_all(dir);
+        {
+            SnapshotWriter<3, double> writer(dir / "run.h5", RunInfo{"sedov_3d", "cubic_spline", {}, {}}, atomic);
+            for (std::size_t k = 0; k < count; ++k) {
+                const auto t0 = std::chrono::steady_clock::now();
+                writer.write(p, 0.001 * static_cast<double>(k), static_cast<std::int64_t>(k));
+                seconds[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            }
+        }
+        double total = 0;
+        for (double s : seconds)
+            total += s;
+        state.SetIterationTime(total / static_cast<double>(count)); // the mean time per snapshot
+        fs::remove_all(dir);
+    }
+    std::vector<double> sorted = seconds;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(count / 2), sorted.end());
+    state.counters["first_s"] = seconds.front();
+    state.counters["last_s"] = seconds.back();
+    state.counters["median_s"] = sorted[count / 2];
+    state.counters["fields"] = static_cast<double>(p.fieldNames().size());
+    std::size_t components = 0;
+    for (const std::string& name : p.fieldNames())
+        components += static_cast<std::size_t>(componentCount(p.kind(name), 3));
+    state.counters["MB_per_snapshot"] = static_cast<double>(n * (components + 1) * 8) / 1e6; // + the int64 ids
+}
+
+void snapshotSizes(benchmark::internal::Benchmark* b) {
+    const char* small = std::getenv("SPH_BENCH_SMALL");
+    if (small && small[0] == '1')
+        b->Args({10000, 5, 1});
+    else
+        b->Args({1000000, 10, 1})->Args({1000000, 100, 1})->Args({1000000, 10, 0});
+    b->ArgNames({"particles", "snapshots", "atomic"})
+        ->Unit(benchmark::kMillisecond)
+        ->UseManualTime()
+        ->Iterations(1)
+        ->Repetitions(3)
+        ->ReportAggregatesOnly(true);
+}
+
+BENCHMARK(BM_SnapshotSequence)->Apply(snapshotSizes);
+
+} // namespace
