@@ -30,7 +30,7 @@ void syncPath(const fs::path& path) {
     if (rc != 0 && err != EINVAL) throw Error("cannot flush '" + path.string() + "' to disk: " + std::strerror(err));
 }
 
-void writeAtomically(const fs::path& target, const std::function<void(const fs::path&)>& write) {
+void writeAtomically(const fs::path& target, const std::function<void(const fs::path&)>& write, bool durable) {
     const fs::path dir = target.parent_path();
     std::error_code ec;
     if (!dir.empty()) {
@@ -43,7 +43,7 @@ void writeAtomically(const fs::path& target, const std::function<void(const fs::
     const fs::path tmp = temporaryPath(target);
     try {
         write(tmp);
-        syncPath(tmp);
+        if (durable) syncPath(tmp);
         fs::rename(tmp, target, ec);
         if (ec)
             throw Error("'" + target.string() + "': cannot rename the temporary '" + tmp.string() +
@@ -52,7 +52,7 @@ void writeAtomically(const fs::path& target, const std::function<void(const fs::
         fs::remove(tmp, ec);
         throw;
     }
-    syncPath(dir.empty() ? fs::path(".") : dir); // the rename itself
+    if (durable) syncPath(dir.empty() ? fs::path(".") : dir); // the rename itself
 }
 
 } // namespace sph

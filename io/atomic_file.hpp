@@ -13,9 +13,12 @@ std::filesystem::path temporaryPath(const std::filesystem::path& target);
 
 /// @brief Creates target's directory, calls write(temporary) to create the new file, fsyncs it, renames it over
 /// target and fsyncs the directory. On any failure the temporary is removed and target is unchanged.
+/// @param durable false skips both fsyncs: the rename still replaces the file whole for every reader and survives the
+/// writing process being killed, but an OS crash or power cut may then lose (or, on some file systems, empty) the
+/// files renamed shortly before it.
 /// @throws Error naming the file and what failed (whatever write throws is passed on after the clean-up)
 void writeAtomically(const std::filesystem::path& target,
-                     const std::function<void(const std::filesystem::path&)>& write);
+                     const std::function<void(const std::filesystem::path&)>& write, bool durable = true);
 
 /// @brief fsync(2) of a file or directory by path.
 /// @throws Error naming the path if it cannot be opened or synced (e.g. a full disk surfacing at the flush)
