@@ -191,6 +191,27 @@ void writeDataset(hid_t group, const std::string& groupName, const std::string& 
     if (count > 0) checkOk(H5Dwrite(set.get(), memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), file, what);
 }
 
+// Opens snapshot group `groupName` of the run file: an external link to the root of its snapshot file, which HDF5
+// looks for beside the run file. A failure names that file (missing, unreadable, or a write that was cut off).
+GroupHandle openSnapshotGroup(hid_t fileId, const std::string& groupName, const fs::path& file) {
+    const hid_t group = H5Gopen2(fileId, groupName.c_str(), H5P_DEFAULT);
+    if (group >= 0) return GroupHandle(group);
+    std::string msg = "snapshot file '" + file.string() + "': cannot open '" + groupName + "'";
+    const std::string detail = hdf5Detail(); // before the calls below clear the error stack
+    H5L_info_t info{};
+    if (H5Lget_info(fileId, groupName.c_str(), &info, H5P_DEFAULT) >= 0 && info.type == H5L_TYPE_EXTERNAL) {
+        std::vector<char> value(info.u.val_size);
+        const char* target = nullptr;
+        const char* object = nullptr;
+        unsigned flags = 0;
+        if (H5Lget_val(fileId, groupName.c_str(), value.data(), value.size(), H5P_DEFAULT) >= 0 &&
+            H5Lunpack_elink_val(value.data(), value.size(), &flags, &target, &object) >= 0)
+            msg += ", a link to '" + (file.parent_path() / target).string() + "': is that file there and readable?";
+    }
+    if (!detail.empty()) msg += " (HDF5: " + detail + ")";
+    throw Error(msg);
+}
+
 FileHandle openForReading(const fs::path& file) {
     silenceHdf5();
     return FileHandle(checkId(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), file, "cannot open for reading"));
@@ -237,10 +258,12 @@ struct FieldRecord {
 
 struct SnapshotRecord {
     std::string group; // "/snapshots/NNNNNN"
+    std::string file;  // "NNNNNN.h5", in the snapshot directory
     double time;
     std::int64_t step;
     std::size_t n;
-    std::vector<FieldRecord> fields; // position first
+    std::vector<FieldRecord> fields;   // position first
+    std::vector<std::string> profiles; // groups written by writeProfile
 };
 
 std::string xmlEscape(std::string_view text) {
@@ -276,18 +299,26 @@ std::string formatDouble(double v) {
     return std::string(buf.data(), result.ptr);
 }
 
-std::string polyvertexDataset(std::size_t n) {
-    return std::string(kXdmfGroup) + "/polyvertex_" + std::to_string(n);
+// The connectivity of n particles: its dataset name, in its own file and (as a link) under /xdmf of the run file.
+std::string polyvertexName(std::size_t n) {
+    return "polyvertex_" + std::to_string(n);
 }
 
-std::string xdmfText(const std::string& h5name, int dim, int realBytes, const std::vector<SnapshotRecord>& snaps) {
-    const std::string file = xmlEscape(h5name);
+// The file of snapshot `index` inside the snapshot directory: 6-digit zero-padded like its group name.
+std::string snapshotFileName(std::size_t index) {
+    std::array<char, 32> digits{};
+    std::snprintf(digits.data(), digits.size(), "%06zu.h5", index);
+    return digits.data();
+}
+
+// `dir` is the snapshot directory's name, relative to the .xmf (which lies beside the run file).
+std::string xdmfText(const std::string& dir, int dim, int realBytes, const std::vector<SnapshotRecord>& snaps) {
     const std::string realType = "NumberType=\"Float\" Precision=\"" + std::to_string(realBytes) + "\"";
     const std::string intType = "NumberType=\"Int\" Precision=\"8\"";
     auto dataItem = [&](const std::string& indent, const std::string& dims, const std::string& type,
-                        const std::string& dataset) {
-        return indent + "<DataItem Dimensions=\"" + dims + "\" " + type + " Format=\"HDF\">" + file + ":" +
-               xmlEscape(dataset) + "</DataItem>\n";
+                        const std::string& file, const std::string& dataset) {
+        return indent + "<DataItem Dimensions=\"" + dims + "\" " + type + " Format=\"HDF\">" +
+               xmlEscape(dir + "/" + file) + ":/" + xmlEscape(dataset) + "</DataItem>\n";
     };
 
     std::string x;
@@ -303,11 +334,11 @@ std::string xdmfText(const std::string& h5name, int dim, int realBytes, const st
         x += "        <Time Value=\"" + formatDouble(s.time) + "\"/>\n";
         x += "        <Information Name=\"step\" Value=\"" + std::to_string(s.step) + "\"/>\n";
         x += "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n + "\" NodesPerElement=\"1\">\n";
-        x += dataItem("          ", n, intType, polyvertexDataset(s.n));
+        x += dataItem("          ", n, intType, polyvertexName(s.n) + ".h5", polyvertexName(s.n));
         x += "        </Topology>\n";
         x += "        <Geometry GeometryType=\"XYZ\">\n";
-        x += dataItem("          ", n + " 3", realType,
-                      s.group + "/" + (dim == 3 ? std::string(field::position) : std::string(kXyzDataset)));
+        x += dataItem("          ", n + " 3", realType, s.file,
+                      dim == 3 ? std::string(field::position) : std::string(kXyzDataset));
         x += "        </Geometry>\n";
         for (const FieldRecord& f : s.fields) {
             if (f.name == field::position) continue; // that is the geometry
@@ -327,11 +358,11 @@ std::string xdmfText(const std::string& h5name, int dim, int realBytes, const st
             }
             x += "        <Attribute Name=\"" + xmlEscape(f.name) + "\" AttributeType=\"" + type +
                  "\" Center=\"Node\">\n";
-            x += dataItem("          ", dims, realType, s.group + "/" + f.name);
+            x += dataItem("          ", dims, realType, s.file, f.name);
             x += "        </Attribute>\n";
         }
         x += "        <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">\n";
-        x += dataItem("          ", n, intType, s.group + "/" + kIdDataset);
+        x += dataItem("          ", n, intType, s.file, kIdDataset);
         x += "        </Attribute>\n";
         x += "      </Grid>\n";
     }
@@ -383,57 +414,108 @@ std::string snapshotGroupName(std::size_t index) {
 
 // ---- writer --------------------------------------------------------------------------------------------------------
 
+namespace {
+
+// A new HDF5 file whose root group tracks the creation order of its links (the reader restores the fields in the
+// order written) and of its attributes (readRunInfo lists the root attributes in that order).
+FileHandle createFile(const fs::path& path, const fs::path& shownAs) {
+    const std::string what = "cannot create the file";
+    PlistHandle fcpl(checkId(H5Pcreate(H5P_FILE_CREATE), shownAs, what));
+    checkOk(H5Pset_link_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), shownAs, what);
+    checkOk(H5Pset_attr_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), shownAs, what);
+    return FileHandle(checkId(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), shownAs, what));
+}
+
+void closeFile(FileHandle& file, const fs::path& shownAs) {
+    if (H5Fclose(file.release()) < 0) fail(shownAs, "cannot close the file after writing it (disk full?)");
+}
+
+// Creates `target` whole through a temporary renamed over it (io/atomic_file.hpp): fill(root) writes the content.
+template <class Fill>
+void createAtomically(const fs::path& target, bool durable, Fill&& fill) {
+    writeAtomically(
+        target,
+        [&](const fs::path& tmp) {
+            FileHandle file = createFile(tmp, target);
+            fill(file.get());
+            closeFile(file, target);
+        },
+        durable);
+}
+
+// Changes `target` through a copy of it renamed over it: change(root) modifies the copy.
+template <class Change>
+void modifyAtomically(const fs::path& target, bool durable, Change&& change) {
+    writeAtomically(
+        target,
+        [&](const fs::path& tmp) {
+            std::error_code ec;
+            fs::copy_file(target, tmp, fs::copy_options::overwrite_existing, ec);
+            if (ec)
+                throw Error("snapshot file '" + target.string() + "': cannot copy it to the temporary '" +
+                            tmp.string() + "': " + ec.message());
+            FileHandle file(checkId(H5Fopen(tmp.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), target,
+                                    "cannot open the temporary copy '" + tmp.string() + "'"));
+            change(file.get());
+            closeFile(file, target);
+        },
+        durable);
+}
+
+void createExternalLink(hid_t file, const std::string& link, const std::string& targetFile,
+                        const std::string& targetObject, const fs::path& shownAs) {
+    checkOk(H5Lcreate_external(targetFile.c_str(), targetObject.c_str(), file, link.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+            shownAs, "cannot create the link '" + link + "' to '" + targetFile + ":" + targetObject + "'");
+}
+
+void checkUsableDirectory(const fs::path& dir, const fs::path& h5) {
+    std::error_code ec;
+    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+        throw Error("snapshot file '" + h5.string() + "': '" + dir.string() +
+                    "' (where its snapshots go) exists and is not a directory: remove or rename it");
+}
+
+// Removes everything in the snapshot directory `dir` (creating it if needed): the files of an earlier run, and any
+// temporary a killed writer left there.
+void emptyDirectory(const fs::path& dir, const fs::path& h5) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec)
+        throw Error("snapshot file '" + h5.string() + "': cannot create the snapshot directory '" + dir.string() +
+                    "': " + ec.message());
+    std::vector<fs::path> old;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+        old.push_back(it->path());
+    if (ec)
+        throw Error("snapshot file '" + h5.string() + "': cannot list the snapshot directory '" + dir.string() +
+                    "': " + ec.message());
+    for (const fs::path& path : old) {
+        fs::remove_all(path, ec);
+        if (ec)
+            throw Error("snapshot file '" + h5.string() + "': cannot remove '" + path.string() +
+                        "' of an earlier run: " + ec.message());
+    }
+}
+
+} // namespace
+
 template <int Dim, class Real>
 struct SnapshotWriter<Dim, Real>::State {
     fs::path h5;
     fs::path xmf;
-    FileHandle file;
+    fs::path dir;        // <h5 without extension>.snapshots: one file per snapshot
+    std::string dirName; // dir's name: how the run file's links and the .xmf name it (relative)
     std::vector<SnapshotRecord> snapshots;
-    std::vector<Real> buffer;           // particle-major copy of a vector/tensor field, reused between fields
-    std::vector<std::int64_t> vertices; // 0..N-1 for a new /xdmf/polyvertex_N
-    bool atomic = true;
+    std::vector<std::size_t> connectivity; // particle counts whose polyvertex file exists
+    std::vector<Real> buffer;              // particle-major copy of a vector/tensor field, reused between fields
+    bool durable = true;                   // fsync every file before renaming it into place (atomic = true)
 
-    // Runs change() on the file (through `file`). Atomic: on a copy of the file, a temporary beside it that is then
-    // closed, flushed to disk and renamed over it (io/atomic_file.hpp), so the file on disk is always one whole version
-    // and `file` is closed between changes; in place: on the open file, flushed after.
-    template <class Change>
-    void modify(const std::string& what, Change&& change) {
-        if (!atomic) {
-            change();
-            checkOk(H5Fflush(file.get(), H5F_SCOPE_LOCAL), h5, "cannot flush after " + what);
-            return;
-        }
-        writeAtomically(h5, [&](const fs::path& tmp) {
-            std::error_code ec;
-            fs::copy_file(h5, tmp, fs::copy_options::overwrite_existing, ec);
-            if (ec)
-                throw Error("snapshot file '" + h5.string() + "': cannot copy it to the temporary '" + tmp.string() +
-                            "': " + ec.message());
-            file = FileHandle(checkId(H5Fopen(tmp.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), h5,
-                                      "cannot open the temporary copy '" + tmp.string() + "'"));
-            try {
-                change();
-            } catch (...) {
-                file.reset();
-                throw;
-            }
-            if (H5Fclose(file.release()) < 0) fail(h5, "cannot close the temporary after " + what + " (disk full?)");
-        });
-    }
+    void writeXdmf() const { replaceFile(xmf, xdmfText(dirName, Dim, sizeof(Real), snapshots)); }
 
-    void writeXdmf() const { replaceFile(xmf, xdmfText(h5.filename().string(), Dim, sizeof(Real), snapshots)); }
-
-    // Writes one snapshot group; throws with the group possibly half written.
-    void writeGroup(const Particles<Dim, Real>& p, const SnapshotRecord& rec) {
-        const fs::path& f = h5;
-        const std::string what = "cannot create group '" + rec.group + "'";
-        PlistHandle gcpl(checkId(H5Pcreate(H5P_GROUP_CREATE), f, what));
-        checkOk(H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), f, what);
-        GroupHandle group(
-            checkId(H5Gcreate2(file.get(), rec.group.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), f, what));
-        writeNumberAttribute(group.get(), "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, rec.time, f);
-        writeNumberAttribute(group.get(), "step", H5T_STD_I64LE, H5T_NATIVE_INT64, rec.step, f);
-
+    // The content of one snapshot file: the group attributes and datasets at its root.
+    void fillSnapshot(hid_t root, const Particles<Dim, Real>& p, const SnapshotRecord& rec, const fs::path& f) {
+        writeNumberAttribute(root, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, rec.time, f);
+        writeNumberAttribute(root, "step", H5T_STD_I64LE, H5T_NATIVE_INT64, rec.step, f);
         const std::size_t n = p.size();
         const hsize_t hn = static_cast<hsize_t>(n);
         for (const FieldRecord& field : rec.fields) {
@@ -453,11 +535,10 @@ struct SnapshotWriter<Dim, Real>::State {
                 }
                 data = buffer.data();
             }
-            writeDataset(group.get(), rec.group, field.name, fileRealType<Real>(), memoryRealType<Real>(), dims, data,
-                         f);
+            writeDataset(root, "", field.name, fileRealType<Real>(), memoryRealType<Real>(), dims, data, f);
         }
         const std::array<hsize_t, 1> idDims{hn};
-        writeDataset(group.get(), rec.group, kIdDataset, H5T_STD_I64LE, H5T_NATIVE_INT64, idDims, p.ids().data(), f);
+        writeDataset(root, "", kIdDataset, H5T_STD_I64LE, H5T_NATIVE_INT64, idDims, p.ids().data(), f);
         if constexpr (Dim < 3) {
             buffer.assign(n * 3, Real(0));
             const auto x = p.positions();
@@ -465,22 +546,22 @@ struct SnapshotWriter<Dim, Real>::State {
                 for (std::size_t i = 0; i < n; ++i)
                     buffer[i * 3 + static_cast<std::size_t>(d)] = x[d][i];
             const std::array<hsize_t, 2> xyzDims{hn, 3};
-            writeDataset(group.get(), rec.group, kXyzDataset, fileRealType<Real>(), memoryRealType<Real>(), xyzDims,
-                         buffer.data(), f);
+            writeDataset(root, "", kXyzDataset, fileRealType<Real>(), memoryRealType<Real>(), xyzDims, buffer.data(),
+                         f);
         }
-        const std::string topology = polyvertexDataset(n);
-        const htri_t exists = H5Lexists(file.get(), topology.c_str(), H5P_DEFAULT);
-        checkOk(static_cast<herr_t>(exists), f, "cannot look up '" + topology + "'");
-        if (exists == 0) {
-            vertices.resize(n);
+        buffer = {}; // a run's snapshots are far apart: do not hold a field's worth of memory between them
+    }
+
+    // The polyvertex connectivity 0..n-1 in its own file, written once per distinct particle count.
+    void writeConnectivity(std::size_t n) {
+        const fs::path f = dir / (polyvertexName(n) + ".h5");
+        createAtomically(f, durable, [&](hid_t root) {
+            std::vector<std::int64_t> vertices(n);
             for (std::size_t i = 0; i < n; ++i)
                 vertices[i] = static_cast<std::int64_t>(i);
-            GroupHandle xdmf(checkId(H5Gopen2(file.get(), kXdmfGroup, H5P_DEFAULT), f,
-                                     std::string("cannot open '") + kXdmfGroup + "'"));
-            writeDataset(xdmf.get(), kXdmfGroup, topology.substr(topology.rfind('/') + 1), H5T_STD_I64LE,
-                         H5T_NATIVE_INT64, idDims, vertices.data(), f);
-            vertices = {};
-        }
+            const std::array<hsize_t, 1> dims{static_cast<hsize_t>(n)};
+            writeDataset(root, "", polyvertexName(n), H5T_STD_I64LE, H5T_NATIVE_INT64, dims, vertices.data(), f);
+        });
     }
 };
 
@@ -488,10 +569,10 @@ template <int Dim, class Real>
 SnapshotWriter<Dim, Real>::SnapshotWriter(std::filesystem::path h5file, RunInfo info, bool atomic)
     : state_(std::make_unique<State>()) {
     State& s = *state_;
-    s.atomic = atomic;
-    if (h5file.filename().empty() || h5file.extension() == ".xmf")
+    s.durable = atomic;
+    if (h5file.filename().empty() || h5file.extension() == ".xmf" || h5file.extension() == ".snapshots")
         throw InvalidArgument("SnapshotWriter: '" + h5file.string() +
-                              "' is not a usable HDF5 file name (needs a file name, not ending in .xmf)");
+                              "' is not a usable HDF5 file name (needs a file name, not ending in .xmf or .snapshots)");
     std::vector<std::string> extraNames;
     for (const auto& [name, value] : info.extra)
         extraNames.push_back(name);
@@ -509,6 +590,9 @@ SnapshotWriter<Dim, Real>::SnapshotWriter(std::filesystem::path h5file, RunInfo 
     s.h5 = std::move(h5file);
     s.xmf = s.h5;
     s.xmf.replace_extension(".xmf");
+    s.dir = s.h5;
+    s.dir.replace_extension(".snapshots");
+    s.dirName = s.dir.filename().string();
     if (const fs::path dir = s.h5.parent_path(); !dir.empty()) {
         std::error_code ec;
         fs::create_directories(dir, ec);
@@ -517,15 +601,13 @@ SnapshotWriter<Dim, Real>::SnapshotWriter(std::filesystem::path h5file, RunInfo 
                         "': " + ec.message());
     }
 
+    checkUsableDirectory(s.dir, s.h5);
+
     silenceHdf5();
     const fs::path& f = s.h5;
-    auto create = [&](const fs::path& target) {
-        PlistHandle fcpl(checkId(H5Pcreate(H5P_FILE_CREATE), f, "cannot create the file"));
-        checkOk(H5Pset_attr_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), f,
-                "cannot create the file");
-        s.file = FileHandle(checkId(H5Fcreate(target.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), f,
-                                    "cannot create (truncate) the file"));
-        const hid_t root = s.file.get();
+    // Created under a temporary name: an existing file of that name stays whole until the new one replaces it. Then
+    // the .xmf, and only then are the old snapshot files removed, so a kill in between leaves no link dangling.
+    createAtomically(f, s.durable, [&](hid_t root) {
         writeStringAttribute(root, "scene", info.scene, f);
         writeStringAttribute(root, "kernel", info.kernel, f);
         writeNumberAttribute(root, "dimension", H5T_STD_I32LE, H5T_NATIVE_INT, Dim, f);
@@ -538,18 +620,10 @@ SnapshotWriter<Dim, Real>::SnapshotWriter(std::filesystem::path h5file, RunInfo 
             GroupHandle created(checkId(H5Gcreate2(root, group, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), f,
                                         std::string("cannot create group '") + group + "'"));
         }
-    };
-    if (atomic) {
-        // Created under a temporary name: an existing file of that name stays whole until the new one replaces it.
-        writeAtomically(f, [&](const fs::path& tmp) {
-            create(tmp);
-            if (H5Fclose(s.file.release()) < 0) fail(f, "cannot close the new file (disk full?)");
-        });
-    } else {
-        create(f);
-        checkOk(H5Fflush(s.file.get(), H5F_SCOPE_LOCAL), f, "cannot flush");
-    }
+    });
     s.writeXdmf();
+    emptyDirectory(s.dir, f);
+    if (s.durable) syncPath(s.dir.parent_path().empty() ? fs::path(".") : s.dir.parent_path());
 }
 
 template <int Dim, class Real>
@@ -566,7 +640,8 @@ void SnapshotWriter<Dim, Real>::write(const Particles<Dim, Real>& p, double time
     State& s = *state_;
 
     // Choose and check the fields before touching the file, so a bad request writes nothing.
-    SnapshotRecord rec{snapshotGroupName(s.snapshots.size()), time, step, p.size(), {}};
+    const std::size_t index = s.snapshots.size();
+    SnapshotRecord rec{snapshotGroupName(index), snapshotFileName(index), time, step, p.size(), {}, {}};
     rec.fields.push_back({std::string(field::position), FieldKind::Vector});
     auto add = [&](const std::string& name) {
         if (name == field::position || name == kIdDataset) return;
@@ -589,15 +664,30 @@ void SnapshotWriter<Dim, Real>::write(const Particles<Dim, Real>& p, double time
             add(name);
 
     silenceHdf5();
-    s.modify("writing '" + rec.group + "'", [&] {
-        try {
-            s.writeGroup(p, rec);
-        } catch (...) {
-            H5Ldelete(s.file.get(), rec.group.c_str(), H5P_DEFAULT); // best effort: leave no half snapshot behind
-            throw;
-        }
-    });
+    // 1. The snapshot's own file (and its connectivity's, for a new particle count), each whole or not at all.
+    const bool newCount = std::ranges::find(s.connectivity, p.size()) == s.connectivity.end();
+    if (newCount) s.writeConnectivity(p.size());
+    const fs::path file = s.dir / rec.file;
+    createAtomically(file, s.durable, [&](hid_t root) { s.fillSnapshot(root, p, rec, file); });
+    // 2. The run file lists it: a copy of that small file with the new links, renamed over it. A kill before the
+    // rename leaves the file unlisted (a new writer removes it); a failure removes it.
+    try {
+        modifyAtomically(s.h5, s.durable, [&](hid_t root) {
+            createExternalLink(root, rec.group, s.dirName + "/" + rec.file, "/", s.h5);
+            if (newCount) {
+                const std::string name = polyvertexName(p.size());
+                createExternalLink(root, std::string(kXdmfGroup) + "/" + name, s.dirName + "/" + name + ".h5",
+                                   "/" + name, s.h5);
+            }
+        });
+    } catch (...) {
+        std::error_code ec;
+        fs::remove(file, ec);
+        throw;
+    }
+    if (newCount) s.connectivity.push_back(p.size());
     s.snapshots.push_back(std::move(rec));
+    // 3. The .xmf names it.
     s.writeXdmf();
 }
 
@@ -609,8 +699,10 @@ void SnapshotWriter<Dim, Real>::writeProfile(std::string_view group,
     if (s.snapshots.empty())
         throw InvalidArgument(
             "SnapshotWriter::writeProfile: no snapshot written yet (a profile goes into the last one)");
-    const SnapshotRecord& rec = s.snapshots.back();
+    SnapshotRecord& rec = s.snapshots.back();
     const std::string name(group);
+    if (std::ranges::find(rec.profiles, name) != rec.profiles.end())
+        throw InvalidArgument("SnapshotWriter::writeProfile: '" + rec.group + "/" + name + "' exists already");
     if (!isPlainDatasetName(name) || name == field::position ||
         std::ranges::any_of(rec.fields, [&](const FieldRecord& f) { return f.name == name; }))
         throw InvalidArgument("SnapshotWriter::writeProfile: group name '" + name +
@@ -630,27 +722,24 @@ void SnapshotWriter<Dim, Real>::writeProfile(std::string_view group,
                                   "' has " + std::to_string(columns[0].second.size()));
     }
     silenceHdf5();
-    const fs::path& f = s.h5;
-    const std::string path = rec.group + "/" + name;
-    s.modify("writing '" + path + "'", [&] {
-        const htri_t exists = H5Lexists(s.file.get(), path.c_str(), H5P_DEFAULT);
+    // The last snapshot's file is replaced by a modified copy of it (O(one snapshot), whatever the run's length).
+    const fs::path f = s.dir / rec.file;
+    const std::string path = "/" + name;
+    modifyAtomically(f, s.durable, [&](hid_t root) {
+        const htri_t exists = H5Lexists(root, name.c_str(), H5P_DEFAULT);
         checkOk(static_cast<herr_t>(exists), f, "cannot look up '" + path + "'");
-        if (exists > 0) throw InvalidArgument("SnapshotWriter::writeProfile: '" + path + "' exists already");
-        try {
-            const std::string what = "cannot create group '" + path + "'";
-            PlistHandle gcpl(checkId(H5Pcreate(H5P_GROUP_CREATE), f, what));
-            checkOk(H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), f, what);
-            GroupHandle g(
-                checkId(H5Gcreate2(s.file.get(), path.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), f, what));
-            for (const auto& [col, values] : columns) {
-                const std::array<hsize_t, 1> dims{static_cast<hsize_t>(values.size())};
-                writeDataset(g.get(), path, col, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dims, values.data(), f);
-            }
-        } catch (...) {
-            H5Ldelete(s.file.get(), path.c_str(), H5P_DEFAULT); // best effort: leave no half profile behind
-            throw;
+        if (exists > 0)
+            throw InvalidArgument("SnapshotWriter::writeProfile: '" + rec.group + "/" + name + "' exists already");
+        const std::string what = "cannot create group '" + path + "'";
+        PlistHandle gcpl(checkId(H5Pcreate(H5P_GROUP_CREATE), f, what));
+        checkOk(H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), f, what);
+        GroupHandle g(checkId(H5Gcreate2(root, name.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), f, what));
+        for (const auto& [col, values] : columns) {
+            const std::array<hsize_t, 1> dims{static_cast<hsize_t>(values.size())};
+            writeDataset(g.get(), path, col, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dims, values.data(), f);
         }
     });
+    rec.profiles.push_back(name);
 }
 
 template <int Dim, class Real>
@@ -663,15 +752,12 @@ void SnapshotWriter<Dim, Real>::writeSnapshotAttribute(std::string_view name, st
         throw InvalidArgument("SnapshotWriter::writeSnapshotAttribute: attribute name '" + attr +
                               "' is empty or reserved (time, step)");
     silenceHdf5();
-    const fs::path& f = s.h5;
-    const std::string& groupName = s.snapshots.back().group;
-    s.modify("writing attribute '" + attr + "'", [&] {
-        GroupHandle group(
-            checkId(H5Gopen2(s.file.get(), groupName.c_str(), H5P_DEFAULT), f, "cannot open '" + groupName + "'"));
-        const htri_t exists = H5Aexists(group.get(), attr.c_str());
+    const fs::path f = s.dir / s.snapshots.back().file;
+    modifyAtomically(f, s.durable, [&](hid_t root) {
+        const htri_t exists = H5Aexists(root, attr.c_str());
         checkOk(static_cast<herr_t>(exists), f, "cannot look up attribute '" + attr + "'");
-        if (exists > 0) checkOk(H5Adelete(group.get(), attr.c_str()), f, "cannot replace attribute '" + attr + "'");
-        writeNumberAttribute(group.get(), attr, H5T_STD_I64LE, H5T_NATIVE_INT64, value, f);
+        if (exists > 0) checkOk(H5Adelete(root, attr.c_str()), f, "cannot replace attribute '" + attr + "'");
+        writeNumberAttribute(root, attr, H5T_STD_I64LE, H5T_NATIVE_INT64, value, f);
     });
 }
 
@@ -690,6 +776,11 @@ std::filesystem::path SnapshotWriter<Dim, Real>::xdmfPath() const {
     return state_->xmf;
 }
 
+template <int Dim, class Real>
+std::filesystem::path SnapshotWriter<Dim, Real>::snapshotDirectory() const {
+    return state_->dir;
+}
+
 // ---- reader --------------------------------------------------------------------------------------------------------
 
 std::size_t snapshotCountInFile(const std::filesystem::path& h5file) {
@@ -704,11 +795,14 @@ std::vector<std::pair<std::string, std::vector<double>>> readProfile(const std::
     if (index >= count)
         throw InvalidArgument("readProfile: '" + h5file.string() + "' holds " + std::to_string(count) +
                               " snapshot(s); index " + std::to_string(index) + " asked for");
-    const std::string path = snapshotGroupName(index) + "/" + std::string(group);
-    if (group.empty() || group.find('/') != std::string_view::npos ||
-        H5Lexists(file.get(), path.c_str(), H5P_DEFAULT) <= 0)
+    const std::string groupName = snapshotGroupName(index);
+    const std::string path = groupName + "/" + std::string(group);
+    GroupHandle snapshot = openSnapshotGroup(file.get(), groupName, h5file);
+    const std::string name(group);
+    if (name.empty() || name.find('/') != std::string::npos || name == "." ||
+        H5Lexists(snapshot.get(), name.c_str(), H5P_DEFAULT) <= 0)
         throw InvalidArgument("readProfile: '" + h5file.string() + "' has no profile '" + path + "'");
-    GroupHandle g(checkId(H5Gopen2(file.get(), path.c_str(), H5P_DEFAULT), h5file, "cannot open '" + path + "'"));
+    GroupHandle g(checkId(H5Gopen2(snapshot.get(), name.c_str(), H5P_DEFAULT), h5file, "cannot open '" + path + "'"));
     std::vector<std::pair<std::string, std::vector<double>>> columns;
     for (const std::string& name : linkNames(g.get(), path, h5file)) {
         const std::string what = "cannot read dataset '" + path + "/" + name + "'";
@@ -782,8 +876,7 @@ Particles<Dim, Real> readSnapshot(const std::filesystem::path& h5file, std::size
         throw InvalidArgument("readSnapshot: '" + h5file.string() + "' holds " + std::to_string(count) +
                               " snapshot(s); index " + std::to_string(index) + " asked for");
     const std::string groupName = snapshotGroupName(index);
-    GroupHandle group(
-        checkId(H5Gopen2(file.get(), groupName.c_str(), H5P_DEFAULT), h5file, "cannot open '" + groupName + "'"));
+    GroupHandle group = openSnapshotGroup(file.get(), groupName, h5file);
     if (time) *time = readNumberAttribute<double>(group.get(), "time", H5T_NATIVE_DOUBLE, h5file);
     if (step) *step = readNumberAttribute<std::int64_t>(group.get(), "step", H5T_NATIVE_INT64, h5file);
 

@@ -859,6 +859,8 @@ void parseOutput(const toml::table& root, Spec& s) {
     r.check("file", !o.file.empty() && file.is_relative() && file.has_filename(),
             "must be a relative file name (it is placed inside the --out directory)");
     r.check("file", file.extension() != ".xmf", "must not end in .xmf (the XDMF sidecar gets that name)");
+    r.check("file", file.extension() != ".snapshots",
+            "must not end in .snapshots (the directory of the snapshot files gets that name)");
     r.check("file", file != "checkpoint.h5", "must not be checkpoint.h5 (the checkpoint's name)");
     o.checkpointEvery = r.integer("checkpoint_every", 0);
     r.check("checkpoint_every", o.checkpointEvery >= 0, "must be >= 0 (steps between checkpoints; 0 = none)");

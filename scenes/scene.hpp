@@ -27,7 +27,7 @@ struct OutputSettings {
     std::vector<std::string> fields; ///< fields to write; empty = every live field
     std::string file = "run.h5";     ///< HDF5 file, relative to the output directory
     std::int64_t checkpointEvery = 0; ///< steps between checkpoints (`checkpoint.h5`, sph run --restart; 0 = none)
-    bool atomic = true; ///< rewrite the snapshot file through a temporary + rename (a kill mid-write loses nothing)
+    bool atomic = true; ///< fsync every output file before renaming it into place (false: not, see SnapshotWriter)
 };
 
 /// @brief An exact Riemann solution to write beside each snapshot ([verification].riemann): left state for

@@ -9,6 +9,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 "$sph" run shock_tube_liu --out "$work/liu" --quiet || fail "sph run shock_tube_liu exited $?"
 [ -s "$work/liu/run.h5" ] || fail "no run.h5"
 [ -s "$work/liu/run.xmf" ] || fail "no run.xmf"
+[ -s "$work/liu/run.snapshots/000000.h5" ] || fail "no run.snapshots/000000.h5"
 grep -q '<Grid' "$work/liu/run.xmf" || fail "run.xmf has no grids"
 if [ -x /usr/bin/python3 ] && /usr/bin/python3 -c 'import h5py, matplotlib' 2>/dev/null; then
   /usr/bin/python3 "$src/tools/plot_shock_tube.py" "$work/liu" >/dev/null || fail "plot_shock_tube.py failed"
@@ -69,9 +70,9 @@ for text in "became unstable" "the total energy" "particle id" "lower time_step.
 done
 if [ -x /usr/bin/python3 ] && /usr/bin/python3 -c 'import h5py, numpy' 2>/dev/null; then
   /usr/bin/python3 - "$work/unstable" <<'EOF' || fail "the unstable run's output is not readable as expected"
-import re, sys
+import os, re, sys
 import h5py, numpy as np
-d = sys.argv[1]
+d = os.path.abspath(sys.argv[1])
 with h5py.File(d + "/run.h5", "r") as f:
     snaps = sorted(f["snapshots"])
     assert len(snaps) == 3, snaps                      # t = 0, the last good state (t = 0.02), the failed state
@@ -81,10 +82,20 @@ with h5py.File(d + "/run.h5", "r") as f:
         if isinstance(data, h5py.Dataset):
             assert np.all(np.isfinite(data[...])), name
     assert f["snapshots"][snaps[2]].attrs["failed"] == 1
-    paths = re.findall(r"run\.h5:(/[^<]+)</DataItem>", open(d + "/run.xmf").read())
-    assert any(p.startswith("/snapshots/" + snaps[1] + "/") for p in paths)
-    for p in paths:
-        assert p in f, p
+    # The XDMF names each snapshot's own file (run.snapshots/NNNNNN.h5:/field), the same data run.h5 links in.
+    items = re.findall(r">(run\.snapshots/[^:<]+):(/[^<]+)</DataItem>", open(d + "/run.xmf").read())
+    assert any(name == "run.snapshots/%s.h5" % snaps[1] for name, _ in items), items[:3]
+    for name, path in items:
+        with h5py.File(d + "/" + name, "r") as g:
+            assert path in g, (name, path)
+        stem = name.split("/")[1][:-3]
+        assert (("/xdmf" + path) if stem.startswith("polyvertex_") else ("/snapshots/" + stem + path)) in f, name
+    # run.h5 links each snapshot's file by a name relative to its own directory: it reads from any working directory.
+    assert f["snapshots"].get(snaps[1], getlink=True).filename == "run.snapshots/%s.h5" % snaps[1]
+os.chdir("/")
+with h5py.File(os.path.relpath(d + "/run.h5"), "r") as f:
+    assert [s.attrs["step"] for s in f["snapshots"].values()][1] == 1
+    assert f["snapshots"][snaps[1]]["density"].shape == f["snapshots"][snaps[1]]["id"].shape
 EOF
 fi
 

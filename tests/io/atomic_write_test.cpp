@@ -1,9 +1,12 @@
 // Atomic output (io/atomic_file.hpp): a process SIGKILLed while it writes snapshots or checkpoints leaves the previous
 // version of the file readable and complete. A forked child writes in a loop as fast as it can; the parent kills it
-// at staggered moments (0, 1, 2, ... ms after the file first held 3 snapshots, or the first checkpoint existed; at least
-// 4 kills and until one hit a write under way, its temporary left behind, at most 20) and then reads everything back: every snapshot the file
-// lists, with every field holding exactly the values written, and the XDMF naming only datasets that exist.
+// at staggered moments (0, 1, 2, ... ms after the file first held 3 snapshots, or the first checkpoint existed; at
+// least 4 kills and until one hit a write under way, a temporary of it left behind, at most 20) and then reads
+// everything back: every snapshot the run file lists (each its own file, io/snapshot_writer.hpp), with every field
+// holding exactly the values written, and the XDMF naming only snapshots the run file lists. Snapshots are checked in
+// both modes: atomic = false only skips the fsyncs, which a killed process does not need.
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -71,18 +74,21 @@ void killWhileWriting(const fs::path& file, int delayMs, Ready ready, Write writ
     ::kill(child, SIGKILL);
     int status = 0;
     ::waitpid(child, &status, 0);
-    fs::path tmp = file;
-    tmp += ".tmp." + std::to_string(child);
-    *midWrite = fs::exists(tmp);
-    fs::remove(tmp);
+    // The child's temporaries: beside the file, or in the snapshot directory beside it.
+    const std::string suffix = ".tmp." + std::to_string(child);
+    std::vector<fs::path> temporaries;
+    for (const auto& entry : fs::recursive_directory_iterator(file.parent_path()))
+        if (entry.path().filename().string().ends_with(suffix)) temporaries.push_back(entry.path());
+    *midWrite = !temporaries.empty();
+    for (const fs::path& tmp : temporaries)
+        fs::remove(tmp);
     ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the child ended before the kill";
     ASSERT_TRUE(isReady) << "the child did not write";
 }
 
-} // namespace
-
-TEST(AtomicWrite, SnapshotFileKilledMidWriteKeepsEverySnapshotItListsComplete) {
-    const fs::path dir = tempDir("snapshots");
+// The snapshot writer in a loop, killed: see the file comment.
+void killSnapshotWriterMidWrite(bool atomic) {
+    const fs::path dir = tempDir(atomic ? "snapshots" : "snapshots_not_atomic");
     int midWrites = 0;
     for (int delay = 0; delay < 20 && !(delay >= 4 && midWrites > 0); ++delay) {
         const fs::path file = dir / ("run" + std::to_string(delay) + ".h5");
@@ -90,7 +96,7 @@ TEST(AtomicWrite, SnapshotFileKilledMidWriteKeepsEverySnapshotItListsComplete) {
         killWhileWriting(
             file, delay, [](const fs::path& f) { return snapshotCountInFile(f) >= 3; },
             [&] {
-                SnapshotWriter<3, double> writer(file, RunInfo{"atomic", "cubic_spline", {}, {}});
+                SnapshotWriter<3, double> writer(file, RunInfo{"atomic", "cubic_spline", {}, {}}, atomic);
                 for (int k = 0;; ++k) {
                     writer.write(store(k), k, k);
                     writer.writeSnapshotAttribute("marker", k);
@@ -104,6 +110,23 @@ TEST(AtomicWrite, SnapshotFileKilledMidWriteKeepsEverySnapshotItListsComplete) {
             double time = -1;
             const auto p = readSnapshot<3, double>(file, k, &time);
             ASSERT_EQ(time, double(k));
+            // The marker written after snapshot k, if the kill came after it, is k.
+            {
+                const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+                const hid_t g = H5Gopen2(f, snapshotGroupName(k).c_str(), H5P_DEFAULT);
+                ASSERT_GE(g, 0);
+                if (H5Aexists(g, "marker") > 0) {
+                    std::int64_t marker = -1;
+                    const hid_t a = H5Aopen(g, "marker", H5P_DEFAULT);
+                    H5Aread(a, H5T_NATIVE_INT64, &marker);
+                    H5Aclose(a);
+                    EXPECT_EQ(marker, static_cast<std::int64_t>(k));
+                } else {
+                    EXPECT_EQ(k, count - 1) << "only the last snapshot may lack its marker";
+                }
+                H5Gclose(g);
+                H5Fclose(f);
+            }
             ASSERT_EQ(p.size(), kParticles);
             ASSERT_EQ(p.fieldNames().size(), 4u);
             const auto expected = store(static_cast<int>(k));
@@ -116,14 +139,24 @@ TEST(AtomicWrite, SnapshotFileKilledMidWriteKeepsEverySnapshotItListsComplete) {
         // The sidecar is replaced atomically too: every dataset it names exists.
         std::ifstream xmf(fs::path(file).replace_extension(".xmf"));
         const std::string text((std::istreambuf_iterator<char>(xmf)), std::istreambuf_iterator<char>());
-        const std::regex item(R"(run\d\.h5:/snapshots/(\d{6})/)");
+        const std::regex item(R"(run\d+\.snapshots/(\d{6})\.h5:/)");
         for (auto it = std::sregex_iterator(text.begin(), text.end(), item); it != std::sregex_iterator(); ++it)
             ASSERT_LT(std::stoul((*it)[1]), count) << "the XDMF names a snapshot the file does not hold";
-        std::printf("killed %d ms after the 3rd snapshot%s: %zu complete snapshots\n", delay,
-                    midWrite ? " in the middle of a write" : "", count);
+        std::printf("%skilled %d ms after the 3rd snapshot%s: %zu complete snapshots\n",
+                    atomic ? "" : "not atomic: ", delay, midWrite ? " in the middle of a write" : "", count);
     }
     EXPECT_GT(midWrites, 0) << "no kill hit a write under way: the test proved nothing";
     fs::remove_all(dir);
+}
+
+} // namespace
+
+TEST(AtomicWrite, SnapshotFileKilledMidWriteKeepsEverySnapshotItListsComplete) {
+    killSnapshotWriterMidWrite(true);
+}
+
+TEST(AtomicWrite, SnapshotFileNotAtomicKilledMidWriteKeepsEverySnapshotItListsComplete) {
+    killSnapshotWriterMidWrite(false);
 }
 
 TEST(AtomicWrite, CheckpointKilledMidWriteLeavesTheLastWholeOne) {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -200,9 +201,9 @@ std::string joinDims(const std::vector<hsize_t>& dims) {
     return s;
 }
 
-// Every DataItem must be HDF, name the .h5 by its bare file name, and point at an existing dataset whose shape
-// (flattened to N x Dim*Dim for a tensor when Dim < 3) and type match the Dimensions and NumberType/Precision the
-// XDMF declares.
+// Every DataItem must be HDF, name a file of the snapshot directory relative to the .xmf, and point at an existing
+// dataset whose shape (flattened to N x Dim*Dim for a tensor when Dim < 3) and type match the Dimensions and
+// NumberType/Precision the XDMF declares; the run file shows the same dataset through its links.
 void expectXdmfMatchesFile(const fs::path& xmf, const fs::path& h5, std::size_t snapshots) {
     const std::string xml = readText(xmf);
     EXPECT_TRUE(tagsBalanced(xml)) << xml;
@@ -212,16 +213,25 @@ void expectXdmfMatchesFile(const fs::path& xmf, const fs::path& h5, std::size_t 
     EXPECT_EQ(countOf(xml, "TopologyType=\"Polyvertex\""), snapshots);
     EXPECT_FALSE(fs::exists(fs::path(xmf.string() + ".tmp")));
 
-    H5File file(h5);
-    ASSERT_GE(file.id, 0);
+    H5File run(h5);
+    ASSERT_GE(run.id, 0);
+    const std::string dir = h5.stem().string() + ".snapshots/";
     const std::vector<DataItem> items = dataItems(xml);
     for (const DataItem& item : items) {
         EXPECT_EQ(item.format, "HDF");
         const std::size_t colon = item.text.find(':');
         ASSERT_NE(colon, std::string::npos) << item.text;
-        EXPECT_EQ(item.text.substr(0, colon), h5.filename().string()) << "the file name must be relative";
+        const std::string name = item.text.substr(0, colon);
+        ASSERT_EQ(name.substr(0, dir.size()), dir) << "a file of the snapshot directory, named relative to the .xmf";
         const std::string dataset = item.text.substr(colon + 1);
-        ASSERT_TRUE(linkExists(file.id, dataset)) << dataset;
+        // The same data as the run file shows it: NNNNNN.h5:/x is /snapshots/NNNNNN/x, polyvertex_N.h5:/polyvertex_N
+        // is /xdmf/polyvertex_N.
+        const std::string stem = fs::path(name).stem().string();
+        const std::string inRun = stem.starts_with("polyvertex_") ? "/xdmf" + dataset : "/snapshots/" + stem + dataset;
+        EXPECT_TRUE(linkExists(run.id, inRun)) << inRun;
+        H5File file(xmf.parent_path() / name);
+        ASSERT_GE(file.id, 0) << name;
+        ASSERT_TRUE(linkExists(file.id, dataset)) << item.text;
         std::vector<hsize_t> dims = datasetDims(file.id, dataset);
         if (dims.size() == 3 && dims[1] < 3) dims = {dims[0], dims[1] * dims[2]}; // Dim < 3 tensors: declared flat
         EXPECT_EQ(joinDims(dims), item.dimensions) << dataset;
@@ -346,14 +356,14 @@ TYPED_TEST(SnapshotIo, XdmfIsValidAfterEverySnapshotAndReferencesExistingDataset
 
     const std::string xml = readText(xmf);
     EXPECT_NE(xml.find("<Time Value=\"0.5\"/>"), std::string::npos);
-    EXPECT_NE(xml.find("run.h5:/snapshots/000002/strain_rate"), std::string::npos);
-    EXPECT_NE(xml.find(Dim == 3 ? "run.h5:/snapshots/000000/position</DataItem>\n        </Geometry>"
-                                : "run.h5:/snapshots/000000/xdmf_xyz</DataItem>\n        </Geometry>"),
+    EXPECT_NE(xml.find(">run.snapshots/000002.h5:/strain_rate<"), std::string::npos);
+    EXPECT_NE(xml.find(Dim == 3 ? "run.snapshots/000000.h5:/position</DataItem>\n        </Geometry>"
+                                : "run.snapshots/000000.h5:/xdmf_xyz</DataItem>\n        </Geometry>"),
               std::string::npos);
     EXPECT_NE(xml.find(Dim == 3 ? "AttributeType=\"Tensor\"" : "AttributeType=\"Matrix\""), std::string::npos);
     // One connectivity array per distinct particle count, shared by the snapshots that have it.
-    EXPECT_EQ(countOf(xml, "run.h5:/xdmf/polyvertex_20<"), 2u);
-    EXPECT_EQ(countOf(xml, "run.h5:/xdmf/polyvertex_33<"), 1u);
+    EXPECT_EQ(countOf(xml, ">run.snapshots/polyvertex_20.h5:/polyvertex_20<"), 2u);
+    EXPECT_EQ(countOf(xml, ">run.snapshots/polyvertex_33.h5:/polyvertex_33<"), 1u);
     H5File file(h5);
     const auto vertices = readRaw<std::int64_t>(file.id, "/xdmf/polyvertex_33", H5T_NATIVE_INT64, 33);
     for (std::size_t i = 0; i < vertices.size(); ++i)
@@ -383,8 +393,8 @@ TEST(SnapshotWriter, WritesOnlyRequestedFields) {
     const auto partial = sph::readSnapshot<3, double>(h5, 0);
     EXPECT_EQ(partial.fieldNames(), (std::vector<std::string>{"position", "density"}));
     const std::string xml = readText(tmp.path() / "run.xmf");
-    EXPECT_EQ(xml.find("/snapshots/000000/velocity"), std::string::npos);
-    EXPECT_NE(xml.find("/snapshots/000001/velocity"), std::string::npos);
+    EXPECT_EQ(xml.find("000000.h5:/velocity"), std::string::npos);
+    EXPECT_NE(xml.find("000001.h5:/velocity"), std::string::npos);
     expectXdmfMatchesFile(tmp.path() / "run.xmf", h5, 2);
 }
 
@@ -587,4 +597,224 @@ TEST(SnapshotWriter, ProfilesGoIntoTheLastSnapshotAndStayOutOfTheParticlesAndThe
     H5Aclose(attr);
     H5Gclose(group);
     EXPECT_EQ(failed, 1);
+}
+
+// ---- one file per snapshot, linked from the run file ----------------------------------------------------------------
+
+namespace {
+
+// The names in a directory, sorted.
+std::vector<std::string> namesIn(const fs::path& dir) {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(dir))
+        names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// The (file, object) an external link of `file` names, or ("", "") if `link` is not an external link.
+std::pair<std::string, std::string> externalTarget(hid_t file, const std::string& link) {
+    H5L_info_t info{};
+    if (H5Lget_info(file, link.c_str(), &info, H5P_DEFAULT) < 0 || info.type != H5L_TYPE_EXTERNAL) return {};
+    std::vector<char> value(info.u.val_size);
+    const char* target = nullptr;
+    const char* object = nullptr;
+    unsigned flags = 0;
+    if (H5Lget_val(file, link.c_str(), value.data(), value.size(), H5P_DEFAULT) < 0 ||
+        H5Lunpack_elink_val(value.data(), value.size(), &flags, &target, &object) < 0)
+        return {};
+    return {target, object};
+}
+
+// Changes the working directory for a scope.
+class WorkingDirectory {
+public:
+    explicit WorkingDirectory(const fs::path& dir) : old_(fs::current_path()) { fs::current_path(dir); }
+    ~WorkingDirectory() { fs::current_path(old_); }
+    WorkingDirectory(const WorkingDirectory&) = delete;
+    WorkingDirectory& operator=(const WorkingDirectory&) = delete;
+
+private:
+    fs::path old_;
+};
+
+} // namespace
+
+TEST(SnapshotFiles, EachSnapshotIsItsOwnFileLinkedFromTheRunFile) {
+    TempDir tmp;
+    const fs::path h5 = tmp.path() / "run.h5";
+    const Particles<3, double> p = makeStore<3, double>(20000, 12);
+    {
+        sph::SnapshotWriter<3, double> writer(h5, {"s", "k", {}, {}});
+        EXPECT_EQ(writer.snapshotDirectory(), tmp.path() / "run.snapshots");
+        EXPECT_TRUE(namesIn(writer.snapshotDirectory()).empty());
+        for (int k = 0; k < 3; ++k)
+            writer.write(p, k, k);
+    }
+    EXPECT_EQ(namesIn(tmp.path() / "run.snapshots"),
+              (std::vector<std::string>{"000000.h5", "000001.h5", "000002.h5", "polyvertex_20000.h5"}));
+    H5File run(h5);
+    ASSERT_GE(run.id, 0);
+    for (int k = 0; k < 3; ++k)
+        EXPECT_EQ(externalTarget(run.id, sph::snapshotGroupName(k)),
+                  std::make_pair("run.snapshots/00000" + std::to_string(k) + ".h5", std::string("/")))
+            << "an external link, the file named relative to the run file";
+    EXPECT_EQ(externalTarget(run.id, "/xdmf/polyvertex_20000"),
+              std::make_pair(std::string("run.snapshots/polyvertex_20000.h5"), std::string("/polyvertex_20000")));
+    // The run file holds no particle data: its size does not depend on the snapshots' (2 MB each here).
+    EXPECT_LT(fs::file_size(h5), 16u * 1024u);
+    EXPECT_GT(fs::file_size(tmp.path() / "run.snapshots" / "000001.h5"), 20000u * 8u * 16u);
+    // A snapshot file on its own is the snapshot group.
+    H5File one(tmp.path() / "run.snapshots" / "000001.h5");
+    ASSERT_GE(one.id, 0);
+    EXPECT_EQ(datasetDims(one.id, "/velocity"), (std::vector<hsize_t>{20000, 3}));
+    double time = 0;
+    const hid_t attr = H5Aopen(one.id, "time", H5P_DEFAULT);
+    H5Aread(attr, H5T_NATIVE_DOUBLE, &time);
+    H5Aclose(attr);
+    EXPECT_EQ(time, 1.0);
+}
+
+TEST(SnapshotFiles, LinksResolveBesideTheRunFileFromAnyWorkingDirectory) {
+    TempDir tmp;
+    const fs::path h5 = tmp.path() / "a" / "run.h5";
+    const Particles<3, double> p = makeStore<3, double>(30, 13);
+    { sph::SnapshotWriter<3, double>(h5, {"s", "k", {}, {}}).write(p, 0.5, 5); }
+    // A decoy in the other working directory, under the very names the links hold: HDF5 must not take it.
+    {
+        sph::SnapshotWriter<3, double>(tmp.path() / "b" / "run.h5", {"s", "k", {}, {}})
+            .write(makeStore<3, double>(4, 14), -1.0, -1);
+    }
+    for (const fs::path& cwd : {tmp.path() / "b", fs::path("/")}) {
+        WorkingDirectory in(cwd);
+        for (const fs::path& path : {h5, fs::relative(h5, cwd)}) {
+            double time = 0;
+            std::int64_t step = 0;
+            expectSameStore(p, sph::readSnapshot<3, double>(path, 0, &time, &step));
+            EXPECT_EQ(time, 0.5) << path << " from " << cwd;
+            EXPECT_EQ(step, 5);
+            EXPECT_EQ(sph::snapshotCountInFile(path), 1u);
+        }
+    }
+}
+
+TEST(SnapshotFiles, ANewWriterRemovesTheOldRunsSnapshotFiles) {
+    TempDir tmp;
+    const fs::path h5 = tmp.path() / "run.h5";
+    {
+        sph::SnapshotWriter<2, double> writer(h5, {"old", "k", {}, {}});
+        for (int k = 0; k < 3; ++k)
+            writer.write(makeStore<2, double>(10, 15), k, k);
+    }
+    std::ofstream(tmp.path() / "run.snapshots" / "000003.h5.tmp.99999") << "a killed write"; // its temporary
+    {
+        sph::SnapshotWriter<2, double> writer(h5, {"new", "k", {}, {}});
+        EXPECT_TRUE(namesIn(tmp.path() / "run.snapshots").empty());
+        writer.write(makeStore<2, double>(7, 16), 9.0, 9);
+    }
+    EXPECT_EQ(namesIn(tmp.path() / "run.snapshots"), (std::vector<std::string>{"000000.h5", "polyvertex_7.h5"}));
+    EXPECT_EQ(sph::snapshotCountInFile(h5), 1u);
+    EXPECT_EQ((sph::readSnapshot<2, double>(h5, 0).size()), 7u);
+    expectXdmfMatchesFile(tmp.path() / "run.xmf", h5, 1);
+    // A plain file where the directory goes is not removed: the writer refuses before it writes anything.
+    std::ofstream(tmp.path() / "other.snapshots") << "not mine";
+    EXPECT_THROW((sph::SnapshotWriter<2, double>(tmp.path() / "other.h5", {"s", "k", {}, {}})), sph::Error);
+    EXPECT_FALSE(fs::exists(tmp.path() / "other.h5"));
+    EXPECT_EQ(readText(tmp.path() / "other.snapshots"), "not mine");
+    EXPECT_THROW((sph::SnapshotWriter<2, double>(tmp.path() / "run.snapshots", {"s", "k", {}, {}})),
+                 sph::InvalidArgument);
+}
+
+TEST(SnapshotFiles, AFailedWriteLeavesTheRunAsItWas) {
+    TempDir tmp;
+    const fs::path h5 = tmp.path() / "run.h5";
+    const Particles<3, float> p = makeStore<3, float>(25, 17);
+    sph::SnapshotWriter<3, float> writer(h5, {"s", "k", {}, {}});
+    writer.write(p, 0.0, 0);
+    const fs::path blocked = writer.snapshotDirectory() / "000001.h5";
+    fs::create_directory(blocked); // the rename into place fails
+    try {
+        writer.write(p, 1.0, 1);
+        ADD_FAILURE() << "expected a throw";
+    } catch (const sph::Error& e) {
+        EXPECT_NE(std::string(e.what()).find(blocked.string()), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(writer.snapshotCount(), 1u);
+    EXPECT_EQ(sph::snapshotCountInFile(h5), 1u);
+    expectSameStore(p, sph::readSnapshot<3, float>(h5, 0));
+    expectXdmfMatchesFile(tmp.path() / "run.xmf", h5, 1);
+    for (const std::string& name : namesIn(writer.snapshotDirectory()))
+        EXPECT_EQ(name.find(".tmp."), std::string::npos) << "a temporary left behind: " << name;
+    fs::remove(blocked);
+    // The run file cannot be replaced (its temporary's name is taken): the snapshot's file is removed again.
+    const fs::path runTemporary = h5.string() + ".tmp." + std::to_string(::getpid());
+    fs::create_directory(runTemporary);
+    EXPECT_THROW(writer.write(p, 1.0, 1), sph::Error);
+    fs::remove(runTemporary);
+    EXPECT_EQ(writer.snapshotCount(), 1u);
+    EXPECT_EQ(sph::snapshotCountInFile(h5), 1u);
+    EXPECT_EQ(namesIn(writer.snapshotDirectory()), (std::vector<std::string>{"000000.h5", "polyvertex_25.h5"}));
+    writer.write(p, 1.0, 1); // the same snapshot number again
+    EXPECT_EQ(sph::snapshotCountInFile(h5), 2u);
+    expectSameStore(p, sph::readSnapshot<3, float>(h5, 1));
+    expectXdmfMatchesFile(tmp.path() / "run.xmf", h5, 2);
+}
+
+TEST(SnapshotFiles, AMissingSnapshotFileIsNamedByTheReader) {
+    TempDir tmp;
+    const fs::path h5 = tmp.path() / "run.h5";
+    {
+        sph::SnapshotWriter<1, double> writer(h5, {"s", "k", {}, {}});
+        writer.write(makeStore<1, double>(5, 18), 0.0, 0);
+        writer.write(makeStore<1, double>(5, 19), 1.0, 1);
+        writer.writeProfile("exact", {{"x", {0.0, 1.0}}});
+    }
+    fs::remove(tmp.path() / "run.snapshots" / "000001.h5");
+    EXPECT_EQ(sph::snapshotCountInFile(h5), 2u) << "the run file still lists it";
+    EXPECT_EQ((sph::readSnapshot<1, double>(h5, 0).size()), 5u) << "the others stay readable";
+    for (auto read : {+[](const fs::path& f) { sph::readSnapshot<1, double>(f, 1); },
+                      +[](const fs::path& f) { sph::readProfile(f, 1, "exact"); }}) {
+        try {
+            read(h5);
+            ADD_FAILURE() << "expected a throw";
+        } catch (const sph::Error& e) {
+            EXPECT_NE(std::string(e.what()).find((tmp.path() / "run.snapshots" / "000001.h5").string()),
+                      std::string::npos)
+                << e.what();
+        }
+    }
+}
+
+TEST(SnapshotFiles, ProfilesAndAttributesLeaveTheEarlierSnapshotFilesAlone) {
+    TempDir tmp;
+    const fs::path h5 = tmp.path() / "run.h5";
+    sph::SnapshotWriter<1, double> writer(h5, {"s", "k", {}, {}});
+    writer.write(makeStore<1, double>(5, 20), 0.0, 0);
+    writer.write(makeStore<1, double>(5, 21), 1.0, 1);
+    const fs::path first = writer.snapshotDirectory() / "000000.h5";
+    const auto before = fs::last_write_time(first);
+    const std::string bytes = readText(first);
+    writer.writeProfile("exact", {{"x", {0.0, 1.0}}});
+    writer.writeSnapshotAttribute("failed", 1);
+    EXPECT_EQ(fs::last_write_time(first), before);
+    EXPECT_EQ(readText(first), bytes);
+    EXPECT_EQ(sph::readProfile(h5, 1, "exact").size(), 1u);
+    for (const std::string& name : namesIn(writer.snapshotDirectory()))
+        EXPECT_EQ(name.find(".tmp."), std::string::npos) << "a temporary left behind: " << name;
+}
+
+TEST(SnapshotFiles, NotAtomicWritesTheSameFiles) {
+    TempDir tmp;
+    const fs::path h5 = tmp.path() / "run.h5";
+    const Particles<2, double> p = makeStore<2, double>(12, 22);
+    {
+        sph::SnapshotWriter<2, double> writer(h5, {"s", "k", {}, {}}, /*atomic=*/false);
+        writer.write(p, 0.0, 0);
+        writer.write(p, 1.0, 1);
+        writer.writeSnapshotAttribute("failed", 1);
+    }
+    EXPECT_EQ(namesIn(tmp.path() / "run.snapshots"),
+              (std::vector<std::string>{"000000.h5", "000001.h5", "polyvertex_12.h5"}));
+    expectSameStore(p, sph::readSnapshot<2, double>(h5, 1));
+    expectXdmfMatchesFile(tmp.path() / "run.xmf", h5, 2);
 }
