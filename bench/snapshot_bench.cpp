@@ -1,7 +1,10 @@
 // BM_SnapshotSequence: the cost of snapshot output (issue 18, "output that costs what it writes"). One writer writes a
 // sequence of snapshots of a 3-D store holding the live fields of the sedov_3d scene (taken from the scene itself,
-// built at its own 32^3 resolution), in the sph command's default mode (atomic = true); each snapshot is timed
-// alone and the counters report the first one, the last one and the median of the sequence, in seconds.
+// built at its own 32^3 resolution); each snapshot is timed alone. Counters, in seconds: first_s and last_s, the
+// first and the last snapshot; median_s, the median of the sequence; head_s and tail_s, the medians of its first and
+// its last tenth (at least one snapshot each), which show a cost growing with the snapshot count, were there one.
+// The benchmark's time is the mean per snapshot. On a virtual disk with burst throughput, a long sequence can end
+// at the disk's lower sustained rate: what is then measured with atomic = 1 is mostly the fsync's wait for the disk.
 // range(0) = particles, range(1) = snapshots in the sequence, range(2) = 1 for atomic (the default), 0 for not.
 // The files go to a scratch directory under TMPDIR (default /tmp), removed after each repetition.
 // Run: OMP_NUM_THREADS=2 OMP_WAIT_POLICY=PASSIVE ./build/sph_bench --benchmark_filter=BM_SnapshotSequence
@@ -74,11 +77,18 @@ void BM_SnapshotSequence(benchmark::State& state) {
         state.SetIterationTime(total / static_cast<double>(count)); // the mean time per snapshot
         fs::remove_all(dir);
     }
-    std::vector<double> sorted = seconds;
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(count / 2), sorted.end());
+    const auto median = [&](std::size_t begin, std::size_t end) {
+        std::vector<double> part(seconds.begin() + static_cast<std::ptrdiff_t>(begin),
+                                 seconds.begin() + static_cast<std::ptrdiff_t>(end));
+        std::nth_element(part.begin(), part.begin() + static_cast<std::ptrdiff_t>(part.size() / 2), part.end());
+        return part[part.size() / 2];
+    };
+    const std::size_t tenth = std::max<std::size_t>(1, count / 10);
     state.counters["first_s"] = seconds.front();
     state.counters["last_s"] = seconds.back();
-    state.counters["median_s"] = sorted[count / 2];
+    state.counters["median_s"] = median(0, count);
+    state.counters["head_s"] = median(0, tenth);
+    state.counters["tail_s"] = median(count - tenth, count);
     state.counters["fields"] = static_cast<double>(p.fieldNames().size());
     std::size_t components = 0;
     for (const std::string& name : p.fieldNames())
