@@ -6,7 +6,8 @@
 // The benchmark's time is the mean per snapshot. On a virtual disk with burst throughput, a long sequence can end
 // at the disk's lower sustained rate: what is then measured with atomic = 1 is mostly the fsync's wait for the disk.
 // range(0) = particles, range(1) = snapshots in the sequence, range(2) = 1 for atomic (the default), 0 for not.
-// The files go to a scratch directory under TMPDIR (default /tmp), removed after each repetition.
+// The files go to a scratch directory under TMPDIR (default /tmp), removed after each repetition. The 10^5-particle
+// sequence (1.4 GB in all) fits a tmpfs: TMPDIR=/dev/shm then shows the writer's own cost, without the disk.
 // Run: OMP_NUM_THREADS=2 OMP_WAIT_POLICY=PASSIVE ./build/sph_bench --benchmark_filter=BM_SnapshotSequence
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -101,7 +102,7 @@ void snapshotSizes(benchmark::internal::Benchmark* b) {
     if (small && small[0] == '1')
         b->Args({10000, 5, 1});
     else
-        b->Args({1000000, 10, 1})->Args({1000000, 100, 1})->Args({1000000, 10, 0});
+        b->Args({1000000, 10, 1})->Args({1000000, 100, 1})->Args({1000000, 10, 0})->Args({100000, 100, 1});
     b->ArgNames({"particles", "snapshots", "atomic"})
         ->Unit(benchmark::kMillisecond)
         ->UseManualTime()
