@@ -1,6 +1,11 @@
 #pragma once
 /// @file
 /// @brief The closed set of passes a scene composes (a std::variant, chosen once per run: no virtual calls).
+#include <array>
+#include <cstddef>
+#include <string_view>
+#include <type_traits>
+#include <utility>
 #include <variant>
 
 #include "physics/density.hpp"
@@ -37,6 +42,32 @@ using Pass = std::variant<SummationDensity, NormalisedDensity, ContinuityDensity
 
 inline std::string_view passName(const Pass& pass) {
     return std::visit([](const auto& p) { return std::decay_t<decltype(p)>::name; }, pass);
+}
+
+/// The names of Pass's alternatives in the variant's order: the pass types a scene may name (`type = "..."`).
+inline constexpr auto kPassNames = []<std::size_t... I>(std::index_sequence<I...>) {
+    return std::array<std::string_view, sizeof...(I)>{std::variant_alternative_t<I, Pass>::name...};
+}
+(std::make_index_sequence<std::variant_size_v<Pass>>{});
+
+static_assert(
+    [] {
+        for (std::size_t i = 0; i < kPassNames.size(); ++i)
+            for (std::size_t j = i + 1; j < kPassNames.size(); ++j)
+                if (kPassNames[i] == kPassNames[j]) return false;
+        return true;
+    }(),
+    "two alternatives of sph::Pass share a name");
+
+/// Calls f(std::type_identity<P>{}) for the alternative P of Pass whose name is `name`; false when there is none.
+template <class F>
+bool visitPassType(std::string_view name, F&& f) {
+    return [&]<std::size_t... I>(std::index_sequence<I...>) {
+        return ((std::variant_alternative_t<I, Pass>::name == name &&
+                 (static_cast<void>(f(std::type_identity<std::variant_alternative_t<I, Pass>>{})), true)) ||
+                ...);
+    }
+    (std::make_index_sequence<std::variant_size_v<Pass>>{});
 }
 
 } // namespace sph
