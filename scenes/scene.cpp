@@ -10,8 +10,10 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include "core/error.hpp"
 #include "engine/particle_relaxation.hpp"
@@ -224,31 +226,6 @@ enum class Kind {
     FaceVelocity
 };
 
-constexpr std::string_view kPassTypes[] = {"summation_density",
-                                           "normalised_density",
-                                           "continuity_density",
-                                           "equation_of_state",
-                                           "strain_rate",
-                                           "momentum",
-                                           "energy",
-                                           "smoothing_length",
-                                           "reconstructed_density",
-                                           "gradient_correction",
-                                           "xsph",
-                                           "elastic_stress",
-                                           "stress_momentum",
-                                           "particle_shifting",
-                                           "wall_pressure",
-                                           "density_diffusion",
-                                           "repulsive_wall",
-                                           "gradh_density",
-                                           "smoothed_pressure",
-                                           "viscosity_switch",
-                                           "gas_force",
-                                           "transport_velocity",
-                                           "edac",
-                                           "godunov_force",
-                                           "eulerian"};
 constexpr std::string_view kEosTypes[] = {"ideal_gas", "tait", "isothermal"};
 constexpr std::string_view kGenerators[] = {"lattice", "random", "container"};
 // boundary = true is "dynamic"; in BoundaryKind's order.
@@ -261,6 +238,9 @@ std::string_view stringAt(const toml::table& t, std::string_view key, std::strin
         if (const auto* s = n->as_string()) return s->get();
     return fallback;
 }
+
+// The keys of a [[passes]] block of the type it names (PassSchema, with the parser below).
+std::vector<std::string_view> passKeys(const toml::table& t);
 
 std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
     switch (kind) {
@@ -301,46 +281,8 @@ std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
         return {"type", "amplitude", "wavenumber", "pressure"};
     case Kind::EnergyDeposit:
         return {"energy", "radius", "centre"};
-    case Kind::Pass: {
-        const std::string_view type = stringAt(t, "type", "");
-        if (type == "continuity_density") return {"type", "form"};
-        if (type == "equation_of_state") {
-            const std::string_view eos = stringAt(t, "eos", "ideal_gas");
-            if (eos == "ideal_gas") return {"type", "eos", "gamma"};
-            if (eos == "tait") return {"type", "eos", "gamma", "rho0", "c0"};
-            if (eos == "isothermal") return {"type", "eos", "c0"};
-            return {"type", "eos"};
-        }
-        if (type == "momentum")
-            return {"type", "form", "artificial_viscosity", "viscosity", "viscous_form", "viscous_eta", "body_force",
-                    "corrected_gradient"};
-        if (type == "energy")
-            return {"type",          "form",           "artificial_viscosity", "viscosity", "viscous_form",
-                    "viscous_eta",   "artificial_heat", "corrected_gradient"};
-        if (type == "smoothing_length") return {"type", "mode"};
-        if (type == "strain_rate") return {"type", "corrected_gradient"};
-        if (type == "gradient_correction") return {"type", "form"};
-        if (type == "xsph") return {"type", "epsilon"};
-        if (type == "particle_shifting")
-            return {"type", "coefficient", "speed", "spacing", "free_surface", "surface_threshold"};
-        if (type == "elastic_stress") return {"type", "shear_modulus", "corrected_gradient"};
-        if (type == "stress_momentum")
-            return {"type", "artificial_viscosity", "artificial_stress", "corrected_gradient", "body_force"};
-        if (type == "wall_pressure") return {"type", "slip"};
-        if (type == "transport_velocity") return {"type", "background_pressure"};
-        if (type == "edac") return {"type", "c0", "alpha"};
-        if (type == "density_diffusion") return {"type", "delta", "form"};
-        if (type == "repulsive_wall") return {"type", "strength", "range", "exponents"};
-        if (type == "gradh_density") return {"type", "eta", "tolerance", "max_iterations"};
-        if (type == "smoothed_pressure") return {"type", "gamma"};
-        if (type == "viscosity_switch") return {"type", "alpha_min", "alpha_max", "decay", "balsara", "form"};
-        if (type == "gas_force")
-            return {"type", "alpha", "beta", "viscosity_switch", "conductivity", "conductivity_signal", "formulation",
-                    "gamma"};
-        if (type == "godunov_force") return {"type", "gamma", "order"};
-        if (type == "eulerian") return {"type", "corrected_gradient"};
-        return {"type"};
-    }
+    case Kind::Pass:
+        return passKeys(t);
     case Kind::ArtificialViscosity:
         return {"alpha", "beta", "eta"};
     case Kind::ArtificialHeat:
@@ -421,7 +363,7 @@ std::optional<Kind> childKind(Kind parent, std::string_view key, bool* array = n
         const char* discriminator = kind == Kind::Pass ? "type" : "generator";
         if (const toml::node* d = t.get(discriminator))
             msg += " (" + std::string(discriminator) + " = " + formatNode(*d);
-        if (kind == Kind::Pass && stringAt(t, "type", "") == "equation_of_state")
+        if (kind == Kind::Pass && stringAt(t, "type", "") == EquationOfState::name)
             msg += ", eos = \"" + std::string(stringAt(t, "eos", "ideal_gas")) + "\"";
         if (t.get(discriminator)) msg += ")";
     }
@@ -880,218 +822,51 @@ std::optional<ArtificialViscosity> parseViscosity(const Reader& pass) {
     return av;
 }
 
-Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
-    const toml::node* typeNode = t.get("type");
-    const std::vector<std::string_view> types(std::begin(kPassTypes), std::end(kPassTypes));
-    if (!typeNode)
-        throw InvalidArgument(lineOf(&t) + "missing required key '" + path + ".type' (one of " + joinNames(types) +
-                              ")");
-    if (!typeNode->as_string())
-        throw InvalidArgument(lineOf(typeNode) + path + ".type = " + formatNode(*typeNode) +
-                              ": expected a string, one of " + joinNames(types));
-    const std::string type = typeNode->as_string()->get();
-    if (std::ranges::find(types, type) == types.end())
-        throw InvalidArgument(lineOf(typeNode) + path + ".type = \"" + type + "\": must be one of " + joinNames(types) +
-                              suggestion(type, types));
-    if (type == "equation_of_state") { // the eos decides the allowed keys: check it before them
-        const std::string_view eos = stringAt(t, "eos", "ideal_gas");
-        const toml::node* eosNode = t.get("eos");
-        if (eosNode && !eosNode->as_string())
-            throw InvalidArgument(lineOf(eosNode) + path + ".eos = " + formatNode(*eosNode) +
-                                  ": expected a string, one of ideal_gas, "
-                                  "tait, isothermal");
-        const std::vector<std::string_view> eosTypes(std::begin(kEosTypes), std::end(kEosTypes));
-        if (std::ranges::find(eosTypes, eos) == eosTypes.end())
-            throw InvalidArgument(lineOf(eosNode) + path + ".eos = \"" + std::string(eos) + "\": must be one of " +
-                                  joinNames(eosTypes) + suggestion(eos, eosTypes));
-    }
-    const Reader r(t, path, Kind::Pass);
-    const std::size_t dim = static_cast<std::size_t>(s.header.dimension);
-    constexpr std::string_view pressureForms[] = {"symmetric", "average"};
+// One schema per alternative of Pass: its allowed keys (in the order of the format reference) and its parser.
+// PassSchema<P> has no primary definition, so an alternative without a schema does not compile.
+using Keys = std::vector<std::string_view>;
+template <class P>
+struct PassSchema;
 
-    if (type == "summation_density") return SummationDensity{};
-    if (type == "normalised_density") return NormalisedDensity{};
-    if (type == "strain_rate") {
-        StrainRate p;
-        p.correctedGradient = r.optBoolean("corrected_gradient").value_or(false);
-        return p;
-    }
-    if (type == "reconstructed_density") return ReconstructedDensity{};
-    if (type == "gradient_correction") {
-        constexpr std::string_view forms[] = {"kernel", "cspm"};
-        GradientCorrection p;
-        p.form = r.choice("form", forms, "kernel") == 0 ? GradientCorrectionForm::Kernel : GradientCorrectionForm::Cspm;
-        return p;
-    }
-    if (type == "particle_shifting") {
-        ParticleShifting p;
-        p.coefficient = r.number("coefficient", p.coefficient);
-        nonNegative(r, "coefficient", p.coefficient);
-        p.speed = r.requiredNumber("speed", "the largest flow speed U; the shift velocity scales with it");
-        positive(r, "speed", p.speed);
-        p.spacing = r.requiredNumber("spacing", "the initial particle spacing dp");
-        positive(r, "spacing", p.spacing);
-        p.freeSurface = r.optBoolean("free_surface").value_or(false);
-        p.surfaceThreshold = r.number("surface_threshold", 0.0);
-        nonNegative(r, "surface_threshold", p.surfaceThreshold);
-        return p;
-    }
-    if (type == "xsph") {
-        Xsph p;
-        p.epsilon = r.number("epsilon", p.epsilon);
-        r.check("epsilon", p.epsilon >= 0 && p.epsilon <= 1, "must be in [0, 1] (Monaghan suggests 0.5)");
-        return p;
-    }
-    if (type == "elastic_stress") {
-        ElasticStress p;
-        p.shearModulus = r.requiredNumber("shear_modulus", "the shear modulus G = E / (2 (1 + nu))");
-        positive(r, "shear_modulus", p.shearModulus);
-        p.correctedGradient = r.optBoolean("corrected_gradient").value_or(false);
-        return p;
-    }
-    if (type == "stress_momentum") {
-        StressMomentum p;
-        p.artificialViscosity = parseViscosity(r);
-        if (const auto as = r.sub("artificial_stress", Kind::ArtificialStress)) {
-            ArtificialStress a;
-            a.epsilon = as->number("epsilon", a.epsilon);
-            positive(*as, "epsilon", a.epsilon);
-            a.exponent = as->number("exponent", a.exponent);
-            positive(*as, "exponent", a.exponent);
-            a.spacing = as->requiredNumber("spacing", "the initial particle spacing dp of f = W(r) / W(dp)");
-            positive(*as, "spacing", a.spacing);
-            p.artificialStress = a;
-        }
-        p.correctedGradient = r.optBoolean("corrected_gradient").value_or(false);
-        if (const auto g = r.optNumbers("body_force", dim, kDimWhat))
-            for (std::size_t d = 0; d < dim; ++d) {
-                r.check("body_force", std::isfinite((*g)[d]), "components must be finite");
-                p.bodyForce[d] = (*g)[d];
-            }
-        return p;
-    }
-    if (type == "edac") {
-        Edac p;
-        p.c0 = r.requiredNumber("c0", "the artificial sound speed, 10 x the largest flow speed");
-        positive(r, "c0", p.c0);
-        p.alpha = r.number("alpha", p.alpha);
-        nonNegative(r, "alpha", p.alpha);
-        return p;
-    }
-    if (type == "transport_velocity") { // background_pressure = "auto" is filled in by completePasses
-        TransportVelocity p;
-        if (const toml::node* pb = r.find("background_pressure"); !pb || pb->as_string()) {
-            if (pb)
-                r.check("background_pressure", pb->as_string()->get() == "auto",
-                        "must be a number > 0 or \"auto\" (rho0 c0^2 of the Tait equation of state)");
-            p.backgroundPressure = std::numeric_limits<double>::quiet_NaN();
-        } else {
-            p.backgroundPressure = r.number("background_pressure", 0.0);
-            positive(r, "background_pressure", p.backgroundPressure);
-        }
-        return p;
-    }
-    if (type == "wall_pressure") { // gravity and the equation of state are filled in by completePasses
-        constexpr std::string_view slips[] = {"no_slip", "free_slip"};
-        WallPressure p;
-        p.slip = r.choice("slip", slips, "no_slip") == 0 ? WallSlip::NoSlip : WallSlip::FreeSlip;
-        return p;
-    }
-    if (type == "density_diffusion") { // c0, rho0, gamma and gravity are filled in by completePasses
-        constexpr std::string_view forms[] = {"fourtakas", "molteni"};
-        DensityDiffusion p;
-        p.form = r.choice("form", forms, "fourtakas") == 0 ? DiffusionForm::Fourtakas : DiffusionForm::Molteni;
-        p.delta = r.number("delta", p.delta);
-        nonNegative(r, "delta", p.delta);
-        return p;
-    }
-    if (type == "repulsive_wall") { // the points (and the default range) come from the boundary = "repulsive" blocks
-        RepulsiveWall p;
-        p.strength = r.requiredNumber("strength", "D, a squared speed: Liu & Liu take 5 g H for a dam break");
-        positive(r, "strength", p.strength);
-        p.range = r.number("range", 0.0);
-        if (r.has("range")) positive(r, "range", p.range);
-        if (const auto e = r.optNumbers("exponents", 2, "n1 and n2")) {
-            r.check("exponents", (*e)[0] == std::floor((*e)[0]) && (*e)[1] == std::floor((*e)[1]) && (*e)[1] > 0 &&
-                                     (*e)[0] > (*e)[1] && (*e)[0] <= 64,
-                    "must be two whole numbers n1 > n2 > 0 (Monaghan: [12, 4])");
-            p.n1 = static_cast<int>((*e)[0]);
-            p.n2 = static_cast<int>((*e)[1]);
-        }
-        return p;
-    }
-    if (type == "gradh_density") {
-        GradhDensity p;
-        p.eta = r.number("eta", p.eta);
-        positive(r, "eta", p.eta);
-        p.tolerance = r.number("tolerance", p.tolerance);
-        r.check("tolerance", p.tolerance > 0 && p.tolerance < 0.1, "must be in (0, 0.1) (1e-6 by default)");
-        const double it = r.number("max_iterations", p.maxIterations);
-        r.check("max_iterations", it >= 1 && it <= 1000 && it == std::floor(it), "must be a whole number in [1, 1000]");
-        p.maxIterations = static_cast<int>(it);
-        return p;
-    }
-    if (type == "smoothed_pressure") {
-        SmoothedPressure p;
-        p.gamma = r.number("gamma", 1.4);
-        r.check("gamma", p.gamma > 1 && std::isfinite(p.gamma), "the ideal gas needs gamma > 1 (and finite)");
-        if (!s.idealGamma) s.idealGamma = p.gamma;
-        return p;
-    }
-    if (type == "viscosity_switch") {
-        ViscositySwitch p;
-        p.alphaMin = r.number("alpha_min", p.alphaMin);
-        nonNegative(r, "alpha_min", p.alphaMin);
-        p.alphaMax = r.number("alpha_max", p.alphaMax);
-        r.check("alpha_max", p.alphaMax > p.alphaMin, "must be > alpha_min");
-        p.decay = r.number("decay", p.decay);
-        positive(r, "decay", p.decay);
-        p.balsara = r.optBoolean("balsara").value_or(p.balsara);
-        constexpr std::string_view forms[] = {"morris_monaghan", "cullen_dehnen"};
-        p.form =
-            r.choice("form", forms, "morris_monaghan") == 0 ? SwitchForm::MorrisMonaghan : SwitchForm::CullenDehnen;
-        return p;
-    }
-    if (type == "eulerian") {
-        EulerianAdvection p;
-        p.correctedGradient = r.optBoolean("corrected_gradient").value_or(false);
-        return p;
-    }
-    if (type == "godunov_force") {
-        GodunovForce p;
-        p.gamma = r.number("gamma", s.idealGamma.value_or(1.4));
-        r.check("gamma", p.gamma > 1 && std::isfinite(p.gamma), "the ideal gas needs gamma > 1 (and finite)");
-        const double order = r.number("order", 2);
-        r.check("order", order == 1 || order == 2, "must be 1 (the particles' states) or 2 (limited mid-point states)");
-        p.order = static_cast<int>(order);
-        return p;
-    }
-    if (type == "gas_force") {
-        constexpr std::string_view signals[] = {"pressure", "velocity"};
-        constexpr std::string_view formulations[] = {"density_energy", "pressure_energy"};
-        GasForce p;
-        p.alpha = r.number("alpha", p.alpha);
-        nonNegative(r, "alpha", p.alpha);
-        p.beta = r.number("beta", p.beta);
-        nonNegative(r, "beta", p.beta);
-        p.alphaFromSwitch = r.optBoolean("viscosity_switch").value_or(false);
-        p.conductivity = r.number("conductivity", p.conductivity);
-        nonNegative(r, "conductivity", p.conductivity);
-        p.signal = r.choice("conductivity_signal", signals, "pressure") == 0 ? ConductivitySignal::Pressure
-                                                                             : ConductivitySignal::Velocity;
-        p.formulation = r.choice("formulation", formulations, "density_energy") == 0 ? GasFormulation::DensityEnergy
-                                                                                      : GasFormulation::PressureEnergy;
-        p.gamma = r.number("gamma", s.idealGamma.value_or(1.4));
-        r.check("gamma", p.gamma > 1 && std::isfinite(p.gamma), "the ideal gas needs gamma > 1 (and finite)");
-        return p;
-    }
-    if (type == "continuity_density") {
+template <>
+struct PassSchema<SummationDensity> {
+    static Keys keys(const toml::table&) { return {"type"}; }
+    static SummationDensity parse(const Reader&, Spec&) { return {}; }
+};
+
+template <>
+struct PassSchema<NormalisedDensity> {
+    static Keys keys(const toml::table&) { return {"type"}; }
+    static NormalisedDensity parse(const Reader&, Spec&) { return {}; }
+};
+
+template <>
+struct PassSchema<ContinuityDensity> {
+    static Keys keys(const toml::table&) { return {"type", "form"}; }
+    static ContinuityDensity parse(const Reader& r, Spec&) {
         constexpr std::string_view forms[] = {"mass", "rho_weighted"};
         ContinuityDensity p;
         p.form = r.choice("form", forms, "mass") == 0 ? ContinuityForm::Mass : ContinuityForm::RhoWeighted;
         return p;
     }
-    if (type == "equation_of_state") {
+};
+
+template <>
+struct PassSchema<ReconstructedDensity> {
+    static Keys keys(const toml::table&) { return {"type"}; }
+    static ReconstructedDensity parse(const Reader&, Spec&) { return {}; }
+};
+
+template <>
+struct PassSchema<EquationOfState> {
+    static Keys keys(const toml::table& t) { // the eos decides the keys
+        const std::string_view eos = stringAt(t, "eos", "ideal_gas");
+        if (eos == "ideal_gas") return {"type", "eos", "gamma"};
+        if (eos == "tait") return {"type", "eos", "gamma", "rho0", "c0"};
+        if (eos == "isothermal") return {"type", "eos", "c0"};
+        return {"type", "eos"};
+    }
+    static EquationOfState parse(const Reader& r, Spec& s) {
         EquationOfState p;
         p.type = static_cast<EosType>(r.choice("eos", kEosTypes, "ideal_gas"));
         switch (p.type) {
@@ -1124,44 +899,99 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
         if (!s.firstEos) s.firstEos = p;
         return p;
     }
-    if (type == "momentum" || type == "energy") {
-        const PressureForm form =
-            r.choice("form", pressureForms, "symmetric") == 0 ? PressureForm::Symmetric : PressureForm::Average;
-        const auto av = parseViscosity(r);
-        const double mu = r.number("viscosity", 0.0);
-        nonNegative(r, "viscosity", mu);
+};
+
+template <>
+struct PassSchema<GradientCorrection> {
+    static Keys keys(const toml::table&) { return {"type", "form"}; }
+    static GradientCorrection parse(const Reader& r, Spec&) {
+        constexpr std::string_view forms[] = {"kernel", "cspm"};
+        GradientCorrection p;
+        p.form = r.choice("form", forms, "kernel") == 0 ? GradientCorrectionForm::Kernel : GradientCorrectionForm::Cspm;
+        return p;
+    }
+};
+
+template <>
+struct PassSchema<StrainRate> {
+    static Keys keys(const toml::table&) { return {"type", "corrected_gradient"}; }
+    static StrainRate parse(const Reader& r, Spec&) {
+        StrainRate p;
+        p.correctedGradient = r.optBoolean("corrected_gradient").value_or(false);
+        return p;
+    }
+};
+
+// The terms momentum and energy share, read in this order (the first bad key is the one reported).
+struct ForceTerms {
+    PressureForm form;
+    std::optional<ArtificialViscosity> artificialViscosity;
+    double viscosity;
+    ViscousForm viscousForm;
+    double viscousEta;
+    bool correctedGradient;
+
+    static Keys keys() { return {"type", "form", "artificial_viscosity", "viscosity", "viscous_form", "viscous_eta"}; }
+    explicit ForceTerms(const Reader& r) {
+        constexpr std::string_view pressureForms[] = {"symmetric", "average"};
+        form = r.choice("form", pressureForms, "symmetric") == 0 ? PressureForm::Symmetric : PressureForm::Average;
+        artificialViscosity = parseViscosity(r);
+        viscosity = r.number("viscosity", 0.0);
+        nonNegative(r, "viscosity", viscosity);
         constexpr std::string_view viscousForms[] = {"strain_rate", "morris"};
-        const ViscousForm vform =
+        viscousForm =
             r.choice("viscous_form", viscousForms, "strain_rate") == 0 ? ViscousForm::StrainRate : ViscousForm::Morris;
-        const double viscousEta = r.number("viscous_eta", 0.1);
+        viscousEta = r.number("viscous_eta", 0.1);
         nonNegative(r, "viscous_eta", viscousEta);
-        r.check("viscous_eta", !r.find("viscous_eta") || vform == ViscousForm::Morris,
+        r.check("viscous_eta", !r.find("viscous_eta") || viscousForm == ViscousForm::Morris,
                 "is the guard of the Morris viscous term: it needs viscous_form = \"morris\" (and a viscosity)");
-        const bool corrected = r.optBoolean("corrected_gradient").value_or(false);
-        if (type == "momentum") {
-            Momentum p;
-            p.form = form;
-            p.artificialViscosity = av;
-            p.viscosity = mu;
-            p.viscousForm = vform;
-            p.viscousEta = viscousEta;
-            p.correctedGradient = corrected;
-            if (const auto g = r.optNumbers("body_force", dim, kDimWhat)) {
-                for (std::size_t d = 0; d < dim; ++d) {
-                    r.check("body_force", std::isfinite((*g)[d]), "components must be finite");
-                    p.bodyForce[d] = (*g)[d];
-                }
-            }
-            if (!s.gravitySet) s.gravity = p.bodyForce, s.gravitySet = true;
-            return p;
-        }
-        Energy p;
+        correctedGradient = r.optBoolean("corrected_gradient").value_or(false);
+    }
+    template <class P>
+    void apply(P& p) const {
         p.form = form;
-        p.artificialViscosity = av;
-        p.viscosity = mu;
-        p.viscousForm = vform;
+        p.artificialViscosity = artificialViscosity;
+        p.viscosity = viscosity;
+        p.viscousForm = viscousForm;
         p.viscousEta = viscousEta;
-        p.correctedGradient = corrected;
+        p.correctedGradient = correctedGradient;
+    }
+};
+
+template <>
+struct PassSchema<Momentum> {
+    static Keys keys(const toml::table&) {
+        Keys k = ForceTerms::keys();
+        k.insert(k.end(), {"body_force", "corrected_gradient"});
+        return k;
+    }
+    static Momentum parse(const Reader& r, Spec& s) {
+        const ForceTerms terms(r);
+        Momentum p;
+        terms.apply(p);
+        const std::size_t dim = static_cast<std::size_t>(s.header.dimension);
+        if (const auto g = r.optNumbers("body_force", dim, kDimWhat)) {
+            for (std::size_t d = 0; d < dim; ++d) {
+                r.check("body_force", std::isfinite((*g)[d]), "components must be finite");
+                p.bodyForce[d] = (*g)[d];
+            }
+        }
+        if (!s.gravitySet) s.gravity = p.bodyForce, s.gravitySet = true;
+        return p;
+    }
+};
+
+template <>
+struct PassSchema<Energy> {
+    static Keys keys(const toml::table&) {
+        Keys k = ForceTerms::keys();
+        k.insert(k.end(), {"artificial_heat", "corrected_gradient"});
+        return k;
+    }
+    static Energy parse(const Reader& r, Spec&) {
+        const ForceTerms terms(r);
+        Energy p;
+        terms.apply(p);
         if (const auto heat = r.sub("artificial_heat", Kind::ArtificialHeat)) {
             ArtificialHeat ah;
             ah.g1 = heat->number("g1", ah.g1);
@@ -1172,11 +1002,302 @@ Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
         }
         return p;
     }
-    // smoothing_length
-    constexpr std::string_view modes[] = {"density", "rate"};
-    SmoothingLengthUpdate p;
-    p.mode = r.choice("mode", modes, "density") == 0 ? SmoothingLengthMode::Density : SmoothingLengthMode::Rate;
-    return p;
+};
+
+template <>
+struct PassSchema<SmoothingLengthUpdate> {
+    static Keys keys(const toml::table&) { return {"type", "mode"}; }
+    static SmoothingLengthUpdate parse(const Reader& r, Spec&) {
+        constexpr std::string_view modes[] = {"density", "rate"};
+        SmoothingLengthUpdate p;
+        p.mode = r.choice("mode", modes, "density") == 0 ? SmoothingLengthMode::Density : SmoothingLengthMode::Rate;
+        return p;
+    }
+};
+
+template <>
+struct PassSchema<ElasticStress> {
+    static Keys keys(const toml::table&) { return {"type", "shear_modulus", "corrected_gradient"}; }
+    static ElasticStress parse(const Reader& r, Spec&) {
+        ElasticStress p;
+        p.shearModulus = r.requiredNumber("shear_modulus", "the shear modulus G = E / (2 (1 + nu))");
+        positive(r, "shear_modulus", p.shearModulus);
+        p.correctedGradient = r.optBoolean("corrected_gradient").value_or(false);
+        return p;
+    }
+};
+
+template <>
+struct PassSchema<StressMomentum> {
+    static Keys keys(const toml::table&) {
+        return {"type", "artificial_viscosity", "artificial_stress", "corrected_gradient", "body_force"};
+    }
+    static StressMomentum parse(const Reader& r, Spec& s) {
+        StressMomentum p;
+        p.artificialViscosity = parseViscosity(r);
+        if (const auto as = r.sub("artificial_stress", Kind::ArtificialStress)) {
+            ArtificialStress a;
+            a.epsilon = as->number("epsilon", a.epsilon);
+            positive(*as, "epsilon", a.epsilon);
+            a.exponent = as->number("exponent", a.exponent);
+            positive(*as, "exponent", a.exponent);
+            a.spacing = as->requiredNumber("spacing", "the initial particle spacing dp of f = W(r) / W(dp)");
+            positive(*as, "spacing", a.spacing);
+            p.artificialStress = a;
+        }
+        p.correctedGradient = r.optBoolean("corrected_gradient").value_or(false);
+        const std::size_t dim = static_cast<std::size_t>(s.header.dimension);
+        if (const auto g = r.optNumbers("body_force", dim, kDimWhat))
+            for (std::size_t d = 0; d < dim; ++d) {
+                r.check("body_force", std::isfinite((*g)[d]), "components must be finite");
+                p.bodyForce[d] = (*g)[d];
+            }
+        return p;
+    }
+};
+
+template <>
+struct PassSchema<Xsph> {
+    static Keys keys(const toml::table&) { return {"type", "epsilon"}; }
+    static Xsph parse(const Reader& r, Spec&) {
+        Xsph p;
+        p.epsilon = r.number("epsilon", p.epsilon);
+        r.check("epsilon", p.epsilon >= 0 && p.epsilon <= 1, "must be in [0, 1] (Monaghan suggests 0.5)");
+        return p;
+    }
+};
+
+template <>
+struct PassSchema<ParticleShifting> {
+    static Keys keys(const toml::table&) {
+        return {"type", "coefficient", "speed", "spacing", "free_surface", "surface_threshold"};
+    }
+    static ParticleShifting parse(const Reader& r, Spec&) {
+        ParticleShifting p;
+        p.coefficient = r.number("coefficient", p.coefficient);
+        nonNegative(r, "coefficient", p.coefficient);
+        p.speed = r.requiredNumber("speed", "the largest flow speed U; the shift velocity scales with it");
+        positive(r, "speed", p.speed);
+        p.spacing = r.requiredNumber("spacing", "the initial particle spacing dp");
+        positive(r, "spacing", p.spacing);
+        p.freeSurface = r.optBoolean("free_surface").value_or(false);
+        p.surfaceThreshold = r.number("surface_threshold", 0.0);
+        nonNegative(r, "surface_threshold", p.surfaceThreshold);
+        return p;
+    }
+};
+
+template <>
+struct PassSchema<GradhDensity> {
+    static Keys keys(const toml::table&) { return {"type", "eta", "tolerance", "max_iterations"}; }
+    static GradhDensity parse(const Reader& r, Spec&) {
+        GradhDensity p;
+        p.eta = r.number("eta", p.eta);
+        positive(r, "eta", p.eta);
+        p.tolerance = r.number("tolerance", p.tolerance);
+        r.check("tolerance", p.tolerance > 0 && p.tolerance < 0.1, "must be in (0, 0.1) (1e-6 by default)");
+        const double it = r.number("max_iterations", p.maxIterations);
+        r.check("max_iterations", it >= 1 && it <= 1000 && it == std::floor(it), "must be a whole number in [1, 1000]");
+        p.maxIterations = static_cast<int>(it);
+        return p;
+    }
+};
+
+template <>
+struct PassSchema<GasForce> {
+    static Keys keys(const toml::table&) {
+        return {"type",        "alpha", "beta", "viscosity_switch", "conductivity", "conductivity_signal",
+                "formulation", "gamma"};
+    }
+    static GasForce parse(const Reader& r, Spec& s) {
+        constexpr std::string_view signals[] = {"pressure", "velocity"};
+        constexpr std::string_view formulations[] = {"density_energy", "pressure_energy"};
+        GasForce p;
+        p.alpha = r.number("alpha", p.alpha);
+        nonNegative(r, "alpha", p.alpha);
+        p.beta = r.number("beta", p.beta);
+        nonNegative(r, "beta", p.beta);
+        p.alphaFromSwitch = r.optBoolean("viscosity_switch").value_or(false);
+        p.conductivity = r.number("conductivity", p.conductivity);
+        nonNegative(r, "conductivity", p.conductivity);
+        p.signal = r.choice("conductivity_signal", signals, "pressure") == 0 ? ConductivitySignal::Pressure
+                                                                             : ConductivitySignal::Velocity;
+        p.formulation = r.choice("formulation", formulations, "density_energy") == 0 ? GasFormulation::DensityEnergy
+                                                                                     : GasFormulation::PressureEnergy;
+        p.gamma = r.number("gamma", s.idealGamma.value_or(1.4));
+        r.check("gamma", p.gamma > 1 && std::isfinite(p.gamma), "the ideal gas needs gamma > 1 (and finite)");
+        return p;
+    }
+};
+
+template <>
+struct PassSchema<ViscositySwitch> {
+    static Keys keys(const toml::table&) { return {"type", "alpha_min", "alpha_max", "decay", "balsara", "form"}; }
+    static ViscositySwitch parse(const Reader& r, Spec&) {
+        ViscositySwitch p;
+        p.alphaMin = r.number("alpha_min", p.alphaMin);
+        nonNegative(r, "alpha_min", p.alphaMin);
+        p.alphaMax = r.number("alpha_max", p.alphaMax);
+        r.check("alpha_max", p.alphaMax > p.alphaMin, "must be > alpha_min");
+        p.decay = r.number("decay", p.decay);
+        positive(r, "decay", p.decay);
+        p.balsara = r.optBoolean("balsara").value_or(p.balsara);
+        constexpr std::string_view forms[] = {"morris_monaghan", "cullen_dehnen"};
+        p.form =
+            r.choice("form", forms, "morris_monaghan") == 0 ? SwitchForm::MorrisMonaghan : SwitchForm::CullenDehnen;
+        return p;
+    }
+};
+
+template <>
+struct PassSchema<WallPressure> { // gravity and the equation of state are filled in by completePasses
+    static Keys keys(const toml::table&) { return {"type", "slip"}; }
+    static WallPressure parse(const Reader& r, Spec&) {
+        constexpr std::string_view slips[] = {"no_slip", "free_slip"};
+        WallPressure p;
+        p.slip = r.choice("slip", slips, "no_slip") == 0 ? WallSlip::NoSlip : WallSlip::FreeSlip;
+        return p;
+    }
+};
+
+template <>
+struct PassSchema<DensityDiffusion> { // c0, rho0, gamma and gravity are filled in by completePasses
+    static Keys keys(const toml::table&) { return {"type", "delta", "form"}; }
+    static DensityDiffusion parse(const Reader& r, Spec&) {
+        constexpr std::string_view forms[] = {"fourtakas", "molteni"};
+        DensityDiffusion p;
+        p.form = r.choice("form", forms, "fourtakas") == 0 ? DiffusionForm::Fourtakas : DiffusionForm::Molteni;
+        p.delta = r.number("delta", p.delta);
+        nonNegative(r, "delta", p.delta);
+        return p;
+    }
+};
+
+template <>
+struct PassSchema<RepulsiveWall> { // the points (and the default range) come from the boundary = "repulsive" blocks
+    static Keys keys(const toml::table&) { return {"type", "strength", "range", "exponents"}; }
+    static RepulsiveWall parse(const Reader& r, Spec&) {
+        RepulsiveWall p;
+        p.strength = r.requiredNumber("strength", "D, a squared speed: Liu & Liu take 5 g H for a dam break");
+        positive(r, "strength", p.strength);
+        p.range = r.number("range", 0.0);
+        if (r.has("range")) positive(r, "range", p.range);
+        if (const auto e = r.optNumbers("exponents", 2, "n1 and n2")) {
+            r.check("exponents", (*e)[0] == std::floor((*e)[0]) && (*e)[1] == std::floor((*e)[1]) && (*e)[1] > 0 &&
+                                     (*e)[0] > (*e)[1] && (*e)[0] <= 64,
+                    "must be two whole numbers n1 > n2 > 0 (Monaghan: [12, 4])");
+            p.n1 = static_cast<int>((*e)[0]);
+            p.n2 = static_cast<int>((*e)[1]);
+        }
+        return p;
+    }
+};
+
+template <>
+struct PassSchema<SmoothedPressure> {
+    static Keys keys(const toml::table&) { return {"type", "gamma"}; }
+    static SmoothedPressure parse(const Reader& r, Spec& s) {
+        SmoothedPressure p;
+        p.gamma = r.number("gamma", 1.4);
+        r.check("gamma", p.gamma > 1 && std::isfinite(p.gamma), "the ideal gas needs gamma > 1 (and finite)");
+        if (!s.idealGamma) s.idealGamma = p.gamma;
+        return p;
+    }
+};
+
+template <>
+struct PassSchema<TransportVelocity> { // background_pressure = "auto" is filled in by completePasses
+    static Keys keys(const toml::table&) { return {"type", "background_pressure"}; }
+    static TransportVelocity parse(const Reader& r, Spec&) {
+        TransportVelocity p;
+        if (const toml::node* pb = r.find("background_pressure"); !pb || pb->as_string()) {
+            if (pb)
+                r.check("background_pressure", pb->as_string()->get() == "auto",
+                        "must be a number > 0 or \"auto\" (rho0 c0^2 of the Tait equation of state)");
+            p.backgroundPressure = std::numeric_limits<double>::quiet_NaN();
+        } else {
+            p.backgroundPressure = r.number("background_pressure", 0.0);
+            positive(r, "background_pressure", p.backgroundPressure);
+        }
+        return p;
+    }
+};
+
+template <>
+struct PassSchema<Edac> {
+    static Keys keys(const toml::table&) { return {"type", "c0", "alpha"}; }
+    static Edac parse(const Reader& r, Spec&) {
+        Edac p;
+        p.c0 = r.requiredNumber("c0", "the artificial sound speed, 10 x the largest flow speed");
+        positive(r, "c0", p.c0);
+        p.alpha = r.number("alpha", p.alpha);
+        nonNegative(r, "alpha", p.alpha);
+        return p;
+    }
+};
+
+template <>
+struct PassSchema<GodunovForce> {
+    static Keys keys(const toml::table&) { return {"type", "gamma", "order"}; }
+    static GodunovForce parse(const Reader& r, Spec& s) {
+        GodunovForce p;
+        p.gamma = r.number("gamma", s.idealGamma.value_or(1.4));
+        r.check("gamma", p.gamma > 1 && std::isfinite(p.gamma), "the ideal gas needs gamma > 1 (and finite)");
+        const double order = r.number("order", 2);
+        r.check("order", order == 1 || order == 2, "must be 1 (the particles' states) or 2 (limited mid-point states)");
+        p.order = static_cast<int>(order);
+        return p;
+    }
+};
+
+template <>
+struct PassSchema<EulerianAdvection> {
+    static Keys keys(const toml::table&) { return {"type", "corrected_gradient"}; }
+    static EulerianAdvection parse(const Reader& r, Spec&) {
+        EulerianAdvection p;
+        p.correctedGradient = r.optBoolean("corrected_gradient").value_or(false);
+        return p;
+    }
+};
+
+std::vector<std::string_view> passKeys(const toml::table& t) {
+    Keys keys{"type"}; // an unknown or missing type: parsePass reports it
+    visitPassType(stringAt(t, "type", ""), [&]<class P>(std::type_identity<P>) { keys = PassSchema<P>::keys(t); });
+    return keys;
+}
+
+Pass parsePass(const toml::table& t, const std::string& path, Spec& s) {
+    const toml::node* typeNode = t.get("type");
+    const std::vector<std::string_view> types(kPassNames.begin(), kPassNames.end());
+    if (!typeNode)
+        throw InvalidArgument(lineOf(&t) + "missing required key '" + path + ".type' (one of " + joinNames(types) +
+                              ")");
+    if (!typeNode->as_string())
+        throw InvalidArgument(lineOf(typeNode) + path + ".type = " + formatNode(*typeNode) +
+                              ": expected a string, one of " + joinNames(types));
+    const std::string type = typeNode->as_string()->get();
+    if (std::ranges::find(types, type) == types.end())
+        throw InvalidArgument(lineOf(typeNode) + path + ".type = \"" + type + "\": must be one of " + joinNames(types) +
+                              suggestion(type, types));
+    if (type == EquationOfState::name) { // the eos decides the allowed keys: check it before them
+        const std::string_view eos = stringAt(t, "eos", "ideal_gas");
+        const toml::node* eosNode = t.get("eos");
+        if (eosNode && !eosNode->as_string())
+            throw InvalidArgument(lineOf(eosNode) + path + ".eos = " + formatNode(*eosNode) +
+                                  ": expected a string, one of ideal_gas, "
+                                  "tait, isothermal");
+        const std::vector<std::string_view> eosTypes(std::begin(kEosTypes), std::end(kEosTypes));
+        if (std::ranges::find(eosTypes, eos) == eosTypes.end())
+            throw InvalidArgument(lineOf(eosNode) + path + ".eos = \"" + std::string(eos) + "\": must be one of " +
+                                  joinNames(eosTypes) + suggestion(eos, eosTypes));
+    }
+    const Reader r(t, path, Kind::Pass);
+    std::optional<Pass> pass;
+    visitPassType(type, [&]<class P>(std::type_identity<P>) { pass = PassSchema<P>::parse(r, s); });
+    if (!pass) // unreachable while the names above come from Pass: no default pass
+        throw InvalidState(lineOf(typeNode) + path + ".type = \"" + type + "\": no pass of that name (one of " +
+                           joinNames(types) + ")");
+    return std::move(*pass);
 }
 
 // Arrays of tables: particles, passes.
