@@ -124,55 +124,10 @@ fs::path resolveScene(const std::string& arg) {
 
 // ---- descriptions ------------------------------------------------------------------------------------------------
 
-std::string describeViscosity(const std::optional<ArtificialViscosity>& av) {
-    if (!av) return "";
-    return ", artificial viscosity alpha=" + num(av->alpha) + " beta=" + num(av->beta) + " eta=" + num(av->eta);
-}
-
+// "name (parameters)": each pass describes its own parameters.
 std::string describePass(const Pass& pass) {
-    std::string s(passName(pass));
-    std::visit(
-        [&](const auto& p) {
-            using P = std::decay_t<decltype(p)>;
-            if constexpr (std::is_same_v<P, ContinuityDensity>) {
-                s += p.form == ContinuityForm::Mass ? " (form mass)" : " (form rho_weighted)";
-            } else if constexpr (std::is_same_v<P, EquationOfState>) {
-                if (p.type == EosType::IdealGas) s += " (ideal_gas, gamma=" + num(p.gamma) + ")";
-                if (p.type == EosType::Tait)
-                    s += " (tait, gamma=" + num(p.gamma) + " rho0=" + num(p.rho0) + " c0=" + num(p.c0) + ")";
-                if (p.type == EosType::Isothermal) s += " (isothermal, c0=" + num(p.c0) + ")";
-            } else if constexpr (std::is_same_v<P, Momentum> || std::is_same_v<P, Energy>) {
-                s += p.form == PressureForm::Symmetric ? " (symmetric" : " (average";
-                s += describeViscosity(p.artificialViscosity);
-                if (p.viscosity > 0)
-                    s += ", viscosity mu=" + num(p.viscosity) +
-                         (p.viscousForm == ViscousForm::Morris ? " morris eta=" + num(p.viscousEta) : " strain_rate");
-                if constexpr (std::is_same_v<P, Momentum>) {
-                    if (p.bodyForce != std::array<double, 3>{0, 0, 0})
-                        s += ", body force [" + num(p.bodyForce[0]) + ", " + num(p.bodyForce[1]) + ", " +
-                             num(p.bodyForce[2]) + "]";
-                } else if (p.artificialHeat) {
-                    s += ", artificial heat g1=" + num(p.artificialHeat->g1) + " g2=" + num(p.artificialHeat->g2);
-                }
-                s += ")";
-            } else if constexpr (std::is_same_v<P, SmoothingLengthUpdate>) {
-                s += p.mode == SmoothingLengthMode::Density ? " (mode density)" : " (mode rate)";
-            } else if constexpr (std::is_same_v<P, WallPressure>) {
-                s += p.slip == WallSlip::NoSlip ? " (no_slip" : " (free_slip";
-                s += std::string(p.viscous ? ", ghost velocity for the viscous term" : "") + ")";
-            } else if constexpr (std::is_same_v<P, DensityDiffusion>) {
-                s += std::string(p.form == DiffusionForm::Fourtakas ? " (fourtakas" : " (molteni") + ", delta=" +
-                     num(p.delta) + " c0=" + num(p.c0) + ")";
-            } else if constexpr (std::is_same_v<P, EulerianAdvection>) {
-                s += std::string(" (fixed nodes, convective terms") + (p.correctedGradient ? ", corrected gradient" : "") +
-                     ")";
-            } else if constexpr (std::is_same_v<P, RepulsiveWall>) {
-                s += " (D=" + num(p.strength) + " r0=" + num(p.range) + " n=" + std::to_string(p.n1) + "," +
-                     std::to_string(p.n2) + ", " + std::to_string(p.points ? p.points->size() : 0) + " wall points)";
-            }
-        },
-        pass);
-    return s;
+    const std::string params = std::visit([](const auto& p) { return p.describe(); }, pass);
+    return std::string(passName(pass)) + (params.empty() ? "" : " (" + params + ")");
 }
 
 std::string join(const std::vector<std::string>& v, const char* sep = ", ") {

@@ -2,9 +2,14 @@
 
 #include <cstring>
 
+#include "physics/describe.hpp"
 #include "physics/force_bodies.hpp"
 
 namespace sph {
+
+std::string SummationDensity::describe() const {
+    return "";
+}
 
 std::vector<FieldUse> SummationDensity::fields() const {
     return {{field::mass, FieldKind::Scalar, false},
@@ -32,6 +37,10 @@ void SummationDensity::run(const PassContext<Dim, Real>& ctx) const {
         } body{m, h, rho};
         runPairLoop<K>(ctx.hsym, ctx.pairInput(), body);
     });
+}
+
+std::string NormalisedDensity::describe() const {
+    return "";
 }
 
 std::vector<FieldUse> NormalisedDensity::fields() const {
@@ -71,6 +80,10 @@ void NormalisedDensity::run(const PassContext<Dim, Real>& ctx) const {
         runPairLoop<K>(ctx.hsym, ctx.pairInput(), body);
     });
     std::memcpy(rhoField, next.data(), p.size() * sizeof(Real));
+}
+
+std::string ContinuityDensity::describe() const {
+    return form == ContinuityForm::Mass ? "form=mass" : "form=rho_weighted";
 }
 
 std::vector<FieldUse> ContinuityDensity::fields() const {

@@ -5,6 +5,7 @@
 /// - normalised: rho_i = sum_j m_j W_ij / sum_j (m_j / rho_j) W_ij  (Randles & Libersky 1996)    eq. 4.27
 /// - continuity: drho_i/dt = rho_i sum_j (m_j / rho_j) v_ij . grad_i W_ij   ("rho_weighted")     eq. 4.31
 ///               drho_i/dt = sum_j m_j v_ij . grad_i W_ij                     ("mass")             eq. 4.34
+#include <string>
 #include <vector>
 
 #include "core/aligned_allocator.hpp"
@@ -14,6 +15,8 @@ namespace sph {
 
 struct SummationDensity {
     static constexpr std::string_view name = "summation_density";
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
@@ -21,6 +24,8 @@ struct SummationDensity {
 
 struct NormalisedDensity {
     static constexpr std::string_view name = "normalised_density";
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
@@ -31,6 +36,8 @@ enum class ContinuityForm { RhoWeighted, Mass };
 struct ContinuityDensity {
     static constexpr std::string_view name = "continuity_density";
     ContinuityForm form = ContinuityForm::Mass;
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;

@@ -4,9 +4,16 @@
 #include <cmath>
 #include <string>
 
+#include "physics/describe.hpp"
 #include "physics/hydrostatic_offset.hpp"
 
 namespace sph {
+
+std::string DensityDiffusion::describe() const {
+    if (form == DiffusionForm::Molteni) return "molteni, delta=" + describeNumber(delta) + " c0=" + describeNumber(c0);
+    return "fourtakas, delta=" + describeNumber(delta) + " c0=" + describeNumber(c0) + " rho0=" + describeNumber(rho0) +
+           " gamma=" + describeNumber(gamma);
+}
 
 std::vector<FieldUse> DensityDiffusion::fields() const {
     return {{field::mass, FieldKind::Scalar, false},

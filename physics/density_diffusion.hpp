@@ -15,6 +15,7 @@
 /// (wall particles carry an extrapolated density, not a diffusing one). Run it after continuity_density: it adds to
 /// density_rate.
 #include <array>
+#include <string>
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -32,6 +33,8 @@ struct DensityDiffusion {
     double gamma = 7;                       ///< its exponent (fourtakas)
     std::array<double, 3> gravity{0, 0, 0}; ///< g of the momentum pass (fourtakas; first Dim components used)
 
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     /// @throws InvalidArgument for delta < 0 or a non-positive c0, rho0 or gamma < 1
     void validate() const;

@@ -4,8 +4,13 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "physics/describe.hpp"
 
 namespace sph {
+
+std::string Edac::describe() const {
+    return "c0=" + describeNumber(c0) + " alpha=" + describeNumber(alpha);
+}
 
 std::vector<FieldUse> Edac::fields() const {
     // The pressure is listed as written only: the pass creates it (zero) when the particles do not carry one; the

@@ -12,6 +12,7 @@
 /// `sound_speed` c for the time step; the density (from summation_density) is used only as the particles' volume.
 /// It replaces the equation_of_state pass. The pressure starts from the particles' `pressure` field (zero if they do
 /// not set one).
+#include <string>
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -24,6 +25,8 @@ struct Edac {
     static constexpr std::string_view name = "edac";
     double c0 = 0;      ///< the artificial sound speed c (10 x the largest flow speed), > 0
     double alpha = 0.5; ///< nu_e = alpha h c / 8 (Ramachandran & Puri: 0.5)
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     /// @throws InvalidArgument for c0 that is not > 0, or alpha < 0
     void validate() const;

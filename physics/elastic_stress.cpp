@@ -1,8 +1,13 @@
 #include "physics/elastic_stress.hpp"
 
+#include "physics/describe.hpp"
 #include "physics/gradient_correction.hpp"
 
 namespace sph {
+
+std::string ElasticStress::describe() const {
+    return "shear_modulus=" + describeNumber(shearModulus) + " corrected_gradient=" + describeFlag(correctedGradient);
+}
 
 std::vector<FieldUse> ElasticStress::fields() const {
     std::vector<FieldUse> f = {{field::mass, FieldKind::Scalar, false},

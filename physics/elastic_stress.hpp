@@ -11,6 +11,7 @@
 /// strain (edot^{zz} = 0); S^{zz} = -(S^{xx} + S^{yy}) is not stored. The pass writes `deviatoric_stress_rate`; the
 /// integrator advances `deviatoric_stress` (zero initially unless the particles set it). The stress_momentum pass
 /// turns the stress into accelerations.
+#include <string>
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -21,6 +22,8 @@ struct ElasticStress {
     static constexpr std::string_view name = "elastic_stress";
     double shearModulus = 1.0;      ///< G = E / (2 (1 + nu)), > 0
     bool correctedGradient = false; ///< use the gradient_correction field (needs that pass first)
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;

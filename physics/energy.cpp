@@ -2,9 +2,22 @@
 
 #include <cmath>
 
+#include "physics/describe.hpp"
 #include "physics/force_bodies.hpp"
 
 namespace sph {
+
+std::string Energy::describe() const {
+    std::string s = form == PressureForm::Symmetric ? "form=symmetric" : "form=average";
+    s += describeViscosity(artificialViscosity);
+    if (viscosity > 0)
+        s += ", viscosity mu=" + describeNumber(viscosity) +
+             (viscousForm == ViscousForm::Morris ? " morris eta=" + describeNumber(viscousEta) : " strain_rate");
+    if (artificialHeat)
+        s += ", artificial heat g1=" + describeNumber(artificialHeat->g1) + " g2=" + describeNumber(artificialHeat->g2);
+    if (correctedGradient) s += ", corrected_gradient=true";
+    return s;
+}
 
 std::vector<FieldUse> Energy::fields() const {
     std::vector<FieldUse> f = {{field::mass, FieldKind::Scalar, false},

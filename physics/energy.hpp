@@ -9,6 +9,7 @@
 /// Each pair term is antisymmetric, so sum_i m_i H_i = 0: heat moves, none is made.
 /// In 1-D and 2-D, eps:eps includes the unstored out-of-plane components of the planar strain rate.
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "physics/artificial_viscosity.hpp"
@@ -35,6 +36,8 @@ struct Energy {
     /// The corrected gradient of the momentum pass; give both passes the same choice to conserve total energy.
     bool correctedGradient = false;
 
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;

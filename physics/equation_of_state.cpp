@@ -3,7 +3,21 @@
 #include <cmath>
 #include <string>
 
+#include "physics/describe.hpp"
+
 namespace sph {
+
+std::string EquationOfState::describe() const {
+    switch (type) {
+    case EosType::IdealGas:
+        return "ideal_gas, gamma=" + describeNumber(gamma);
+    case EosType::Tait:
+        return "tait, gamma=" + describeNumber(gamma) + " rho0=" + describeNumber(rho0) + " c0=" + describeNumber(c0);
+    case EosType::Isothermal:
+        return "isothermal, c0=" + describeNumber(c0);
+    }
+    return "";
+}
 
 std::vector<FieldUse> EquationOfState::fields() const {
     std::vector<FieldUse> f = {{field::density, FieldKind::Scalar, false},

@@ -5,6 +5,7 @@
 /// - Tait (weakly compressible): p = B ((rho/rho0)^gamma - 1), B = c0^2 rho0 / gamma,
 ///               c = c0 (rho/rho0)^((gamma-1)/2)                                         (Monaghan 1994)
 /// - isothermal: p = c0^2 rho,                     c = c0
+#include <string>
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -20,6 +21,8 @@ struct EquationOfState {
     double rho0 = 1.0;  ///< reference density (Tait)
     double c0 = 1.0;    ///< reference sound speed (Tait, isothermal)
 
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     /// @throws InvalidArgument for a parameter outside its range (gamma > 1 for the ideal gas, ...)
     void validate() const;

@@ -2,10 +2,15 @@
 
 #include <algorithm>
 
+#include "physics/describe.hpp"
 #include "physics/edac.hpp"
 #include "physics/gradient_correction.hpp"
 
 namespace sph {
+
+std::string EulerianAdvection::describe() const {
+    return "fixed nodes, convective terms, corrected_gradient=" + describeFlag(correctedGradient);
+}
 
 std::vector<FieldUse> EulerianAdvection::fields() const {
     std::vector<FieldUse> f{{field::mass, FieldKind::Scalar, false},

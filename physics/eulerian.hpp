@@ -25,6 +25,7 @@
 /// The pass runs after every pass that writes those rates (it adds to them). The simulation leaves the positions
 /// of a scene with this pass alone; not with xsph, particle_shifting or transport_velocity (they move particles) nor
 /// with a summation density (the density of a fixed arrangement would never change).
+#include <string>
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -37,6 +38,8 @@ inline constexpr std::string_view kMassRate = "mass_rate";
 struct EulerianAdvection {
     static constexpr std::string_view name = "eulerian";
     bool correctedGradient = false; ///< grad f with L_i of the gradient_correction pass
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;

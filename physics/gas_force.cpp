@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "physics/describe.hpp"
 #include "physics/gradh_density.hpp"
 
 namespace sph {
@@ -17,6 +18,14 @@ void GasForce::validate() const {
         throw InvalidArgument("gas_force: the pressure-energy form needs gamma > 1, got " + std::to_string(gamma));
     if (!(conductivity >= 0))
         throw InvalidArgument("gas_force: conductivity must be >= 0 (0 = off), got " + std::to_string(conductivity));
+}
+
+std::string GasForce::describe() const {
+    std::string s = alphaFromSwitch ? "alpha from the viscosity_switch" : "alpha=" + describeNumber(alpha);
+    s += ", beta=" + describeNumber(beta) + ", conductivity=" + describeNumber(conductivity);
+    if (conductivity > 0) s += signal == ConductivitySignal::Pressure ? " (pressure signal)" : " (velocity signal)";
+    if (formulation == GasFormulation::DensityEnergy) return s + ", formulation=density_energy";
+    return s + ", formulation=pressure_energy gamma=" + describeNumber(gamma);
 }
 
 std::vector<FieldUse> GasForce::fields() const {

@@ -23,6 +23,7 @@
 /// which keep a contact in pressure equilibrium free of the pressure blip of the density-energy form.
 /// Every pair term is antisymmetric in (i, j) and the heating is the work of the viscous force, so total momentum
 /// and total energy are conserved to round-off by the pair sums (the integrator's error aside).
+#include <string>
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -50,6 +51,8 @@ struct GasForce {
 
     /// @throws InvalidArgument for a parameter outside its range
     void validate() const;
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;

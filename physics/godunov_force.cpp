@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "physics/describe.hpp"
 #include "physics/gradh_density.hpp"
 
 namespace sph {
@@ -15,6 +16,10 @@ void GodunovForce::validate() const {
         throw InvalidArgument("godunov_force: gamma must be > 1 (the ideal gas's), got " + std::to_string(gamma));
     if (order != 1 && order != 2)
         throw InvalidArgument("godunov_force: order must be 1 or 2, got " + std::to_string(order));
+}
+
+std::string GodunovForce::describe() const {
+    return "gamma=" + describeNumber(gamma) + " order=" + std::to_string(order);
 }
 
 std::vector<FieldUse> GodunovForce::fields() const {

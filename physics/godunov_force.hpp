@@ -14,6 +14,7 @@
 /// particle to the pair's mid-point with the particle's SPH gradient (-1/(Omega_i rho_i) sum_j m_j (q_i - q_j)
 /// grad_i W_ij(h_i)), the slope limited by minmod against half the pair difference, so the mid-point states lie
 /// between q_i and q_j (monotone, and positive where rho and P are); order = 1 uses q_i and q_j as they are.
+#include <string>
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -27,6 +28,8 @@ struct GodunovForce {
 
     /// @throws InvalidArgument for a parameter outside its range
     void validate() const;
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "physics/describe.hpp"
 
 namespace sph {
 
@@ -14,6 +15,11 @@ void GradhDensity::validate() const {
         throw InvalidArgument("gradh_density: tolerance must be in (0, 0.1), got " + std::to_string(tolerance));
     if (maxIterations < 1)
         throw InvalidArgument("gradh_density: max_iterations must be >= 1, got " + std::to_string(maxIterations));
+}
+
+std::string GradhDensity::describe() const {
+    return "eta=" + describeNumber(eta) + " tolerance=" + describeNumber(tolerance) +
+           " max_iterations=" + std::to_string(maxIterations);
 }
 
 std::vector<FieldUse> GradhDensity::fields() const {

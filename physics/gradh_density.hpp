@@ -14,6 +14,7 @@
 /// factor within one evaluation; a particle whose solution lies beyond stops there and goes on growing in the next
 /// evaluation (with the CFL step h changes by much less than that per step).
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -38,6 +39,8 @@ struct GradhDensity {
 
     /// @throws InvalidArgument for a parameter outside its range
     void validate() const;
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;

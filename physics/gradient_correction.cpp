@@ -5,7 +5,13 @@
 
 #include <Eigen/Dense>
 
+#include "physics/describe.hpp"
+
 namespace sph {
+
+std::string GradientCorrection::describe() const {
+    return form == GradientCorrectionForm::Kernel ? "form=kernel" : "form=cspm";
+}
 
 std::vector<FieldUse> GradientCorrection::fields() const {
     return {{field::mass, FieldKind::Scalar, false},

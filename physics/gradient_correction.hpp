@@ -15,6 +15,7 @@
 /// it. A particle whose B_i is singular (too few or collinear neighbours) is an InvalidState naming it.
 #include <array>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -26,6 +27,8 @@ enum class GradientCorrectionForm { Kernel, Cspm };
 struct GradientCorrection {
     static constexpr std::string_view name = "gradient_correction";
     GradientCorrectionForm form = GradientCorrectionForm::Kernel;
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;

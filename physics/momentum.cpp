@@ -1,8 +1,20 @@
 #include "physics/momentum.hpp"
 
+#include "physics/describe.hpp"
 #include "physics/force_bodies.hpp"
 
 namespace sph {
+
+std::string Momentum::describe() const {
+    std::string s = form == PressureForm::Symmetric ? "form=symmetric" : "form=average";
+    s += describeViscosity(artificialViscosity);
+    if (viscosity > 0)
+        s += ", viscosity mu=" + describeNumber(viscosity) +
+             (viscousForm == ViscousForm::Morris ? " morris eta=" + describeNumber(viscousEta) : " strain_rate");
+    if (bodyForce != std::array<double, 3>{0, 0, 0}) s += ", body force " + describeVector(bodyForce);
+    if (correctedGradient) s += ", corrected_gradient=true";
+    return s;
+}
 
 std::vector<FieldUse> Momentum::fields() const {
     std::vector<FieldUse> f = {{field::mass, FieldKind::Scalar, false},

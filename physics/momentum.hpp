@@ -16,6 +16,7 @@
 ///   needs no strain-rate pass and damps every mode.
 #include <array>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "physics/artificial_viscosity.hpp"
@@ -41,6 +42,8 @@ struct Momentum {
     /// Use (L_i + L_j)/2 grad_i W_ij, L from the gradient_correction pass (still antisymmetric: momentum conserved).
     bool correctedGradient = false;
 
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;

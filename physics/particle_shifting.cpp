@@ -4,8 +4,17 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "physics/describe.hpp"
 
 namespace sph {
+
+std::string ParticleShifting::describe() const {
+    std::string s = "coefficient=" + describeNumber(coefficient) + " speed=" + describeNumber(speed) +
+                    " spacing=" + describeNumber(spacing) + " free_surface=" + describeFlag(freeSurface);
+    if (freeSurface)
+        s += " surface_threshold=" + (surfaceThreshold > 0 ? describeNumber(surfaceThreshold) : std::string("dim-0.5"));
+    return s;
+}
 
 std::vector<FieldUse> ParticleShifting::fields() const {
     return {{field::mass, FieldKind::Scalar, false},

@@ -19,6 +19,7 @@
 /// du <- (I - n n) du, n = -grad C / |grad C| the outward normal of the concentration C = sum_j V_j W_ij (Lind et al.
 /// 2012; Sun et al. 2017 sec. 3.2). Only the fluid rows move; fixed wall particles count as neighbours (a wall is not
 /// a free surface).
+#include <string>
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -32,6 +33,8 @@ struct ParticleShifting {
     double spacing = 0;       ///< dp, the initial particle spacing, > 0 (the anti-clumping term's W(dp))
     bool freeSurface = false; ///< shift surface particles only along the surface
     double surfaceThreshold = 0; ///< div r below which a particle is at the surface; 0: dim - 0.5
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     /// @throws InvalidArgument for a coefficient < 0, a speed or spacing that is not > 0, or a threshold < 0
     void validate() const;

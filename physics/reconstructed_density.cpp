@@ -6,8 +6,13 @@
 #include <Eigen/Dense>
 
 #include "core/aligned_allocator.hpp"
+#include "physics/describe.hpp"
 
 namespace sph {
+
+std::string ReconstructedDensity::describe() const {
+    return "";
+}
 
 std::vector<FieldUse> ReconstructedDensity::fields() const {
     return {{field::mass, FieldKind::Scalar, false},

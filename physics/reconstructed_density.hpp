@@ -11,6 +11,7 @@
 /// a free surface where plain summation falls to about half. V_j uses the neighbours' previous densities (set an
 /// initial density). The reconstructed kernel can turn negative and loses the symmetry W_ij = W_ji (the price the
 /// lecture names), and M_i must be non-singular: a particle without enough neighbours around it is an InvalidState.
+#include <string>
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -19,6 +20,8 @@ namespace sph {
 
 struct ReconstructedDensity {
     static constexpr std::string_view name = "reconstructed_density";
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <string>
 
+#include "physics/describe.hpp"
+
 namespace sph {
 
 // The wall points binned in cubes of side r0, sorted by cell key; a fluid particle looks in the 3^Dim cells around its
@@ -26,6 +28,11 @@ struct RepulsiveWall::Grid {
         return (c[2] * extent[1] + c[1]) * extent[0] + c[0];
     }
 };
+
+std::string RepulsiveWall::describe() const {
+    return "D=" + describeNumber(strength) + " r0=" + describeNumber(range) + " n=" + std::to_string(n1) + "," +
+           std::to_string(n2) + ", " + std::to_string(points ? points->size() : 0) + " wall points";
+}
 
 std::vector<FieldUse> RepulsiveWall::fields() const {
     return {{field::acceleration, FieldKind::Vector, false}, {field::acceleration, FieldKind::Vector, true}};

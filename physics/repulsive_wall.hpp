@@ -9,6 +9,7 @@
 /// the density deficiency of a free edge) and never move. Run it after the momentum pass: it adds to acceleration.
 #include <array>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -23,6 +24,8 @@ struct RepulsiveWall {
     /// The wall points (first Dim coordinates used). Shared, so copies of the pass share one search grid.
     std::shared_ptr<const std::vector<std::array<double, 3>>> points;
 
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     /// @throws InvalidArgument for a non-positive strength or range, n1 <= n2, or no points
     void validate() const;

@@ -5,12 +5,17 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "physics/describe.hpp"
 #include "physics/gradh_density.hpp"
 
 namespace sph {
 
 void SmoothedPressure::validate() const {
     if (!(gamma > 1)) throw InvalidArgument("smoothed_pressure: gamma must be > 1, got " + std::to_string(gamma));
+}
+
+std::string SmoothedPressure::describe() const {
+    return "gamma=" + describeNumber(gamma);
 }
 
 std::vector<FieldUse> SmoothedPressure::fields() const {

@@ -7,6 +7,7 @@
 /// density-energy pressure (gamma - 1) rho_i u_i has a blip (the "surface tension" of standard SPH). It replaces the
 /// equation_of_state pass and writes pressure and sound_speed c_i = sqrt(gamma (gamma - 1) u_i); h comes from a
 /// density pass before it (gradh_density). The gas_force pass uses it with formulation = "pressure_energy".
+#include <string>
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -19,6 +20,8 @@ struct SmoothedPressure {
 
     /// @throws InvalidArgument for gamma <= 1
     void validate() const;
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;

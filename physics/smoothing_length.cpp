@@ -2,7 +2,13 @@
 
 #include <cmath>
 
+#include "physics/describe.hpp"
+
 namespace sph {
+
+std::string SmoothingLengthUpdate::describe() const {
+    return mode == SmoothingLengthMode::Density ? "mode=density" : "mode=rate";
+}
 
 std::vector<FieldUse> SmoothingLengthUpdate::fields() const {
     if (mode == SmoothingLengthMode::Rate)

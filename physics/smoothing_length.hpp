@@ -5,6 +5,7 @@
 ///   constant href_i = h0_i rho0_i^(1/d) taken from the first evaluation (field `smoothing_length_reference`);
 /// - mode "rate":    dh_i/dt = -(1/d) (h_i / rho_i) drho_i/dt, integrated with the other rates (needs a
 ///   continuity_density pass, which provides drho/dt).
+#include <string>
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -19,6 +20,8 @@ struct SmoothingLengthUpdate {
     static constexpr std::string_view name = "smoothing_length";
     SmoothingLengthMode mode = SmoothingLengthMode::Density;
 
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;

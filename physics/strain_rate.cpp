@@ -1,8 +1,13 @@
 #include "physics/strain_rate.hpp"
 
+#include "physics/describe.hpp"
 #include "physics/gradient_correction.hpp"
 
 namespace sph {
+
+std::string StrainRate::describe() const {
+    return "corrected_gradient=" + describeFlag(correctedGradient);
+}
 
 std::vector<FieldUse> StrainRate::fields() const {
     std::vector<FieldUse> f = {{field::mass, FieldKind::Scalar, false},

@@ -7,6 +7,7 @@
 /// truncated at a free surface. Stored row-major in the tensor field `strain_rate`.
 /// With `corrected_gradient` the velocity gradient is first corrected by the gradient_correction pass's L_i
 /// (exact for a linear velocity field, also at a free surface).
+#include <string>
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -16,6 +17,8 @@ namespace sph {
 struct StrainRate {
     static constexpr std::string_view name = "strain_rate";
     bool correctedGradient = false; ///< apply the gradient_correction field (needs that pass first)
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;

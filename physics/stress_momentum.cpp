@@ -5,9 +5,22 @@
 #include <Eigen/Dense>
 
 #include "core/aligned_allocator.hpp"
+#include "physics/describe.hpp"
 #include "physics/gradient_correction.hpp"
 
 namespace sph {
+
+std::string StressMomentum::describe() const {
+    std::string s = "deviatoric=" + describeFlag(deviatoric); // set when an elastic_stress pass exists
+    s += describeViscosity(artificialViscosity);
+    if (artificialStress)
+        s += ", artificial stress epsilon=" + describeNumber(artificialStress->epsilon) +
+             " exponent=" + describeNumber(artificialStress->exponent) +
+             " spacing=" + describeNumber(artificialStress->spacing);
+    if (bodyForce != std::array<double, 3>{0, 0, 0}) s += ", body force " + describeVector(bodyForce);
+    if (correctedGradient) s += ", corrected_gradient=true";
+    return s;
+}
 
 std::vector<FieldUse> StressMomentum::fields() const {
     std::vector<FieldUse> f = {{field::mass, FieldKind::Scalar, false},

@@ -16,6 +16,7 @@
 /// that the pair force stays antisymmetric and total momentum is conserved).
 #include <array>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "physics/artificial_viscosity.hpp"
@@ -37,6 +38,8 @@ struct StressMomentum {
     bool correctedGradient = false;
     std::array<double, 3> bodyForce{0, 0, 0};
 
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;

@@ -4,8 +4,14 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "physics/describe.hpp"
 
 namespace sph {
+
+std::string TransportVelocity::describe() const {
+    return "background_pressure=" + describeNumber(backgroundPressure) +
+           (extraStress ? ", extra stress term" : ", no extra stress term");
+}
 
 std::vector<FieldUse> TransportVelocity::fields() const {
     std::vector<FieldUse> f{{field::mass, FieldKind::Scalar, false},

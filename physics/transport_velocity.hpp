@@ -17,6 +17,7 @@
 ///
 /// Use p_b = rho0 c0^2 (Adami) and summation density; every neighbour counts, fixed wall particles included (a wall
 /// then repels like the fluid). Not for free surfaces: there the missing neighbours turn p_b into a pull outwards.
+#include <string>
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -29,6 +30,8 @@ struct TransportVelocity {
     static constexpr std::string_view name = "transport_velocity";
     double backgroundPressure = 0; ///< p_b, > 0 (Adami: rho0 c0^2)
     bool extraStress = true;       ///< add the A term to the acceleration
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     /// @throws InvalidArgument for a background pressure that is not > 0 and finite
     void validate() const;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "physics/describe.hpp"
 #include "physics/gradh_density.hpp"
 
 namespace sph {
@@ -17,6 +18,12 @@ void ViscositySwitch::validate() const {
         throw InvalidArgument("viscosity_switch: alpha_max must be > alpha_min = " + std::to_string(alphaMin) +
                               ", got " + std::to_string(alphaMax));
     if (!(decay > 0)) throw InvalidArgument("viscosity_switch: decay must be > 0 (0.1), got " + std::to_string(decay));
+}
+
+std::string ViscositySwitch::describe() const {
+    return std::string(form == SwitchForm::MorrisMonaghan ? "form=morris_monaghan" : "form=cullen_dehnen") +
+           ", alpha_min=" + describeNumber(alphaMin) + " alpha_max=" + describeNumber(alphaMax) +
+           " decay=" + describeNumber(decay) + " balsara=" + describeFlag(balsara);
 }
 
 std::vector<FieldUse> ViscositySwitch::fields() const {

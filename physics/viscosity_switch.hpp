@@ -29,6 +29,7 @@
 /// Alpha starts at alpha_max (the first evaluation sets every alpha that is still 0): a discontinuity in the
 /// initial state is treated as a shock until the flow shows otherwise. The gas_force pass reads alpha_i with
 /// alpha_from_switch = true.
+#include <string>
 #include <vector>
 
 #include "physics/gas_force.hpp"
@@ -50,6 +51,8 @@ struct ViscositySwitch {
 
     /// @throws InvalidArgument for a parameter outside its range
     void validate() const;
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;

@@ -4,7 +4,18 @@
 #include <cmath>
 #include <cstdint>
 
+#include "physics/describe.hpp"
+
 namespace sph {
+
+std::string WallPressure::describe() const {
+    std::string s = slip == WallSlip::NoSlip ? "slip=no_slip" : "slip=free_slip";
+    s += ", wall eos (" + eos.describe() + ")";
+    if (gravity != std::array<double, 3>{0, 0, 0}) s += ", gravity " + describeVector(gravity);
+    if (tension) s += ", tension allowed";
+    if (viscous) s += ", ghost velocity for the viscous term";
+    return s;
+}
 
 std::vector<FieldUse> WallPressure::fields() const {
     std::vector<FieldUse> f = {{field::smoothing_length, FieldKind::Scalar, false},

@@ -22,6 +22,7 @@
 /// Run it after the equation of state and before the momentum pass. The fluid's own pressure, density and velocity are
 /// untouched, so the pass cannot change a flow far from walls.
 #include <array>
+#include <string>
 #include <vector>
 
 #include "physics/equation_of_state.hpp"
@@ -39,6 +40,8 @@ struct WallPressure {
     std::array<double, 3> gravity{0, 0, 0}; ///< the body force g of the momentum pass (first Dim components used)
     EquationOfState eos{EosType::Tait, 7.0, 1000.0, 10.0}; ///< inverted for the wall density (tait)
 
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     /// @throws InvalidArgument for an ideal-gas or invalid equation of state
     void validate() const;

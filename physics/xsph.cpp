@@ -1,6 +1,12 @@
 #include "physics/xsph.hpp"
 
+#include "physics/describe.hpp"
+
 namespace sph {
+
+std::string Xsph::describe() const {
+    return "epsilon=" + describeNumber(epsilon);
+}
 
 std::vector<FieldUse> Xsph::fields() const {
     return {{field::mass, FieldKind::Scalar, false},

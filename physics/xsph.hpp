@@ -6,6 +6,7 @@
 /// writes the correction (the sum times eps) to the vector field `xsph_correction`; the integrator adds it to the
 /// velocity when it moves the particles. The correction is antisymmetric pair by pair, so sum_i m_i dx_i/dt is
 /// unchanged (the centre of mass moves with the total momentum).
+#include <string>
 #include <vector>
 
 #include "physics/pass_context.hpp"
@@ -15,6 +16,8 @@ namespace sph {
 struct Xsph {
     static constexpr std::string_view name = "xsph";
     double epsilon = 0.5; ///< 0 <= eps <= 1; Monaghan suggests 0.5
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
     std::vector<FieldUse> fields() const;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
