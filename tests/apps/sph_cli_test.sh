@@ -57,6 +57,16 @@ grep -qF "late.toml:9: scene 'late': particles[0]: particle 5 at x[0] = 0.55 lie
 "$sph" list | grep -q shock_tube_liu || fail "sph list does not show shock_tube_liu"
 "$sph" info sod_shock_tube --set time_step.cfl=0.2 | grep -q "particles" || fail "sph info prints no particle count"
 
+# Every shipped scene: sph info works, and each pass line is "N. name" or "N. name (parameters)" with key=value in
+# the parameters (every pass describes itself; a pass without parameters prints its name only).
+for scene in "$src"/scenes/*.toml; do
+  name=$(basename "$scene" .toml)
+  "$sph" info "$scene" >"$work/info_$name.txt" 2>&1 || fail "sph info $name exited $?: $(cat "$work/info_$name.txt")"
+  grep -Eq '^passes +1\. ' "$work/info_$name.txt" || fail "sph info $name lists no passes"
+  grep -E '^(passes)? +[0-9]+\. ' "$work/info_$name.txt" | grep -E '\(' | grep -vq '=' \
+    && fail "sph info $name: a pass's parameters without key=value: $(cat "$work/info_$name.txt")"
+done
+
 # A time step 6x the stable-step estimate: the run blows up, a health check of the engine stops it with exit code 3
 # and the cause named, and the snapshots written before stay readable (h5py; every dataset the XDMF names exists).
 "$sph" run shock_tube_liu --out "$work/unstable" --quiet --set time_step.dt=0.02 --set output.interval=0.02 \

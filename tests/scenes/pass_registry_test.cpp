@@ -1,0 +1,142 @@
+// The pass registry: the pass types a scene may name are the alternatives of sph::Pass, each name parses into its
+// own alternative, an unknown name is refused with the allowed ones, and every pass describes its parameters.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <variant>
+
+#include "core/error.hpp"
+#include "physics/pass.hpp"
+#include "scenes/scene.hpp"
+
+using namespace sph;
+
+namespace {
+
+// Calls f(std::type_identity<P>{}, I) for every alternative P of Pass, I its index.
+template <class F>
+void forEachAlternative(F&& f) {
+    [&]<std::size_t... I>(std::index_sequence<I...>) {
+        (f(std::type_identity<std::variant_alternative_t<I, Pass>>{}, I), ...);
+    }
+    (std::make_index_sequence<std::variant_size_v<Pass>>{});
+}
+
+// A [[passes]] block, and a particle block of wall particles (boundary = "dummy" or "repulsive").
+std::string passBlock(std::string_view type) {
+    return "[[passes]]\ntype = \"" + std::string(type) + "\"\n";
+}
+std::string wallBlock(std::string_view boundary) {
+    return "[[particles]]\nlo = [-0.2]\nhi = [-0.1]\nspacing = 0.1\ndensity = 1.0\nsmoothing_length_factor = 1.5\n"
+           "boundary = \"" +
+           std::string(boundary) + "\"\n";
+}
+
+// What a pass type cannot do without: its required keys (TOML lines), the passes that must come before it and the
+// wall particles it acts on. Every other type parses from its name alone.
+struct Needs {
+    std::string keys;
+    std::string before;
+    std::string walls;
+};
+const std::map<std::string_view, Needs> kNeeds = {
+    {"particle_shifting", {"speed = 1.0\nspacing = 0.1\n", "", ""}},
+    {"elastic_stress", {"shear_modulus = 1.0\n", "", ""}},
+    {"edac", {"c0 = 10.0\n", "", ""}},
+    {"repulsive_wall", {"strength = 1.0\n", passBlock("momentum"), wallBlock("repulsive")}},
+    {"transport_velocity", {"background_pressure = 1.0\n", passBlock("momentum"), ""}},
+    {"wall_pressure", {"", passBlock("equation_of_state") + "eos = \"tait\"\n", wallBlock("dummy")}},
+    {"density_diffusion",
+     {"", passBlock("equation_of_state") + "eos = \"tait\"\n" + passBlock("continuity_density"), ""}},
+    {"eulerian", {"", passBlock("continuity_density"), ""}},
+};
+
+// A 1-D scene of 11 particles (and the walls the pass needs) whose last [[passes]] block is of `type`.
+std::string sceneWith(std::string_view type) {
+    const auto it = kNeeds.find(type);
+    const Needs needs = it == kNeeds.end() ? Needs{} : it->second;
+    return R"([scene]
+dimension = 1
+end_time = 0.1
+[time_step]
+dt = 0.01
+[domain]
+lo = [-0.5]
+hi = [1.5]
+[[particles]]
+lo = [0.0]
+hi = [1.0]
+spacing = 0.1
+density = 1.0
+internal_energy = 1.0
+smoothing_length_factor = 1.5
+)" + needs.walls +
+           needs.before + passBlock(type) + needs.keys;
+}
+
+} // namespace
+
+TEST(PassRegistry, NamesAreTheAlternativesDistinctAndInOrder) {
+    ASSERT_EQ(kPassNames.size(), std::variant_size_v<Pass>);
+    std::set<std::string_view> seen;
+    forEachAlternative([&]<class P>(std::type_identity<P>, std::size_t i) {
+        EXPECT_EQ(kPassNames[i], P::name);
+        EXPECT_TRUE(seen.insert(P::name).second) << "two passes are named " << P::name;
+        EXPECT_EQ(passName(Pass{P{}}), P::name);
+    });
+}
+
+TEST(PassRegistry, EachNameSelectsExactlyItsAlternative) {
+    forEachAlternative([&]<class P>(std::type_identity<P>, std::size_t) {
+        int calls = 0;
+        const bool found = visitPassType(P::name, [&]<class Q>(std::type_identity<Q>) {
+            ++calls;
+            EXPECT_TRUE((std::is_same_v<P, Q>)) << P::name << " selects " << Q::name;
+        });
+        EXPECT_TRUE(found);
+        EXPECT_EQ(calls, 1) << P::name;
+    });
+    EXPECT_FALSE(visitPassType("no_such_pass", [](auto) { ADD_FAILURE() << "called for an unknown name"; }));
+}
+
+TEST(PassRegistry, EveryNameParsesIntoItsAlternative) {
+    for (const std::string_view name : kPassNames) {
+        SCOPED_TRACE(std::string(name));
+        try {
+            const auto setup = buildSetup<1>(parseScene(sceneWith(name), "registry"));
+            ASSERT_FALSE(setup.passes.empty());
+            EXPECT_EQ(passName(setup.passes.back()), name);
+            EXPECT_EQ(setup.passes.back().index(),
+                      static_cast<std::size_t>(std::ranges::find(kPassNames, name) - kPassNames.begin()));
+        } catch (const Error& e) {
+            ADD_FAILURE() << e.what();
+        }
+    }
+}
+
+TEST(PassRegistry, AnUnknownTypeIsRefusedWithTheAllowedNames) {
+    try {
+        (void)parseScene(sceneWith("no_such_pass"), "registry");
+        ADD_FAILURE() << "an unknown pass type was accepted";
+    } catch (const InvalidArgument& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("passes[0].type = \"no_such_pass\": must be one of"), std::string::npos) << msg;
+        for (const std::string_view name : kPassNames)
+            EXPECT_NE(msg.find(std::string(name)), std::string::npos) << name << " missing from: " << msg;
+    }
+}
+
+// sph info prints describe(): a pass with parameters names them ("key=value"), one without prints nothing.
+TEST(PassRegistry, EveryPassDescribesItsParameters) {
+    forEachAlternative([&]<class P>(std::type_identity<P>, std::size_t) {
+        const std::string text = P{}.describe();
+        if constexpr (std::is_empty_v<P>)
+            EXPECT_EQ(text, "") << P::name;
+        else
+            EXPECT_NE(text.find('='), std::string::npos) << P::name << ": \"" << text << "\"";
+    });
+}
