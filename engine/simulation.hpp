@@ -115,7 +115,7 @@ struct SimulationSetup {
     /// A step whose last evaluation had fewer pair interactions than this (Simulation::pairCount) runs on one thread:
     /// below it the second thread's fork and join in every parallel region cost more than its share of the work
     /// (docs/performance.md, small scenes). The results do not depend on the thread count. 0: always every thread.
-    std::size_t serialBelowPairs = 12000;
+    std::size_t serialBelowPairs = 8000;
     IntegratorType integrator = IntegratorType::LeapFrog;
     AdaptiveSettings adaptive;
     TimeStepPolicy timestep;
