@@ -442,7 +442,10 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     const Totals last = sim->totals();
     const double dp = std::hypot(last.momentum[0] - initial.momentum[0], last.momentum[1] - initial.momentum[1],
                                  last.momentum[2] - initial.momentum[2]);
-    auto rel = [](double a, double b) { return b != 0 ? (a - b) / std::abs(b) : a - b; };
+    // A drift relative to the initial total, or absolute where that total is 0 (a fluid at rest without a body force).
+    auto drift = [](double a, double b) {
+        return b != 0 ? fmt("relative drift %+.2e", (a - b) / std::abs(b)) : fmt("drift %+.3e from 0", a - b);
+    };
     progress.summary(fmt("sph: %s: %lld steps to t = %.6g in %s (%s writing %zu snapshots to %s)", scene.name.c_str(),
                          static_cast<long long>(sim->stepCount()), sim->time(), app::formatDuration(wall).c_str(),
                          app::formatDuration(ioSeconds).c_str(), writer->snapshotCount(), h5.string().c_str()));
@@ -452,18 +455,22 @@ int runScene(const Scene& scene, const RunOptions& opt) {
                          app::formatRate(wall > 0 ? double(sim->pairCount()) * evaluations / wall : 0).c_str(),
                          sim->pairCount(), evaluations));
     progress.summary(
-        fmt("  mass     %.10g -> %.10g (relative drift %+.2e)", initial.mass, last.mass, rel(last.mass, initial.mass)));
+        fmt("  mass     %.10g -> %.10g (%s)", initial.mass, last.mass, drift(last.mass, initial.mass).c_str()));
     auto vec = [](const std::array<double, 3>& v) {
         std::string s = "[";
         for (int d = 0; d < Dim; ++d)
             s += fmt(d ? ", %.4e" : "%.4e", v[static_cast<std::size_t>(d)]);
         return s + "]";
     };
-    progress.summary(
-        fmt("  momentum %s -> %s (|drift| %.2e)", vec(initial.momentum).c_str(), vec(last.momentum).c_str(), dp));
-    progress.summary(fmt("  energy   %.10g -> %.10g (kinetic %.6g + internal %.6g; relative drift %+.2e)",
-                         initial.energy(), last.energy(), last.kinetic, last.internal,
-                         rel(last.energy(), initial.energy())));
+    // Fixed walls and a body force exchange momentum with the fluid: then the change is that exchange, not a drift.
+    const bool walls = sim->setup().boundaryCount > 0 || !sim->setup().mirror.empty();
+    const bool force = last.potential != 0 || initial.potential != 0;
+    const std::string with = walls && force ? "the fixed walls and the body force" : walls ? "the fixed walls" : "the body force";
+    progress.summary(fmt("  momentum %s -> %s (%s %.2e)", vec(initial.momentum).c_str(), vec(last.momentum).c_str(),
+                         walls || force ? ("exchanged with " + with + ": |change| =").c_str() : "|drift|", dp));
+    progress.summary(fmt("  energy   %.10g -> %.10g (kinetic %.6g + internal %.6g + potential %.6g; %s)", initial.energy(),
+                         last.energy(), last.kinetic, last.internal, last.potential,
+                         drift(last.energy(), initial.energy()).c_str()));
     if (sim->setup().walls.active(Dim))
         progress.summary(fmt("  walls    %lld crossing(s) stopped by the wall guard (0 = the wall treatment held)",
                              static_cast<long long>(sim->wallCrossings())));

@@ -840,6 +840,19 @@ Totals Simulation<Dim, Real>::totals() const {
     const Real* m = p.data(field::mass);
     const auto v = p.vector(field::velocity);
     const Real* e = p.hasField(field::internal_energy) ? p.data(field::internal_energy) : nullptr;
+    std::array<double, 3> g{0, 0, 0}; // the body force of the momentum passes
+    for (const auto& pass : setup_.passes)
+        std::visit(
+            [&](const auto& q) {
+                if constexpr (requires { q.bodyForce; })
+                    for (std::size_t d = 0; d < 3; ++d)
+                        g[d] += q.bodyForce[d];
+            },
+            pass);
+    const std::size_t moving = p.size() - std::min(p.size(), setup_.boundaryCount);
+    for (std::size_t i = 0; i < moving; ++i)
+        for (int d = 0; d < Dim; ++d)
+            t.potential -= double(m[i]) * g[static_cast<std::size_t>(d)] * double(p.data(field::position, d)[i]);
     for (std::size_t i = 0; i < p.size(); ++i) {
         double v2 = 0;
         for (int d = 0; d < Dim; ++d) {

@@ -134,7 +134,10 @@ struct Totals {
     std::array<double, 3> momentum{0, 0, 0};
     double kinetic = 0;
     double internal = 0;
-    double energy() const { return kinetic + internal; }
+    /// The body force's potential energy of the moving particles, -sum m g . x (g of the momentum passes; 0 without
+    /// one): with it, a dam break's total is conserved but for what viscosity dissipates.
+    double potential = 0;
+    double energy() const { return kinetic + internal + potential; }
 };
 
 /// @brief What a run carries between steps beyond its particle store: with the store (every field, in its order, with

@@ -175,3 +175,30 @@ TEST(Determinism, FusedMomentumAndEnergyEqualSeparatePasses) {
         ASSERT_TRUE(std::equal(x.begin(), x.end(), y.begin())) << name;
     }
 }
+
+TEST(Conservation, TheEnergyTotalHoldsThePotentialOfTheBodyForce) {
+    // A particle in free fall (alone: no pressure force, only g) under velocity Verlet, which is exact for a constant
+    // acceleration: kinetic + potential stays at its initial value to round-off while each changes by m g h.
+    SimulationSetup<2> s;
+    s.particles = Particles<2>(1);
+    auto& p = s.particles;
+    for (const char* f : {"mass", "smoothing_length", "density"})
+        p.addField(f, FieldKind::Scalar);
+    p.data("position", 1)[0] = 1.0;
+    p.data("mass")[0] = 2.0;
+    p.data("smoothing_length")[0] = 0.01;
+    p.data("density")[0] = 1;
+    s.passes = {EquationOfState{EosType::Isothermal, 1.0, 1.0, 1.0},
+                Momentum{PressureForm::Symmetric, std::nullopt, 0.0, {0, -9.81, 0}}};
+    s.integrator = IntegratorType::VelocityVerlet;
+    s.timestep.dt = 1e-3;
+    Simulation<2> sim(std::move(s));
+    const Totals t0 = sim.totals();
+    EXPECT_NEAR(t0.potential, 2.0 * 9.81 * 1.0, 1e-12); // -m g . x
+    for (int k = 0; k < 300; ++k)
+        sim.step();
+    const Totals t = sim.totals();
+    const double fall = 0.5 * 9.81 * 0.3 * 0.3; // 0.44 m in 0.3 s
+    EXPECT_NEAR(t.kinetic, 2.0 * 9.81 * fall, 1e-9);
+    EXPECT_NEAR(t.energy(), t0.energy(), 1e-12 * t0.energy());
+}
