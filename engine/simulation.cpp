@@ -603,7 +603,7 @@ std::string Simulation<Dim, Real>::likelyCause() const {
                               : ": lower time_step.dt or use time_step.mode = \"adaptive\"");
     return dt + "; within the 2x margin of the policy's safety factors that is not the likely cause: check the initial "
                 "state (overlapping particles, a discontinuity without artificial viscosity), the boundaries, and the "
-                "kernel and density form (README.md, Stability)";
+                "kernel and density form (docs/stability.md)";
 }
 
 template <int Dim, class Real>

@@ -84,7 +84,7 @@ struct Isa<double> {
     }
     static N sqrt(N x) { return _mm512_maskz_sqrt_pd(__mmask8(0xFF), x); }
     // Eight scalar loads and three inserts, not vgatherdpd: on this machine's AMD Zen 5 the hardware gather of the
-    // pressure factor alone made the whole row about 25 % slower (README "Performance").
+    // pressure factor alone made the whole row about 25 % slower (docs/performance.md).
     static N gather(const double* base, const std::uint32_t* idx) {
         __m128d q[4];
         for (int k = 0; k < 4; ++k)
