@@ -10,16 +10,17 @@
 /// 2 bad input (command line, scene file, setup, output location); 3 the run became unstable (a health check of the
 /// engine failed: a non-finite value, a particle leaving the domain, an energy jump or a collapsing time step; the
 /// snapshots written before stay as they were, the state reached is appended flagged `failed = 1` when it is finite);
-/// 130 interrupted by SIGINT or SIGTERM (the step under way is finished, the state reached written as the last snapshot,
-/// flagged `interrupted = 1`, and as the checkpoint `DIR/checkpoint.h5`, which `sph run SCENE --restart` continues).
+/// 130 interrupted by SIGINT or SIGTERM (the step under way is finished, the state reached written as the last
+/// snapshot, flagged `interrupted = 1`, and as the checkpoint `DIR/checkpoint.h5`, which `sph run SCENE --restart`
+/// continues).
 #include <CLI/CLI.hpp>
 #include <omp.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -55,7 +56,9 @@ constexpr int kExitUnstable = 3;
 constexpr int kExitInterrupted = 130; // 128 + SIGINT, the shell convention
 
 volatile std::sig_atomic_t g_stop = 0;
-extern "C" void onStopSignal(int) { g_stop = 1; }
+extern "C" void onStopSignal(int) {
+    g_stop = 1;
+}
 
 /// Bad input: reported, exit code 2.
 struct BadInput : std::runtime_error {
@@ -220,8 +223,8 @@ std::optional<Simulation<Dim>> makeSimulation(const Scene& scene) {
         const std::string_view head = what.substr(0, colon);
         if (colon != std::string_view::npos && head.find(':') != std::string_view::npos && !head.empty() &&
             std::isdigit(static_cast<unsigned char>(head.back())))
-            throw BadInput(std::string(what.substr(0, colon + 2)) + "scene '" + scene.name + "': " +
-                           std::string(what.substr(colon + 2)));
+            throw BadInput(std::string(what.substr(0, colon + 2)) + "scene '" + scene.name +
+                           "': " + std::string(what.substr(colon + 2)));
         throw BadInput("scene '" + scene.name + "': " + e.what());
     } catch (const std::exception& e) {
         throw BadInput("scene '" + scene.name + "': " + e.what());
@@ -322,7 +325,8 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     const double tolEnd = std::isfinite(end) ? 1e-9 * end : 0;
     const double tolOut = 1e-9 * interval;
     // The next output time after the current one (a restarted run starts past t = 0).
-    std::int64_t nextIndex = interval > 0 ? static_cast<std::int64_t>(std::floor(sim->time() / interval + 1e-9)) + 1 : 1;
+    std::int64_t nextIndex =
+        interval > 0 ? static_cast<std::int64_t>(std::floor(sim->time() / interval + 1e-9)) + 1 : 1;
     auto nextOutput = [&] {
         return interval > 0 ? static_cast<double>(nextIndex) * interval : std::numeric_limits<double>::infinity();
     };
@@ -377,8 +381,9 @@ int runScene(const Scene& scene, const RunOptions& opt) {
                 // A diagnostic snapshot beside the run's file (which stays readable): the state as it failed.
                 const fs::path diagnostic = opt.out / "failed_state.h5";
                 try {
-                    SnapshotWriter<Dim, double> d(diagnostic, RunInfo{scene.name, std::string(kernelName(setup.kernel)),
-                                                                      {{"failure", e.what()}}, {}});
+                    SnapshotWriter<Dim, double> d(
+                        diagnostic,
+                        RunInfo{scene.name, std::string(kernelName(setup.kernel)), {{"failure", e.what()}}, {}});
                     d.write(sim->particles(), sim->time(), sim->stepCount());
                     d.writeSnapshotAttribute("failed", 1);
                     reached = "; the state reached holds non-finite values: it is in the diagnostic file " +
@@ -465,18 +470,21 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     // Fixed walls and a body force exchange momentum with the fluid: then the change is that exchange, not a drift.
     const bool walls = sim->setup().boundaryCount > 0 || !sim->setup().mirror.empty();
     const bool force = last.potential != 0 || initial.potential != 0;
-    const std::string with = walls && force ? "the fixed walls and the body force" : walls ? "the fixed walls" : "the body force";
+    const std::string with = walls && force ? "the fixed walls and the body force"
+                             : walls        ? "the fixed walls"
+                                            : "the body force";
     progress.summary(fmt("  momentum %s -> %s (%s %.2e)", vec(initial.momentum).c_str(), vec(last.momentum).c_str(),
                          walls || force ? ("exchanged with " + with + ": |change| =").c_str() : "|drift|", dp));
-    progress.summary(fmt("  energy   %.10g -> %.10g (kinetic %.6g + internal %.6g + potential %.6g; %s)", initial.energy(),
-                         last.energy(), last.kinetic, last.internal, last.potential,
+    progress.summary(fmt("  energy   %.10g -> %.10g (kinetic %.6g + internal %.6g + potential %.6g; %s)",
+                         initial.energy(), last.energy(), last.kinetic, last.internal, last.potential,
                          drift(last.energy(), initial.energy()).c_str()));
     if (sim->setup().walls.active(Dim))
         progress.summary(fmt("  walls    %lld crossing(s) stopped by the wall guard (0 = the wall treatment held)",
                              static_cast<long long>(sim->wallCrossings())));
     if (interrupted) {
-        std::fprintf(stderr, "sph: interrupted at step %lld (t = %.9g); the state reached is the last snapshot of %s "
-                             "(attribute interrupted = 1) and the checkpoint %s (continue with --restart %s)\n",
+        std::fprintf(stderr,
+                     "sph: interrupted at step %lld (t = %.9g); the state reached is the last snapshot of %s "
+                     "(attribute interrupted = 1) and the checkpoint %s (continue with --restart %s)\n",
                      static_cast<long long>(sim->stepCount()), sim->time(), h5.string().c_str(),
                      checkpointFile.string().c_str(), checkpointFile.string().c_str());
         return kExitInterrupted;

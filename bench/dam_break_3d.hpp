@@ -98,8 +98,8 @@ struct DamBed {
     KernelType kernel = KernelType::WendlandC2;
 };
 
-/// @brief damBreak3d(n) stepped twice and its list built (sorted cells, Wendland C2's support 2h), once per size for the
-/// whole process.
+/// @brief damBreak3d(n) stepped twice and its list built (sorted cells, Wendland C2's support 2h), once per size for
+/// the whole process.
 inline DamBed& steppedDamBed(std::size_t n) {
     static std::map<std::size_t, std::unique_ptr<DamBed>> beds;
     auto& b = beds[n];

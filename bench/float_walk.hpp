@@ -61,8 +61,12 @@ public:
         }
     }
 
-    const AlignedVector<float>& densityRate() const { return drho_; }
-    const AlignedVector<float>& acceleration(int d) const { return acc_[static_cast<std::size_t>(d)]; }
+    const AlignedVector<float>& densityRate() const {
+        return drho_;
+    }
+    const AlignedVector<float>& acceleration(int d) const {
+        return acc_[static_cast<std::size_t>(d)];
+    }
 
 private:
     AlignedVector<float> toFloat(const double* x) const {

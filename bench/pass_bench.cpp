@@ -63,8 +63,12 @@ void runPass(benchmark::State& state, const Pass& timed) {
     Bed b = makeBed(static_cast<std::size_t>(state.range(0)));
     StressMomentum solid;
     solid.deviatoric = true;
-    const std::vector<Pass> setup = {SummationDensity{}, EquationOfState{EosType::Tait, 1.0, 1.0, 10.0},
-                                     GradientCorrection{}, ElasticStress{1.0, false}, solid, timed};
+    const std::vector<Pass> setup = {SummationDensity{},
+                                     EquationOfState{EosType::Tait, 1.0, 1.0, 10.0},
+                                     GradientCorrection{},
+                                     ElasticStress{1.0, false},
+                                     solid,
+                                     timed};
     for (const auto& pass : setup)
         for (const auto& f : std::visit([](const auto& q) { return q.fields(); }, pass))
             b.p.addField(f.name, f.kind);
@@ -82,16 +86,36 @@ void runPass(benchmark::State& state, const Pass& timed) {
 
 const ArtificialViscosity kAv{1.0, 1.0, 0.1};
 
-void BM_Pass_SummationDensity(benchmark::State& s) { runPass(s, SummationDensity{}); }
-void BM_Pass_NormalisedDensity(benchmark::State& s) { runPass(s, NormalisedDensity{}); }
-void BM_Pass_ReconstructedDensity(benchmark::State& s) { runPass(s, ReconstructedDensity{}); }
-void BM_Pass_GradientCorrectionKernel(benchmark::State& s) { runPass(s, GradientCorrection{}); }
-void BM_Pass_GradientCorrectionCspm(benchmark::State& s) { runPass(s, GradientCorrection{GradientCorrectionForm::Cspm}); }
-void BM_Pass_StrainRate(benchmark::State& s) { runPass(s, StrainRate{}); }
-void BM_Pass_StrainRateCorrected(benchmark::State& s) { runPass(s, StrainRate{true}); }
-void BM_Pass_Xsph(benchmark::State& s) { runPass(s, Xsph{}); }
-void BM_Pass_ElasticStress(benchmark::State& s) { runPass(s, ElasticStress{1.0, false}); }
-void BM_Pass_Momentum(benchmark::State& s) { runPass(s, Momentum{PressureForm::Symmetric, kAv, 0.0, {0, 0, 0}}); }
+void BM_Pass_SummationDensity(benchmark::State& s) {
+    runPass(s, SummationDensity{});
+}
+void BM_Pass_NormalisedDensity(benchmark::State& s) {
+    runPass(s, NormalisedDensity{});
+}
+void BM_Pass_ReconstructedDensity(benchmark::State& s) {
+    runPass(s, ReconstructedDensity{});
+}
+void BM_Pass_GradientCorrectionKernel(benchmark::State& s) {
+    runPass(s, GradientCorrection{});
+}
+void BM_Pass_GradientCorrectionCspm(benchmark::State& s) {
+    runPass(s, GradientCorrection{GradientCorrectionForm::Cspm});
+}
+void BM_Pass_StrainRate(benchmark::State& s) {
+    runPass(s, StrainRate{});
+}
+void BM_Pass_StrainRateCorrected(benchmark::State& s) {
+    runPass(s, StrainRate{true});
+}
+void BM_Pass_Xsph(benchmark::State& s) {
+    runPass(s, Xsph{});
+}
+void BM_Pass_ElasticStress(benchmark::State& s) {
+    runPass(s, ElasticStress{1.0, false});
+}
+void BM_Pass_Momentum(benchmark::State& s) {
+    runPass(s, Momentum{PressureForm::Symmetric, kAv, 0.0, {0, 0, 0}});
+}
 void BM_Pass_StressMomentum(benchmark::State& s) {
     StressMomentum m;
     m.deviatoric = true;

@@ -74,7 +74,8 @@ const int registered = [] {
     std::vector<Case> cases = {
         {"dam_break_2d", "dam_break_2d", {}},
         // a / 60 (432,000 water + 482,706 wall particles); a / 20 (as shipped) in the smoke run
-        {s ? "dam_break_3d" : "dam_break_3d_a60", "dam_break_3d", s ? std::vector<std::string>{} : spacing(2, "0.0009525")},
+        {s ? "dam_break_3d" : "dam_break_3d_a60", "dam_break_3d",
+         s ? std::vector<std::string>{} : spacing(2, "0.0009525")},
         {"hydrostatic_tank_3d", "hydrostatic_tank_3d", {}},
         {"hydrostatic_tank_2d", "hydrostatic_tank_2d", {}},
         {"poiseuille_2d", "poiseuille_2d", {}},
@@ -83,7 +84,8 @@ const int registered = [] {
         {"cavity_re100", "cavity_re100", {}},
         {"sod_gradh", "sod_gradh", {}},
         // 100^3 (the gas benchmark of other codes); 16^3 in the smoke run
-        {s ? "sedov_3d_16" : "sedov_3d_100", "sedov_3d",
+        {s ? "sedov_3d_16" : "sedov_3d_100",
+         "sedov_3d",
          {"particles.0.spacing=" + std::to_string(s ? 1.0 / 16 : 0.01),
           "particles.0.energy_deposit.radius=" + std::to_string(s ? 1.92 / 16 : 0.0192)}},
     };

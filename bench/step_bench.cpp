@@ -14,8 +14,8 @@
 
 #include "bench/dam_break_3d.hpp"
 #include "bench/float_walk.hpp"
-#include "physics/continuity_momentum.hpp"
 #include "engine/simulation.hpp"
+#include "physics/continuity_momentum.hpp"
 #include "scenes/scene.hpp"
 
 namespace {
@@ -172,8 +172,8 @@ void BM_Step_DamBreak3D(benchmark::State& state) {
     const double steps = double(state.iterations());
     state.counters["particle-steps/s"] = benchmark::Counter(n * steps, benchmark::Counter::kIsRate);
     state.counters["fluid-steps/s"] = benchmark::Counter(fluid * steps, benchmark::Counter::kIsRate);
-    // Two pair passes (continuity, momentum) per evaluation, each ordered pair of the fluid rows (Simulation::pairCount:
-    // the wall rows are not computed) once per pass.
+    // Two pair passes (continuity, momentum) per evaluation, each ordered pair of the fluid rows
+    // (Simulation::pairCount: the wall rows are not computed) once per pass.
     state.counters["pair-interactions/s"] = benchmark::Counter(2.0 * pairs, benchmark::Counter::kIsRate);
     state.counters["nb/fluid particle"] = double(sim.pairCount()) / fluid;
     state.counters["particles"] = n;

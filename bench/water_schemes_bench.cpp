@@ -24,8 +24,9 @@ using namespace sph;
 constexpr const char* kLabels[] = {"plain", "particle_shifting", "transport_velocity", "tvf_kgc_relaxed", "eulerian"};
 
 std::string sceneText(int scheme) {
-    const char* file = scheme == 3 ? "taylor_green_tvf_kgc.toml" : scheme == 4 ? "taylor_green_eulerian.toml"
-                                                                             : "taylor_green.toml";
+    const char* file = scheme == 3   ? "taylor_green_tvf_kgc.toml"
+                       : scheme == 4 ? "taylor_green_eulerian.toml"
+                                     : "taylor_green.toml";
     std::ifstream in(std::string(SPH_SOURCE_DIR) + "/scenes/" + file);
     std::stringstream buffer;
     buffer << in.rdbuf();
@@ -60,7 +61,9 @@ void BM_WaterScheme(benchmark::State& state) {
 
 } // namespace
 
-BENCHMARK(BM_WaterScheme)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_WaterScheme)
+    ->DenseRange(0, 4)
+    ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(3)
     ->Repetitions(3)

@@ -30,12 +30,13 @@ inline constexpr std::string_view smoothing_length = "smoothing_length";        
 inline constexpr std::string_view smoothing_length_rate = "smoothing_length_rate"; ///< dh/dt, scalar
 inline constexpr std::string_view strain_rate = "strain_rate";                     ///< epsilon^{ab}, tensor
 inline constexpr std::string_view shepard = "shepard";                             ///< sum_j (m_j/rho_j) W_ij, scalar
-inline constexpr std::string_view gradient_correction = "gradient_correction";     ///< L_i, tensor (corrected gradients)
-inline constexpr std::string_view deviatoric_stress = "deviatoric_stress";         ///< S^{ab}, tensor (elastic solid)
+inline constexpr std::string_view gradient_correction = "gradient_correction"; ///< L_i, tensor (corrected gradients)
+inline constexpr std::string_view deviatoric_stress = "deviatoric_stress";     ///< S^{ab}, tensor (elastic solid)
 inline constexpr std::string_view deviatoric_stress_rate = "deviatoric_stress_rate"; ///< dS^{ab}/dt, tensor
-inline constexpr std::string_view xsph_correction = "xsph_correction";             ///< XSPH drift correction, vector
-inline constexpr std::string_view viscous_velocity = "viscous_velocity";           ///< velocity in the viscous term (walls: ghost), vector
-inline constexpr std::string_view shifting_velocity = "shifting_velocity";         ///< particle-shifting drift, vector
+inline constexpr std::string_view xsph_correction = "xsph_correction";               ///< XSPH drift correction, vector
+inline constexpr std::string_view viscous_velocity =
+    "viscous_velocity"; ///< velocity in the viscous term (walls: ghost), vector
+inline constexpr std::string_view shifting_velocity = "shifting_velocity"; ///< particle-shifting drift, vector
 } // namespace field
 
 } // namespace sph

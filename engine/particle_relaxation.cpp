@@ -101,8 +101,8 @@ RelaxationReport relaxParticles(Particles<Dim>& particles, std::span<const char>
                 double y = box.wrap(x[d][i] + step, d);
                 if (!box.periodic[d]) y = std::clamp(y, box.lo[d], box.hi[d]);
                 if (!std::isfinite(y))
-                    throw InvalidState("relaxation: particle " + std::to_string(i) + " reached x[" +
-                                       std::to_string(d) + "] = " + std::to_string(y) +
+                    throw InvalidState("relaxation: particle " + std::to_string(i) + " reached x[" + std::to_string(d) +
+                                       "] = " + std::to_string(y) +
                                        " (its volume m/rho or smoothing length is not finite)");
                 x[d][i] = y;
                 shifted[Dim * i + static_cast<std::size_t>(d)] += step;

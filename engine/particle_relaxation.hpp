@@ -31,10 +31,10 @@ struct RelaxationSettings {
 
 /// @brief What the relaxation did.
 struct RelaxationReport {
-    int steps = 0;             ///< iterations taken
-    double initialError = 0;   ///< root-mean-square of C_i - 1 over the moving particles, before
-    double finalError = 0;     ///< the same, after
-    double largestShift = 0;   ///< the largest total displacement of a particle (minimum image), in units of its h
+    int steps = 0;           ///< iterations taken
+    double initialError = 0; ///< root-mean-square of C_i - 1 over the moving particles, before
+    double finalError = 0;   ///< the same, after
+    double largestShift = 0; ///< the largest total displacement of a particle (minimum image), in units of its h
 };
 
 /// @brief Relaxes the particles i with movable[i] != 0; the others (walls, other blocks) stay put but count in C.

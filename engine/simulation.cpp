@@ -23,8 +23,8 @@ struct Simulation<Dim, Real>::Impl {
     AlignedVector<Real> radius;
     Integrator<Real> integrator;
     double kappa;
-    double viscosity = 0; // largest mu of the passes, for the viscous time-step limit
-    std::size_t visitedPairs = 0; // pairs of the last evaluation run without a stored list (listFreePipeline)
+    double viscosity = 0;                   // largest mu of the passes, for the viscous time-step limit
+    std::size_t visitedPairs = 0;           // pairs of the last evaluation run without a stored list (listFreePipeline)
     MirrorGhosts<Dim, Real> ghosts{};       // the mirror walls' ghosts of the step under way (SimulationSetup::mirror)
     std::vector<std::uint32_t> realOrder{}; // mirror walls: the search's cell order without the ghosts
     PipelinePlan plan{};                    // how evaluate() runs the passes, decided at construction
@@ -170,7 +170,8 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
         for (const std::string_view moving : {field::xsph_correction, field::shifting_velocity, kTransportAcceleration})
             if (available.count(std::string(moving)))
                 throw InvalidArgument("the eulerian pass keeps the particles fixed, and the field '" +
-                                      std::string(moving) + "' (xsph, particle_shifting or transport_velocity) would "
+                                      std::string(moving) +
+                                      "' (xsph, particle_shifting or transport_velocity) would "
                                       "move them; drop that pass (the fixed arrangement needs no regularising)");
 
     const double kappa = visitKernel<Dim>(setup_.kernel, [](auto k) { return decltype(k)::kappa; });
@@ -244,8 +245,8 @@ void Simulation<Dim, Real>::evaluate() {
         for (const std::uint32_t k : impl_->search.order())
             if (k < real) impl_->realOrder.push_back(k);
     }
-    PassContext<Dim, Real> ctx{particles_, impl_->list, setup_.box, setup_.kernel, setup_.hsym,
-                               real - setup_.boundaryCount};
+    PassContext<Dim, Real> ctx{particles_,    impl_->list, setup_.box,
+                               setup_.kernel, setup_.hsym, real - setup_.boundaryCount};
     ctx.stepDt = stepDt_;
     const auto& passes = setup_.passes;
     const PipelinePlan& plan = impl_->plan;
@@ -279,8 +280,8 @@ void Simulation<Dim, Real>::evaluate() {
             break;
         case PlanStep::Kind::ContinuityMomentum:
             if (s.eos != PlanStep::none) std::get<EquationOfState>(passes[s.eos]).run(ctx);
-            runContinuityAndMomentum(std::get<ContinuityDensity>(passes[s.first]),
-                                     std::get<Momentum>(passes[s.second]), ctx, true, diffusion(s));
+            runContinuityAndMomentum(std::get<ContinuityDensity>(passes[s.first]), std::get<Momentum>(passes[s.second]),
+                                     ctx, true, diffusion(s));
             break;
         case PlanStep::Kind::Single:
             std::visit([&](const auto& p) { p.run(ctx); }, passes[s.first]);
@@ -406,7 +407,7 @@ void Simulation<Dim, Real>::guardWalls(bool count) {
         Real* x = p.data(field::position, d);
         Real* v = p.data(field::velocity, d);
         for (std::size_t i = 0; i < moving; ++i) {
-            const bool below = x[i] < lo, above = x[i] > hi;
+            const bool below = x[i]<lo, above = x[i]> hi;
             if (below || above) {
                 if (count && g.failOnCrossing)
                     throw HealthCheckFailed(
@@ -414,9 +415,11 @@ void Simulation<Dim, Real>::guardWalls(bool count) {
                         "during step " + std::to_string(steps_ + 1) + " (from t = " + formatValue(time_) +
                             "): particle id " + std::to_string(p.ids()[i]) + " crossed the wall at position[" +
                             std::to_string(d) + "] = " + formatValue(below ? lo : hi) + " (it reached " +
-                            formatValue(x[i]) + "; health.fail_on_wall_crossing = true): the wall treatment let it "
+                            formatValue(x[i]) +
+                            "; health.fail_on_wall_crossing = true): the wall treatment let it "
                             "through; check the wall layers (at least the kernel support thick), the wall pass and the "
-                            "time step (" + likelyCause() + ")");
+                            "time step (" +
+                            likelyCause() + ")");
                 x[i] = below ? lo : hi;
                 crossed += count;
             }
@@ -441,7 +444,8 @@ void Simulation<Dim, Real>::sortStore() {
     particles_.reorder(order);
 }
 
-// Of the last build (after restore(): the checkpointed run's last build), of the real particles (mirror ghosts left out).
+// Of the last build (after restore(): the checkpointed run's last build), of the real particles (mirror ghosts left
+// out).
 template <int Dim, class Real>
 std::span<const std::uint32_t> Simulation<Dim, Real>::searchOrder() const {
     if (!restoredOrder_.empty()) return restoredOrder_;

@@ -18,8 +18,8 @@
 #include "integrators/integrator.hpp"
 #include "integrators/time_step.hpp"
 #include "kernels/kernel.hpp"
-#include "physics/pass.hpp"
 #include "physics/mirror_walls.hpp"
+#include "physics/pass.hpp"
 #include "search/neighbour_search.hpp"
 
 namespace sph {
@@ -154,7 +154,8 @@ struct CarriedState {
     double firstDt = 0;             ///< the first step: the reference of the dt-collapse check
     double initialNeighbours = 0;   ///< the initial mean neighbour count: the reference of the neighbour checks
     double lastDt = 0;              ///< the last step taken
-    std::vector<std::uint32_t> searchOrder; ///< cell order of the last search build: the next spatial re-sort applies it
+    std::vector<std::uint32_t>
+        searchOrder; ///< cell order of the last search build: the next spatial re-sort applies it
 };
 
 template <int Dim, class Real = double>
@@ -215,9 +216,9 @@ public:
 
     /// @brief The state carried between steps (io/checkpoint.hpp writes it with the particle store).
     CarriedState carriedState() const;
-    /// @brief Continues from a checkpointed state: replaces the store (its fields, order and ids) and the carried state.
-    /// The simulation must have been built from the same setup (same passes, so the same live fields); the next step()
-    /// then does exactly what the checkpointed run's next step did.
+    /// @brief Continues from a checkpointed state: replaces the store (its fields, order and ids) and the carried
+    /// state. The simulation must have been built from the same setup (same passes, so the same live fields); the next
+    /// step() then does exactly what the checkpointed run's next step did.
     /// @throws InvalidArgument if the store's fields (names, kinds) differ from this simulation's live fields, or the
     /// search order does not fit the store
     void restore(Particles<Dim, Real> particles, const CarriedState& state);
@@ -229,7 +230,7 @@ private:
     void guardWalls(bool count);
     void checkFinite() const;
     void sortStore();
-    void prepareMirror();                             // chooses the mirror ghosts of the next step(s)
+    void prepareMirror();                               // chooses the mirror ghosts of the next step(s)
     std::span<const std::uint32_t> searchOrder() const; // the cell order of the last build, of the real particles
 
     // Health checks (HealthChecks): one O(N) scan per step gives finiteness, the energies and (when due) the

@@ -68,14 +68,14 @@ constexpr std::int64_t kParallelFrom = 32768;
 
 template <class Real>
 void axpy(std::size_t n, Real* __restrict y, const Real* __restrict x, Real a) {
-#pragma omp parallel for schedule(static) if (static_cast<std::int64_t>(n) >= kParallelFrom)
+#pragma omp parallel for schedule(static) if (static_cast <std::int64_t>(n) >= kParallelFrom)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
         y[i] += a * x[i];
 }
 
 template <class Real>
 void copy(std::size_t n, Real* __restrict dst, const Real* __restrict src) {
-#pragma omp parallel for schedule(static) if (static_cast<std::int64_t>(n) >= kParallelFrom)
+#pragma omp parallel for schedule(static) if (static_cast <std::int64_t>(n) >= kParallelFrom)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
         dst[i] = src[i];
 }
@@ -259,7 +259,8 @@ double Integrator<Real>::explicitRungeKutta(const Integrand<Real>& y, double dtI
         evaluate(); // rates (and derived fields such as density) of y(n) again
         if (attempt >= 30)
             throw InvalidState("adaptive_rk: the step was rejected 30 times in a row (dt = " + std::to_string(dt) +
-                               ", error estimate " + std::to_string(err) + " x the tolerance); the state is restored "
+                               ", error estimate " + std::to_string(err) +
+                               " x the tolerance); the state is restored "
                                "to the start of the step. Loosen integrator.rtol / atol or check the scene");
         dt *= std::clamp(factor, 0.2, 0.9);
     }

@@ -69,7 +69,8 @@ struct Isa<double> {
             t[2 * k] = _mm512_maskz_unpacklo_pd(all, r[2 * k], r[2 * k + 1]);
             t[2 * k + 1] = _mm512_maskz_unpackhi_pd(all, r[2 * k], r[2 * k + 1]);
         }
-        const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+        const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13),
+                      hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
         for (int k = 0; k < 2; ++k) { // u[4k..4k+3]: fields (0|4), (2|6), (1|5), (3|7) of rows 4k .. 4k+3
             u[4 * k] = _mm512_permutex2var_pd(t[4 * k], lo, t[4 * k + 2]);
             u[4 * k + 1] = _mm512_permutex2var_pd(t[4 * k], hi, t[4 * k + 2]);
@@ -348,13 +349,11 @@ template ContinuityMomentumRow<3, float> continuityMomentumRow<3, float>(KernelT
 #define SPH_CM_INSTANTIATE(DIM)                                                                                        \
     template ContinuityMomentumRow<DIM, double> continuityMomentumRow<DIM, double>(                                    \
         KernelType, const ContinuityMomentumArgs<DIM, double>&);                                                       \
-    template void runContinuityAndMomentum<DIM, double>(const ContinuityDensity&, const Momentum&,                     \
-                                                        const PassContext<DIM, double>&, bool,                         \
-                                                        const DensityDiffusion*);                                      \
-    template std::size_t runContinuityAndMomentumOverCells<DIM, double>(const ContinuityDensity&, const Momentum&,     \
-                                                                        const PassContext<DIM, double>&,               \
-                                                                        const SortedCellSearch<DIM, double>&,          \
-                                                                        std::vector<std::size_t>*, const DensityDiffusion*)
+    template void runContinuityAndMomentum<DIM, double>(                                                               \
+        const ContinuityDensity&, const Momentum&, const PassContext<DIM, double>&, bool, const DensityDiffusion*);    \
+    template std::size_t runContinuityAndMomentumOverCells<DIM, double>(                                               \
+        const ContinuityDensity&, const Momentum&, const PassContext<DIM, double>&,                                    \
+        const SortedCellSearch<DIM, double>&, std::vector<std::size_t>*, const DensityDiffusion*)
 SPH_CM_INSTANTIATE(1);
 SPH_CM_INSTANTIATE(2);
 SPH_CM_INSTANTIATE(3);

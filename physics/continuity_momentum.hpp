@@ -14,13 +14,14 @@
 ///   512-bit register (8 doubles or 16 floats), the neighbours' fields gathered, and each lane sums its own share of
 ///   the row; the lanes are added in lane order at the end of the row. Per pair it saves what the generic path
 ///   spends on divisions: (1/r) dW/dr in closed form (no dW/dr / r), 1/h and sigma/h^d once per row when all h are
-///   equal (for the splines one division by q in the outer piece), the pressure factor p/rho^2 in one array (1/rho only for the average form). The sums run in
-///   another order and a few products are rounded differently, so the two paths agree to round-off
-///   (tests/physics/continuity_momentum_test.cpp). The same source is compiled for AVX-512 and for any x86-64 (chosen
-///   at run time); without FMA contraction both give the same bits, and the rows do not depend on the thread count.
-///   In double on AVX-512 the neighbours' x, v, rho and c come from one packed array of 64 bytes per particle (filled
-///   before the walk): eight aligned loads and an 8 x 8 transpose instead of eight gathers (the same values, so the
-///   same bits); the remaining per-neighbour values (p/rho^2, and h or m where they vary) by scalar loads.
+///   equal (for the splines one division by q in the outer piece), the pressure factor p/rho^2 in one array (1/rho only
+///   for the average form). The sums run in another order and a few products are rounded differently, so the two paths
+///   agree to round-off (tests/physics/continuity_momentum_test.cpp). The same source is compiled for AVX-512 and for
+///   any x86-64 (chosen at run time); without FMA contraction both give the same bits, and the rows do not depend on
+///   the thread count. In double on AVX-512 the neighbours' x, v, rho and c come from one packed array of 64 bytes per
+///   particle (filled before the walk): eight aligned loads and an 8 x 8 transpose instead of eight gathers (the same
+///   values, so the same bits); the remaining per-neighbour values (p/rho^2, and h or m where they vary) by scalar
+///   loads.
 /// Both compute only the moving particles' rows (PassContext::movingCount, Rows::Moving): the density rate and the
 /// acceleration of a fixed wall particle are never integrated (its row is left as it was; the walls stay neighbours).
 #include <array>
@@ -31,9 +32,9 @@
 #include "physics/density.hpp"
 #include "physics/density_diffusion.hpp"
 #include "physics/hydrostatic_offset.hpp"
-#include "physics/real_power.hpp"
 #include "physics/momentum.hpp"
 #include "physics/pass_context.hpp"
+#include "physics/real_power.hpp"
 #include "search/sorted_cells.hpp"
 
 namespace sph {
@@ -42,8 +43,8 @@ namespace sph {
 template <int Dim, class Real>
 struct ContinuityMomentumArgs {
     std::array<const Real*, Dim> x, v;
-    const Real *h, *m, *rho, *c;    // c is read only with artificial viscosity
-    const Real* q;                  // pressure factor: p / rho^2 (symmetric form) or p (average form)
+    const Real *h, *m, *rho, *c; // c is read only with artificial viscosity
+    const Real* q;               // pressure factor: p / rho^2 (symmetric form) or p (average form)
     // The neighbours' x, v, rho, c packed per particle (8 Reals, 64 bytes in double, 32 in float: x[0..Dim),
     // v[0..Dim), rho, c), for the AVX-512 kernels: aligned loads and a transpose replace 2 Dim + 2 gathers (nullptr:
     // the gathers). The engine fills it in double (fastArgs); the float benchmark walk fills its own.
@@ -79,7 +80,8 @@ using ContinuityMomentumRow = void (*)(const ContinuityMomentumArgs<Dim, Real>&,
                                        const std::uint32_t* idx, std::size_t count);
 
 /// @brief The fast row kernel for kernel type k (nullptr for the Gaussian, the one kernel without a closed-form
-/// (1/r) dW/dr of polynomials), for the best ISA the CPU has (AVX-512 or portable; the environment variable SPH_PAIR_ISA = portable forces the portable one).
+/// (1/r) dW/dr of polynomials), for the best ISA the CPU has (AVX-512 or portable; the environment variable
+/// SPH_PAIR_ISA = portable forces the portable one).
 template <int Dim, class Real>
 ContinuityMomentumRow<Dim, Real> continuityMomentumRow(KernelType k, const ContinuityMomentumArgs<Dim, Real>& a);
 
@@ -106,10 +108,9 @@ void runContinuityAndMomentum(const ContinuityDensity& c, const Momentum& m, con
 /// entries, 8 bytes per particle, the walls' rows empty), so row lengths can still be checked.
 /// @throws InvalidArgument unless fastContinuityMomentum() holds
 template <int Dim, class Real>
-std::size_t runContinuityAndMomentumOverCells(const ContinuityDensity& c, const Momentum& m,
-                                              const PassContext<Dim, Real>& ctx,
-                                              const SortedCellSearch<Dim, Real>& search,
-                                              std::vector<std::size_t>* rowOffsets = nullptr,
-                                              const DensityDiffusion* dd = nullptr);
+std::size_t
+runContinuityAndMomentumOverCells(const ContinuityDensity& c, const Momentum& m, const PassContext<Dim, Real>& ctx,
+                                  const SortedCellSearch<Dim, Real>& search,
+                                  std::vector<std::size_t>* rowOffsets = nullptr, const DensityDiffusion* dd = nullptr);
 
 } // namespace sph

@@ -96,11 +96,11 @@ inline Vec<Real> gradFactor(Vec<Real> q, Vec<Real> normOverH2) {
         } else {
             static_assert(std::is_same_v<K, WendlandC6<Dim>>, "gradFactor: no closed form for this kernel");
             if constexpr (Dim == 1)
-                return normOverH2 * (V(Real(-1.5)) * (u2 * u2 * u2) *
-                                     (V(Real(3)) + t * (V(Real(18)) + V(Real(35)) * t)));
+                return normOverH2 *
+                       (V(Real(-1.5)) * (u2 * u2 * u2) * (V(Real(3)) + t * (V(Real(18)) + V(Real(35)) * t)));
             else
-                return normOverH2 * (V(Real(-5.5)) * (u2 * u2 * u2 * u) *
-                                     (V(Real(1)) + t * (V(Real(7)) + V(Real(16)) * t)));
+                return normOverH2 *
+                       (V(Real(-5.5)) * (u2 * u2 * u2 * u) * (V(Real(1)) + t * (V(Real(7)) + V(Real(16)) * t)));
         }
     }
 }
@@ -276,8 +276,8 @@ void continuityMomentumRowT(const ContinuityMomentumArgs<Dim, Real>& a, std::siz
 
 template <class K, int Dim, class Real, int... Keys>
 constexpr std::array<ContinuityMomentumRow<Dim, Real>, sizeof...(Keys)> rowTable(std::integer_sequence<int, Keys...>) {
-    return {&continuityMomentumRowT<K, Dim, Real, (Keys & 4) != 0, (Keys & 2) != 0, (Keys & 1) != 0,
-                                    (Keys & 8) != 0>...};
+    return {
+        &continuityMomentumRowT<K, Dim, Real, (Keys & 4) != 0, (Keys & 2) != 0, (Keys & 1) != 0, (Keys & 8) != 0>...};
 }
 
 /// The instantiation for what is fixed during a call: artificial viscosity, one h, a periodic axis, diffusion.

@@ -51,9 +51,7 @@ void DensityDiffusion::run(const PassContext<Dim, Real>& ctx) const {
             Real sum;
             Real uPerGdx; // u = uPerGdx g . dx (hydrostatic_offset.hpp): rho0 / (B (rho_i / rho0)^gamma), once per row
         };
-        Acc begin(std::size_t i) const {
-            return {Real(0), hydrostatic ? rho0OverB / power(rho[i] / rho0) : Real(0)};
-        }
+        Acc begin(std::size_t i) const { return {Real(0), hydrostatic ? rho0OverB / power(rho[i] / rho0) : Real(0)}; }
         void pair(std::size_t i, std::size_t j, const PairGeometry<Dim, Real>& geo, Acc& acc) const {
             if (j >= fluid || geo.r2 <= 0) return;
             Real drho = rho[j] - rho[i];

@@ -75,8 +75,8 @@ void ElasticStress::run(const PassContext<Dim, Real>& ctx) const {
                     dS[a * Dim + b][i] = rate;
                 }
         }
-    } body{cp.data(field::mass), cp.data(field::density), cp.vector(field::velocity), {}, {}, {}, Real(shearModulus),
-           correctedGradient};
+    } body{cp.data(field::mass), cp.data(field::density), cp.vector(field::velocity), {}, {}, {},
+           Real(shearModulus),   correctedGradient};
     for (int k = 0; k < T; ++k) {
         body.S[k] = cp.data(field::deviatoric_stress, k);
         body.dS[k] = p.data(field::deviatoric_stress_rate, k);

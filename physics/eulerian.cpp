@@ -42,10 +42,10 @@ struct AdvectionBody {
     std::array<const Real*, Dim> v;
     std::array<Real*, Dim> acc;
     int scalars;
-    std::array<const Real*, kMaxScalars> f;    // the advected scalars
-    std::array<Real*, kMaxScalars> rate;       // and their rates
+    std::array<const Real*, kMaxScalars> f; // the advected scalars
+    std::array<Real*, kMaxScalars> rate;    // and their rates
     Real* massRate;
-    std::array<const Real*, Dim * Dim> L{};    // the correction, when used
+    std::array<const Real*, Dim * Dim> L{}; // the correction, when used
     bool corrected;
 
     Acc begin(std::size_t) const { return Acc{}; }
@@ -91,8 +91,15 @@ template <int Dim, class Real>
 void EulerianAdvection::run(const PassContext<Dim, Real>& ctx) const {
     auto& p = ctx.particles;
     const auto& cp = std::as_const(p);
-    AdvectionBody<Dim, Real> body{cp.data(field::mass), cp.data(field::density), cp.vector(field::velocity),
-                                  p.vector(field::acceleration), 0, {}, {}, p.data(kMassRate), {},
+    AdvectionBody<Dim, Real> body{cp.data(field::mass),
+                                  cp.data(field::density),
+                                  cp.vector(field::velocity),
+                                  p.vector(field::acceleration),
+                                  0,
+                                  {},
+                                  {},
+                                  p.data(kMassRate),
+                                  {},
                                   correctedGradient};
     auto add = [&](std::string_view value, std::string_view rate) {
         body.f[static_cast<std::size_t>(body.scalars)] = cp.data(value);

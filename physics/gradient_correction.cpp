@@ -80,8 +80,8 @@ void GradientCorrection::run(const PassContext<Dim, Real>& ctx) const {
         if (rcond[i] > kMinRcond) continue;
         const auto row = ctx.neighbours.offsets[i + 1] - ctx.neighbours.offsets[i];
         throw InvalidState("gradient_correction: particle id " + std::to_string(p.ids()[i]) + " has " +
-                           std::to_string(row) + " neighbours that do not span " + std::to_string(Dim) +
-                           "-D space (" + (body.cspm ? "a diagonal term of B is " : "reciprocal condition number ") +
+                           std::to_string(row) + " neighbours that do not span " + std::to_string(Dim) + "-D space (" +
+                           (body.cspm ? "a diagonal term of B is " : "reciprocal condition number ") +
                            std::to_string(rcond[i]) +
                            "): its corrected gradient is undefined; raise the smoothing length or use form = \"cspm\"");
     }

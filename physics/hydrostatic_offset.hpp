@@ -19,7 +19,7 @@ namespace sph {
 struct HydrostaticOffset {
     static constexpr int kTerms = 12;
     static constexpr double kMaxU = 0.05;
-    double a = 1.0 / 7;                  ///< the exponent 1/gamma
+    double a = 1.0 / 7;                 ///< the exponent 1/gamma
     std::array<double, kTerms> coeff{}; ///< coeff[k-1] = binom(a, k) (-1)^k
 
     explicit HydrostaticOffset(double exponent = 1.0 / 7) : a(exponent) {

@@ -35,7 +35,8 @@ void MirrorGhosts<Dim, Real>::validate(const MirrorWalls& walls, const Box<Dim, 
         if (!std::isfinite(w.position))
             throw InvalidArgument("mirror walls: wall " + std::to_string(k) + " has a non-finite position");
         if (box.periodic[w.axis])
-            throw InvalidArgument(describe(w) + " lies across a periodic axis of the domain: a wall closes the axis, "
+            throw InvalidArgument(describe(w) +
+                                  " lies across a periodic axis of the domain: a wall closes the axis, "
                                   "so leave out its faces (container walls) or make the axis non-periodic");
         for (std::size_t q = 0; q < k; ++q)
             if (walls.planes[q].axis == w.axis && walls.planes[q].lowSide == w.lowSide)
@@ -65,7 +66,8 @@ void MirrorGhosts<Dim, Real>::select(const MirrorWalls& walls, const Particles<D
     plane_.clear();
     const auto x = p.positions();
     for (std::size_t i = 0; i < fluid; ++i) {
-        // Per axis the nearer wall within reach (a particle past a wall, which the wall guard puts back, counts as on it).
+        // Per axis the nearer wall within reach (a particle past a wall, which the wall guard puts back, counts as on
+        // it).
         std::array<std::int8_t, Dim> near;
         near.fill(-1);
         Real nearest[Dim];
@@ -75,8 +77,10 @@ void MirrorGhosts<Dim, Real>::select(const MirrorWalls& walls, const Particles<D
             const Real s = w.lowSide ? x[w.axis][i] - Real(w.position) : Real(w.position) - x[w.axis][i];
             const Real dist = s > 0 ? s : Real(0);
             if (!(dist < reach)) continue;
-            if (near[w.axis] < 0) ++axes;
-            else if (!(dist < nearest[w.axis])) continue;
+            if (near[w.axis] < 0)
+                ++axes;
+            else if (!(dist < nearest[w.axis]))
+                continue;
             near[w.axis] = static_cast<std::int8_t>(k);
             nearest[w.axis] = dist;
         }
@@ -115,7 +119,8 @@ void MirrorGhosts<Dim, Real>::append(const MirrorWalls& walls, Particles<Dim, Re
                 const Real v = a[parent[g]];
                 Real out = v;
                 if (name == field::position) {
-                    if (image[g][c] >= 0) out = Real(2 * walls.planes[static_cast<std::size_t>(image[g][c])].position) - v;
+                    if (image[g][c] >= 0)
+                        out = Real(2 * walls.planes[static_cast<std::size_t>(image[g][c])].position) - v;
                 } else if (name == field::velocity) {
                     // Each wall in turn: no-slip reverses the whole velocity, free-slip its normal component.
                     for (int d = 0; d < Dim; ++d)

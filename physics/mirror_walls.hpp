@@ -65,8 +65,8 @@ public:
     void select(const MirrorWalls& walls, const Particles<Dim, Real>& p, std::size_t fluid, Real reach);
     std::size_t count() const { return parent_.size(); }
 
-    /// @brief Resizes the store to first + count() and writes the ghosts at [first, first + count()) from their parents:
-    /// positions mirrored, velocities by the walls' slip, other vectors and tensors reflected, scalars copied.
+    /// @brief Resizes the store to first + count() and writes the ghosts at [first, first + count()) from their
+    /// parents: positions mirrored, velocities by the walls' slip, other vectors and tensors reflected, scalars copied.
     void append(const MirrorWalls& walls, Particles<Dim, Real>& p, std::size_t first) const;
 
 private:

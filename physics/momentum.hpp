@@ -36,8 +36,9 @@ struct Momentum {
     std::array<double, 3> bodyForce{0, 0, 0};               ///< acceleration g (first Dim components used)
     ViscousForm viscousForm = ViscousForm::StrainRate;      ///< how the viscous term is discretised
     /// Morris's guard: x.grad W / (r^2 + (eta h)^2). Morris et al. (1997) took eta = 0.1; on a lattice it weakens the
-    /// viscosity by 0.8 % at h = 1.5 dx (0.6 % at h = dx) with the quintic spline, whatever the resolution. 0: exact on quadratic velocity
-    /// fields to the lattice's own moment error (1.6e-4), with a coincident pair (r = 0) contributing nothing.
+    /// viscosity by 0.8 % at h = 1.5 dx (0.6 % at h = dx) with the quintic spline, whatever the resolution. 0: exact on
+    /// quadratic velocity fields to the lattice's own moment error (1.6e-4), with a coincident pair (r = 0)
+    /// contributing nothing.
     double viscousEta = 0.1;
     /// Use (L_i + L_j)/2 grad_i W_ij, L from the gradient_correction pass (still antisymmetric: momentum conserved).
     bool correctedGradient = false;

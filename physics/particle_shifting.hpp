@@ -13,12 +13,11 @@
 /// needs no correction).
 ///
 /// Free surfaces (`freeSurface`): at a free surface the concentration gradient would push particles outwards and
-/// diffuse the surface. With the option on, a particle whose divergence of position div r = -sum_j V_j x_ij . grad_i W_ij
-/// (dim in the bulk, about half that at a surface) is below `surfaceThreshold` (default dim - 0.5: Lind et al. 2012
-/// use 1.5 in 2-D) is a surface particle: its shift keeps only the part tangent to the surface,
-/// du <- (I - n n) du, n = -grad C / |grad C| the outward normal of the concentration C = sum_j V_j W_ij (Lind et al.
-/// 2012; Sun et al. 2017 sec. 3.2). Only the fluid rows move; fixed wall particles count as neighbours (a wall is not
-/// a free surface).
+/// diffuse the surface. With the option on, a particle whose divergence of position div r = -sum_j V_j x_ij . grad_i
+/// W_ij (dim in the bulk, about half that at a surface) is below `surfaceThreshold` (default dim - 0.5: Lind et al.
+/// 2012 use 1.5 in 2-D) is a surface particle: its shift keeps only the part tangent to the surface, du <- (I - n n)
+/// du, n = -grad C / |grad C| the outward normal of the concentration C = sum_j V_j W_ij (Lind et al. 2012; Sun et al.
+/// 2017 sec. 3.2). Only the fluid rows move; fixed wall particles count as neighbours (a wall is not a free surface).
 #include <string>
 #include <vector>
 
@@ -28,10 +27,10 @@ namespace sph {
 
 struct ParticleShifting {
     static constexpr std::string_view name = "particle_shifting";
-    double coefficient = 4.0; ///< C (Sun et al. 2017: 4)
-    double speed = 0;         ///< U, the reference (largest) flow speed, > 0
-    double spacing = 0;       ///< dp, the initial particle spacing, > 0 (the anti-clumping term's W(dp))
-    bool freeSurface = false; ///< shift surface particles only along the surface
+    double coefficient = 4.0;    ///< C (Sun et al. 2017: 4)
+    double speed = 0;            ///< U, the reference (largest) flow speed, > 0
+    double spacing = 0;          ///< dp, the initial particle spacing, > 0 (the anti-clumping term's W(dp))
+    bool freeSurface = false;    ///< shift surface particles only along the surface
     double surfaceThreshold = 0; ///< div r below which a particle is at the surface; 0: dim - 0.5
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;

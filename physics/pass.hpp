@@ -13,8 +13,8 @@
 #include "physics/edac.hpp"
 #include "physics/elastic_stress.hpp"
 #include "physics/energy.hpp"
-#include "physics/eulerian.hpp"
 #include "physics/equation_of_state.hpp"
+#include "physics/eulerian.hpp"
 #include "physics/gas_force.hpp"
 #include "physics/godunov_force.hpp"
 #include "physics/gradh_density.hpp"
@@ -26,19 +26,19 @@
 #include "physics/smoothed_pressure.hpp"
 #include "physics/smoothing_length.hpp"
 #include "physics/strain_rate.hpp"
-#include "physics/transport_velocity.hpp"
 #include "physics/stress_momentum.hpp"
+#include "physics/transport_velocity.hpp"
 #include "physics/viscosity_switch.hpp"
 #include "physics/wall_pressure.hpp"
 #include "physics/xsph.hpp"
 
 namespace sph {
 
-using Pass = std::variant<SummationDensity, NormalisedDensity, ContinuityDensity, ReconstructedDensity,
-                          EquationOfState, GradientCorrection, StrainRate, Momentum, Energy, SmoothingLengthUpdate,
-                          ElasticStress, StressMomentum, Xsph, ParticleShifting, GradhDensity, GasForce,
-                          ViscositySwitch, WallPressure, DensityDiffusion, RepulsiveWall, SmoothedPressure,
-                          TransportVelocity, Edac, GodunovForce, EulerianAdvection>;
+using Pass =
+    std::variant<SummationDensity, NormalisedDensity, ContinuityDensity, ReconstructedDensity, EquationOfState,
+                 GradientCorrection, StrainRate, Momentum, Energy, SmoothingLengthUpdate, ElasticStress, StressMomentum,
+                 Xsph, ParticleShifting, GradhDensity, GasForce, ViscositySwitch, WallPressure, DensityDiffusion,
+                 RepulsiveWall, SmoothedPressure, TransportVelocity, Edac, GodunovForce, EulerianAdvection>;
 
 inline std::string_view passName(const Pass& pass) {
     return std::visit([](const auto& p) { return std::decay_t<decltype(p)>::name; }, pass);

@@ -15,13 +15,14 @@ struct RepulsiveWall::Grid {
     double cell = 1;
     std::array<double, 3> origin{0, 0, 0};
     std::array<std::int64_t, 3> extent{1, 1, 1};
-    std::vector<std::int64_t> keys;              // sorted, one per point
-    std::vector<std::array<double, 3>> sorted;   // the points (with periodic images) in key order
+    std::vector<std::int64_t> keys;            // sorted, one per point
+    std::vector<std::array<double, 3>> sorted; // the points (with periodic images) in key order
 
     std::array<std::int64_t, 3> cellOf(const double* x, int dim) const {
         std::array<std::int64_t, 3> c{0, 0, 0};
         for (int d = 0; d < dim; ++d)
-            c[static_cast<std::size_t>(d)] = static_cast<std::int64_t>(std::floor((x[d] - origin[static_cast<std::size_t>(d)]) / cell));
+            c[static_cast<std::size_t>(d)] =
+                static_cast<std::int64_t>(std::floor((x[d] - origin[static_cast<std::size_t>(d)]) / cell));
         return c;
     }
     std::int64_t key(const std::array<std::int64_t, 3>& c) const {
@@ -65,8 +66,10 @@ void RepulsiveWall::run(const PassContext<Dim, Real>& ctx) const {
             for (std::size_t k = 0; k < count; ++k) {
                 auto q = all[k];
                 const auto dd = static_cast<std::size_t>(d);
-                if (q[dd] - lo < range) q[dd] += period, all.push_back(q);
-                else if (hi - q[dd] < range) q[dd] -= period, all.push_back(q);
+                if (q[dd] - lo < range)
+                    q[dd] += period, all.push_back(q);
+                else if (hi - q[dd] < range)
+                    q[dd] -= period, all.push_back(q);
             }
         }
         std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0};

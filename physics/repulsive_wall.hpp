@@ -18,9 +18,9 @@ namespace sph {
 
 struct RepulsiveWall {
     static constexpr std::string_view name = "repulsive_wall";
-    double strength = 1;  ///< D, a squared speed
-    double range = 0;     ///< r0: the wall acts within it (the initial particle spacing, usually)
-    int n1 = 12, n2 = 4;  ///< the exponents, n1 > n2
+    double strength = 1; ///< D, a squared speed
+    double range = 0;    ///< r0: the wall acts within it (the initial particle spacing, usually)
+    int n1 = 12, n2 = 4; ///< the exponents, n1 > n2
     /// The wall points (first Dim coordinates used). Shared, so copies of the pass share one search grid.
     std::shared_ptr<const std::vector<std::array<double, 3>>> points;
 

@@ -60,8 +60,8 @@ template <int Dim, class Real>
 void StrainRate::run(const PassContext<Dim, Real>& ctx) const {
     auto& p = ctx.particles;
     if (correctedGradient) {
-        CorrectedStrainRateBody<Dim, Real> body{p.data(field::mass), p.data(field::density),
-                                                std::as_const(p).vector(field::velocity), {}, {}};
+        CorrectedStrainRateBody<Dim, Real> body{
+            p.data(field::mass), p.data(field::density), std::as_const(p).vector(field::velocity), {}, {}};
         for (int k = 0; k < Dim * Dim; ++k) {
             body.L[k] = std::as_const(p).data(field::gradient_correction, k);
             body.eps[k] = p.data(field::strain_rate, k);

@@ -75,7 +75,8 @@ struct StressFactors {
             Eigen::Matrix<double, Dim, 1> rp;
             for (int d = 0; d < Dim; ++d)
                 rp(d) = es.eigenvalues()(d) > 0 ? -eps * es.eigenvalues()(d) * inv2 : 0.0;
-            const Eigen::Matrix<double, Dim, Dim> R = es.eigenvectors() * rp.asDiagonal() * es.eigenvectors().transpose();
+            const Eigen::Matrix<double, Dim, Dim> R =
+                es.eigenvectors() * rp.asDiagonal() * es.eigenvectors().transpose();
             for (int a = 0; a < Dim; ++a)
                 for (int b = 0; b < Dim; ++b)
                     r[a * Dim + b][i] = Real(R(a, b));

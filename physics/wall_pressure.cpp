@@ -18,13 +18,11 @@ std::string WallPressure::describe() const {
 }
 
 std::vector<FieldUse> WallPressure::fields() const {
-    std::vector<FieldUse> f = {{field::smoothing_length, FieldKind::Scalar, false},
-                               {field::density, FieldKind::Scalar, false},
-                               {field::pressure, FieldKind::Scalar, false},
-                               {field::velocity, FieldKind::Vector, false},
-                               {field::density, FieldKind::Scalar, true},
-                               {field::pressure, FieldKind::Scalar, true},
-                               {field::sound_speed, FieldKind::Scalar, true}};
+    std::vector<FieldUse> f = {
+        {field::smoothing_length, FieldKind::Scalar, false}, {field::density, FieldKind::Scalar, false},
+        {field::pressure, FieldKind::Scalar, false},         {field::velocity, FieldKind::Vector, false},
+        {field::density, FieldKind::Scalar, true},           {field::pressure, FieldKind::Scalar, true},
+        {field::sound_speed, FieldKind::Scalar, true}};
     if (viscous) f.push_back({field::viscous_velocity, FieldKind::Vector, true});
     return f;
 }

@@ -12,15 +12,15 @@
 /// - no-slip:   2 u_w - v~_w,  v~_w = sum_f v_f W_wf / sum_f W_wf  (the fluid velocity mirrored through the wall's
 ///              u_w: the relative velocity vanishes on the wall surface, Adami eq. 23);
 /// - free-slip: v~_w (the wall moves with the fluid beside it: no shear stress from it).
-/// A wall particle without fluid neighbours gets p_w = 0, rho_w = rho0 and the viscous velocity u_w. The walls are fixed (a_w = 0).
-/// A wall pushes but does not pull unless `tension` is on: p_w is raised to at least 0 and to at least -p_f of every
-/// fluid neighbour, so no pair's pressure term p_f/rho_f^2 + p_w/rho_w^2 is negative. (Above a free surface the
-/// hydrostatic term extrapolates a suction that holds the fluid to the wall and drives a circulation along it; a thin
-/// film under tension would stick to the wall and be drawn into it.) A fluid at rest has p_f >= 0: unchanged. The
-/// equation of state must be Tait (with `tension`, a tension beyond -0.99 B, where rho_w would vanish, is held there);
-/// with EDAC in place of an equation of state the scene gives it the linear law of EDAC's c0 (gamma = 1, rho0 the fluid's).
-/// Run it after the equation of state and before the momentum pass. The fluid's own pressure, density and velocity are
-/// untouched, so the pass cannot change a flow far from walls.
+/// A wall particle without fluid neighbours gets p_w = 0, rho_w = rho0 and the viscous velocity u_w. The walls are
+/// fixed (a_w = 0). A wall pushes but does not pull unless `tension` is on: p_w is raised to at least 0 and to at least
+/// -p_f of every fluid neighbour, so no pair's pressure term p_f/rho_f^2 + p_w/rho_w^2 is negative. (Above a free
+/// surface the hydrostatic term extrapolates a suction that holds the fluid to the wall and drives a circulation along
+/// it; a thin film under tension would stick to the wall and be drawn into it.) A fluid at rest has p_f >= 0:
+/// unchanged. The equation of state must be Tait (with `tension`, a tension beyond -0.99 B, where rho_w would vanish,
+/// is held there); with EDAC in place of an equation of state the scene gives it the linear law of EDAC's c0 (gamma =
+/// 1, rho0 the fluid's). Run it after the equation of state and before the momentum pass. The fluid's own pressure,
+/// density and velocity are untouched, so the pass cannot change a flow far from walls.
 #include <array>
 #include <string>
 #include <vector>
@@ -36,7 +36,8 @@ struct WallPressure {
     static constexpr std::string_view name = "wall_pressure";
     WallSlip slip = WallSlip::NoSlip;
     bool tension = false; ///< allow p_w < 0 (else clamped to 0)
-    bool viscous = false; ///< write `viscous_velocity` (the simulation sets it when a momentum pass has a Morris viscosity)
+    bool viscous =
+        false; ///< write `viscous_velocity` (the simulation sets it when a momentum pass has a Morris viscosity)
     std::array<double, 3> gravity{0, 0, 0}; ///< the body force g of the momentum pass (first Dim components used)
     EquationOfState eos{EosType::Tait, 7.0, 1000.0, 10.0}; ///< inverted for the wall density (tait)
 

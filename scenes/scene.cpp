@@ -245,8 +245,8 @@ std::vector<std::string_view> passKeys(const toml::table& t);
 std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
     switch (kind) {
     case Kind::Root:
-        return {"scene",  "kernel", "search",    "domain", "integrator",  "time_step",  "relaxation",
-                "health", "output", "particles", "passes", "verification"};
+        return {"scene",      "kernel", "search", "domain",    "integrator", "time_step",
+                "relaxation", "health", "output", "particles", "passes",     "verification"};
     case Kind::Scene:
         return {"name", "description", "dimension", "end_time", "max_steps"};
     case Kind::Kernel:
@@ -270,9 +270,9 @@ std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
             keys.insert(keys.end(), {"spacing", "layers", "walls", "face_velocity", "slip"});
         else
             keys.insert(keys.end(), {"boxes", "spacing", "offset", "jitter", "seed", "hydrostatic", "relax"});
-        keys.insert(keys.end(), {"density", "mass", "velocity", "velocity_perturbation", "velocity_field",
-                                 "internal_energy", "pressure", "energy_deposit", "smoothing_length",
-                                 "smoothing_length_factor", "boundary"});
+        keys.insert(keys.end(),
+                    {"density", "mass", "velocity", "velocity_perturbation", "velocity_field", "internal_energy",
+                     "pressure", "energy_deposit", "smoothing_length", "smoothing_length_factor", "boundary"});
         return keys;
     }
     case Kind::VelocityPerturbation:
@@ -555,7 +555,7 @@ struct Container {
 };
 
 struct Block {
-    std::string path; // "particles[k]"
+    std::string path;                 // "particles[k]"
     const toml::node* node = nullptr; // its table (in the Scene's table), for file:line in later messages
     bool random = false;
     bool boundary = false; // fixed boundary particles in the store (SimulationSetup::boundaryCount)
@@ -601,11 +601,11 @@ struct Spec {
     std::vector<Pass> passes;
     std::optional<double> idealGamma; // gamma of the first ideal-gas equation_of_state pass
     std::optional<EquationOfState> firstEos;
-    std::vector<std::size_t> autoC0;   // equation_of_state passes with c0 = "auto"
+    std::vector<std::size_t> autoC0;        // equation_of_state passes with c0 = "auto"
     std::array<double, 3> gravity{0, 0, 0}; // body_force of the first momentum pass
     bool failOnWallCrossing = false;
     bool gravitySet = false;
-    bool anyEnergy = false;           // a block sets internal_energy or pressure
+    bool anyEnergy = false; // a block sets internal_energy or pressure
     std::vector<Block> blocks;
 };
 
@@ -1185,8 +1185,9 @@ struct PassSchema<RepulsiveWall> { // the points (and the default range) come fr
         p.range = r.number("range", 0.0);
         if (r.has("range")) positive(r, "range", p.range);
         if (const auto e = r.optNumbers("exponents", 2, "n1 and n2")) {
-            r.check("exponents", (*e)[0] == std::floor((*e)[0]) && (*e)[1] == std::floor((*e)[1]) && (*e)[1] > 0 &&
-                                     (*e)[0] > (*e)[1] && (*e)[0] <= 64,
+            r.check("exponents",
+                    (*e)[0] == std::floor((*e)[0]) && (*e)[1] == std::floor((*e)[1]) && (*e)[1] > 0 &&
+                        (*e)[0] > (*e)[1] && (*e)[0] <= 64,
                     "must be two whole numbers n1 > n2 > 0 (Monaghan: [12, 4])");
             p.n1 = static_cast<int>((*e)[0]);
             p.n2 = static_cast<int>((*e)[1]);
@@ -1320,7 +1321,8 @@ void parsePasses(const toml::table& root, Spec& s) {
     for (std::size_t k = 0; k < a.size(); ++k)
         s.passes.push_back(parsePass(*a[k].as_table(), joinIndex("passes", k), s));
     // The momentum of a solid includes the deviatoric stress that an elastic_stress pass advances.
-    const bool elastic = std::ranges::any_of(s.passes, [](const Pass& p) { return std::holds_alternative<ElasticStress>(p); });
+    const bool elastic =
+        std::ranges::any_of(s.passes, [](const Pass& p) { return std::holds_alternative<ElasticStress>(p); });
     for (auto& p : s.passes)
         if (auto* m = std::get_if<StressMomentum>(&p)) m->deviatoric = elastic;
 }
@@ -1381,8 +1383,8 @@ std::vector<bool> containerWalls(const Reader& r, const Spec& s) {
         for (const auto& f : *w) {
             const auto it = std::ranges::find(allowedFaces, f);
             if (it == allowedFaces.end())
-                r.fail("walls", "'" + f + "' is not a face; allowed: " + joinNames(allowedFaces) +
-                                    suggestion(f, allowedFaces));
+                r.fail("walls",
+                       "'" + f + "' is not a face; allowed: " + joinNames(allowedFaces) + suggestion(f, allowedFaces));
             walled[static_cast<std::size_t>(it - allowedFaces.begin())] = true;
         }
     }
@@ -1405,8 +1407,9 @@ Block parseMirrorContainer(const Reader& r, Block b, const Spec& s) {
     c.walled = containerWalls(r, s);
     for (std::size_t d = 0; d < dim; ++d)
         if (d < s.periodic.size() && s.periodic[d] && (c.walled[2 * d] || c.walled[2 * d + 1]))
-            r.fail("walls", "axis " + std::to_string(d) + " is periodic ([domain] periodic): a mirror wall would close "
-                            "it; list only the faces of the other axes (e.g. walls = [\"y_lo\", \"y_hi\"])");
+            r.fail("walls", "axis " + std::to_string(d) +
+                                " is periodic ([domain] periodic): a mirror wall would close "
+                                "it; list only the faces of the other axes (e.g. walls = [\"y_lo\", \"y_hi\"])");
     r.check("walls", std::ranges::find(c.walled, true) != c.walled.end(), "lists no face: no mirror wall");
     constexpr std::string_view slips[] = {"no_slip", "free_slip"};
     b.mirrorSlip = r.choice("slip", slips, "no_slip") == 0 ? WallSlip::NoSlip : WallSlip::FreeSlip;
@@ -1485,8 +1488,10 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
             for (std::size_t d = 0; d < dim; ++d) {
                 const double n = (c.hi[d] - c.lo[d]) / b.spacing;
                 r.check("spacing", std::abs(n - std::round(n)) <= 1e-6 * std::max(1.0, n),
-                        "must divide the container's inside into whole cells (axis " + std::to_string(d) + ": (hi - lo) / "
-                        "spacing = " + formatNumber(n) + "), so the fluid lattice and the walls line up");
+                        "must divide the container's inside into whole cells (axis " + std::to_string(d) +
+                            ": (hi - lo) / "
+                            "spacing = " +
+                            formatNumber(n) + "), so the fluid lattice and the walls line up");
             }
             c.walled = containerWalls(r, s);
             b.container = c;
@@ -1547,7 +1552,9 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
     if (const toml::node* kind = r.find("boundary"); kind && kind->as_boolean()) {
         b.wall = kind->as_boolean()->get() ? BoundaryKind::Dynamic : BoundaryKind::None;
     } else if (kind) {
-        if (!kind->as_string()) r.fail("boundary", "expected true, false or one of " + joinNames({"dynamic", "dummy", "repulsive", "mirror"}));
+        if (!kind->as_string())
+            r.fail("boundary",
+                   "expected true, false or one of " + joinNames({"dynamic", "dummy", "repulsive", "mirror"}));
         b.wall = static_cast<BoundaryKind>(r.choice("boundary", kBoundaryKinds, "none"));
         r.check("boundary", b.wall != BoundaryKind::Mirror,
                 "mirror walls are the faces of a container: use generator = \"container\" (lo, hi: its inside)");
@@ -1555,7 +1562,8 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
         b.wall = BoundaryKind::Dummy;
     }
     if (b.container)
-        r.check("boundary", b.wall != BoundaryKind::None, "a container is made of wall particles: dynamic, dummy or repulsive (or mirror: ghost particles)");
+        r.check("boundary", b.wall != BoundaryKind::None,
+                "a container is made of wall particles: dynamic, dummy or repulsive (or mirror: ghost particles)");
     r.check("slip", !r.has("slip"), "is for boundary = \"mirror\" (dummy walls take slip from the wall_pressure pass)");
     b.boundary = b.wall == BoundaryKind::Dynamic || b.wall == BoundaryKind::Dummy;
     b.relax = r.optBoolean("relax").value_or(false);
@@ -1565,8 +1573,9 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
     if (b.hydrostatic) {
         r.check("hydrostatic", !b.boundary && b.wall == BoundaryKind::None, "is for fluid blocks, not walls");
         if (!s.firstEos || s.firstEos->type != EosType::Tait)
-            r.fail("hydrostatic", "the hydrostatic density inverts the Tait equation: put an equation_of_state pass with "
-                                  "eos = \"tait\" among the passes");
+            r.fail("hydrostatic",
+                   "the hydrostatic density inverts the Tait equation: put an equation_of_state pass with "
+                   "eos = \"tait\" among the passes");
     }
     b.density = r.requiredNumber("density", "the initial density");
     positive(r, "density", b.density);
@@ -1730,8 +1739,12 @@ void parseVerification(const toml::table& root, Spec& s) {
 // every wall block has its pass and every wall pass its blocks.
 void completePasses(Spec& s) {
     const std::size_t dim = static_cast<std::size_t>(s.header.dimension);
-    auto has = [&](BoundaryKind k) { return std::ranges::any_of(s.blocks, [&](const Block& b) { return b.wall == k; }); };
-    auto firstBlock = [&](BoundaryKind k) { return *std::ranges::find_if(s.blocks, [&](const Block& b) { return b.wall == k; }); };
+    auto has = [&](BoundaryKind k) {
+        return std::ranges::any_of(s.blocks, [&](const Block& b) { return b.wall == k; });
+    };
+    auto firstBlock = [&](BoundaryKind k) {
+        return *std::ranges::find_if(s.blocks, [&](const Block& b) { return b.wall == k; });
+    };
     if (!s.autoC0.empty()) {
         double g = 0;
         for (std::size_t d = 0; d < dim; ++d)
@@ -1756,9 +1769,11 @@ void completePasses(Spec& s) {
         const double speed = std::max(std::sqrt(2 * g * height), vmax);
         for (std::size_t k : s.autoC0) {
             if (!(speed > 0))
-                throw InvalidArgument(joinIndex("passes", k) + ".c0 = \"auto\": no speed to scale it from: the fluid has "
-                                      "no height under gravity (a momentum body_force) and no initial velocity; give c0 "
-                                      "as a number (10 x the largest speed you expect)");
+                throw InvalidArgument(
+                    joinIndex("passes", k) +
+                    ".c0 = \"auto\": no speed to scale it from: the fluid has "
+                    "no height under gravity (a momentum body_force) and no initial velocity; give c0 "
+                    "as a number (10 x the largest speed you expect)");
             std::get<EquationOfState>(s.passes[k]).c0 = 10 * speed;
         }
         if (s.firstEos && std::isnan(s.firstEos->c0)) s.firstEos->c0 = 10 * speed;
@@ -1766,12 +1781,14 @@ void completePasses(Spec& s) {
     for (std::size_t k = 0; k < s.passes.size(); ++k) {
         const std::string path = joinIndex("passes", k);
         if (auto* w = std::get_if<WallPressure>(&s.passes[k])) {
-            const auto edac = std::ranges::find_if(s.passes, [](const Pass& q) { return std::holds_alternative<Edac>(q); });
+            const auto edac =
+                std::ranges::find_if(s.passes, [](const Pass& q) { return std::holds_alternative<Edac>(q); });
             if (edac != s.passes.end() && !s.firstEos) {
                 // EDAC evolves the fluid's pressure; the wall's density is that of the linear law EDAC's pressure
                 // stands for, rho_w = rho0 (1 + p_w / (rho0 c0^2)) (Ramachandran & Puri 2019, Adami et al. 2012 with
                 // gamma = 1), rho0 the fluid's density at rest.
-                const auto fluid = std::ranges::find_if(s.blocks, [](const Block& b) { return b.wall == BoundaryKind::None; });
+                const auto fluid =
+                    std::ranges::find_if(s.blocks, [](const Block& b) { return b.wall == BoundaryKind::None; });
                 w->eos = EquationOfState{EosType::Tait, 1.0, fluid != s.blocks.end() ? fluid->density : 1.0,
                                          std::get<Edac>(*edac).c0};
             } else if (!s.firstEos || s.firstEos->type != EosType::Tait) {
@@ -1799,8 +1816,9 @@ void completePasses(Spec& s) {
                                              "\"tait\" among the passes");
             dd->c0 = s.firstEos->c0, dd->rho0 = s.firstEos->rho0, dd->gamma = s.firstEos->gamma;
             dd->gravity = s.gravity;
-            const bool continuity = std::ranges::any_of(s.passes.begin(), s.passes.begin() + static_cast<std::ptrdiff_t>(k),
-                                                        [](const Pass& q) { return std::holds_alternative<ContinuityDensity>(q); });
+            const bool continuity =
+                std::ranges::any_of(s.passes.begin(), s.passes.begin() + static_cast<std::ptrdiff_t>(k),
+                                    [](const Pass& q) { return std::holds_alternative<ContinuityDensity>(q); });
             if (!continuity)
                 throw InvalidArgument(path + " (density_diffusion): it adds to the continuity equation's density_rate; "
                                              "put a continuity_density pass before it");
@@ -1821,7 +1839,9 @@ void completePasses(Spec& s) {
             if (pred(s.passes[k])) return static_cast<std::ptrdiff_t>(k);
         return std::ptrdiff_t{-1};
     };
-    const auto isMomentum = [](const Pass& q) { return std::holds_alternative<Momentum>(q) || std::holds_alternative<StressMomentum>(q); };
+    const auto isMomentum = [](const Pass& q) {
+        return std::holds_alternative<Momentum>(q) || std::holds_alternative<StressMomentum>(q);
+    };
     const std::ptrdiff_t eos = indexOf([](const Pass& q) { return std::holds_alternative<EquationOfState>(q); });
     const std::ptrdiff_t momentum = indexOf(isMomentum);
     const std::ptrdiff_t wall = indexOf([](const Pass& q) { return std::holds_alternative<WallPressure>(q); });
@@ -1839,7 +1859,8 @@ void completePasses(Spec& s) {
     if (edac >= 0 && momentum >= 0 && edac > momentum)
         throw InvalidArgument(joinIndex("passes", static_cast<std::size_t>(edac)) +
                               " (edac): the momentum pass reads its pressure and sound speed; put edac before it");
-    const std::ptrdiff_t transport = indexOf([](const Pass& q) { return std::holds_alternative<TransportVelocity>(q); });
+    const std::ptrdiff_t transport =
+        indexOf([](const Pass& q) { return std::holds_alternative<TransportVelocity>(q); });
     if (transport >= 0 && (momentum < 0 || transport < momentum))
         throw InvalidArgument(joinIndex("passes", static_cast<std::size_t>(transport)) +
                               " (transport_velocity): its extra stress adds to the acceleration that a momentum pass "
@@ -1854,9 +1875,11 @@ void completePasses(Spec& s) {
     if (eulerian >= 0) {
         const std::string at = joinIndex("passes", static_cast<std::size_t>(eulerian)) + " (eulerian)";
         if (eulerian + 1 != static_cast<std::ptrdiff_t>(s.passes.size()))
-            throw InvalidArgument(at + ": it adds the convective terms to the rates every other pass computes; make "
-                                       "it the last pass (" + joinIndex("passes", s.passes.size() - 1) + " is '" +
-                                       std::string(passName(s.passes.back())) + "')");
+            throw InvalidArgument(at +
+                                  ": it adds the convective terms to the rates every other pass computes; make "
+                                  "it the last pass (" +
+                                  joinIndex("passes", s.passes.size() - 1) + " is '" +
+                                  std::string(passName(s.passes.back())) + "')");
         if (indexOf([](const Pass& q) { return std::holds_alternative<ContinuityDensity>(q); }) < 0)
             throw InvalidArgument(at + ": the particles stay fixed, so their density must be integrated; add a "
                                        "continuity_density pass (and no summation_density, normalised_density or "
@@ -1875,16 +1898,19 @@ void completePasses(Spec& s) {
         if (!has(k)) return;
         const bool found = std::ranges::any_of(s.passes, [&](const Pass& q) { return passName(q) == pass; });
         if (!found)
-            throw InvalidArgument(firstBlock(k).path + ".boundary = \"" + std::string(kBoundaryKinds[static_cast<int>(k)]) +
-                                  "\": " + what + "; add a pass with type = \"" + std::string(pass) + "\"");
+            throw InvalidArgument(firstBlock(k).path + ".boundary = \"" +
+                                  std::string(kBoundaryKinds[static_cast<int>(k)]) + "\": " + what +
+                                  "; add a pass with type = \"" + std::string(pass) + "\"");
     };
-    needPass(BoundaryKind::Dummy, "wall_pressure", "dummy wall particles take their pressure from the wall_pressure pass");
+    needPass(BoundaryKind::Dummy, "wall_pressure",
+             "dummy wall particles take their pressure from the wall_pressure pass");
     needPass(BoundaryKind::Repulsive, "repulsive_wall", "repulsive wall points act through the repulsive_wall pass");
     if (has(BoundaryKind::Mirror) && has(BoundaryKind::Dummy))
-        throw InvalidArgument(firstBlock(BoundaryKind::Mirror).path +
-                              ".boundary = \"mirror\": the wall_pressure pass of the dummy walls sets every particle "
-                              "past the fluid, where the mirror ghosts sit, so mirror and dummy walls cannot be mixed in "
-                              "one scene; make every container \"mirror\" (and drop wall_pressure) or every one \"dummy\"");
+        throw InvalidArgument(
+            firstBlock(BoundaryKind::Mirror).path +
+            ".boundary = \"mirror\": the wall_pressure pass of the dummy walls sets every particle "
+            "past the fluid, where the mirror ghosts sit, so mirror and dummy walls cannot be mixed in "
+            "one scene; make every container \"mirror\" (and drop wall_pressure) or every one \"dummy\"");
     if (has(BoundaryKind::Dummy) && has(BoundaryKind::Dynamic))
         throw InvalidArgument(firstBlock(BoundaryKind::Dynamic).path +
                               ".boundary = \"dynamic\": the wall_pressure pass sets every fixed boundary particle, so "
@@ -2249,7 +2275,8 @@ Scene loadScene(const std::filesystem::path& path, std::span<const std::string> 
         const std::string_view what = e.what();
         if (what.starts_with("line ")) {
             const std::size_t colon = what.find(':');
-            throw InvalidArgument(path.string() + ":" + std::string(what.substr(5, colon - 5)) + std::string(what.substr(colon)));
+            throw InvalidArgument(path.string() + ":" + std::string(what.substr(5, colon - 5)) +
+                                  std::string(what.substr(colon)));
         }
         throw InvalidArgument(path.string() + ": " + e.what());
     }
@@ -2295,9 +2322,10 @@ SimulationSetup<Dim> buildSetup(const Scene& scene) {
             for (int d = 0; d < Dim; ++d)
                 for (int side = 0; side < 2; ++side)
                     if (b.container->walled[static_cast<std::size_t>(2 * d + side)])
-                        setup.mirror.planes.push_back(
-                            {d, side == 0 ? b.container->lo[static_cast<std::size_t>(d)] : b.container->hi[static_cast<std::size_t>(d)],
-                             side == 0, b.mirrorSlip});
+                        setup.mirror.planes.push_back({d,
+                                                       side == 0 ? b.container->lo[static_cast<std::size_t>(d)]
+                                                                 : b.container->hi[static_cast<std::size_t>(d)],
+                                                       side == 0, b.mirrorSlip});
     if (spec.hasDomain) {
         std::array<double, Dim> lo{}, hi{};
         std::array<bool, Dim> periodic{};
@@ -2359,8 +2387,8 @@ SimulationSetup<Dim> buildSetup(const Scene& scene) {
                 for (int d = 0; d < Dim; ++d) {
                     if (setup.box.periodic[d]) continue;
                     if (x[d][i] < setup.box.lo[d] || x[d][i] > setup.box.hi[d])
-                        throw InvalidArgument(fileLineOf(b.node) + b.path + ": particle " + std::to_string(i - first) + " at x[" +
-                                              std::to_string(d) + "] = " + formatNumber(x[d][i]) +
+                        throw InvalidArgument(fileLineOf(b.node) + b.path + ": particle " + std::to_string(i - first) +
+                                              " at x[" + std::to_string(d) + "] = " + formatNumber(x[d][i]) +
                                               " lies outside the [domain] [" + formatNumber(setup.box.lo[d]) + ", " +
                                               formatNumber(setup.box.hi[d]) + "] on that (non-periodic) axis");
                 }
@@ -2380,7 +2408,8 @@ SimulationSetup<Dim> buildSetup(const Scene& scene) {
         setup.relaxation = relaxParticles<Dim>(p, movable, setup.box, spec.kernel, spec.hsym, spec.relaxation);
         first = 0;
         for (const std::size_t k : blockOrder) {
-            if (spec.blocks[k].relax) generate<Dim>(spec.blocks[k], k, p, first, energy, spec.gravity, spec.firstEos, false);
+            if (spec.blocks[k].relax)
+                generate<Dim>(spec.blocks[k], k, p, first, energy, spec.gravity, spec.firstEos, false);
             first += static_cast<std::size_t>(spec.blocks[k].total);
         }
     }

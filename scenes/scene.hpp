@@ -22,10 +22,10 @@ namespace sph {
 
 /// @brief The [output] table: when to write snapshots, which fields, and where.
 struct OutputSettings {
-    std::int64_t every = 0;          ///< steps between snapshots (0 = use interval)
-    double interval = 0;             ///< simulated time between snapshots (0 with every = 0: first and last only)
-    std::vector<std::string> fields; ///< fields to write; empty = every live field
-    std::string file = "run.h5";     ///< HDF5 file, relative to the output directory
+    std::int64_t every = 0;           ///< steps between snapshots (0 = use interval)
+    double interval = 0;              ///< simulated time between snapshots (0 with every = 0: first and last only)
+    std::vector<std::string> fields;  ///< fields to write; empty = every live field
+    std::string file = "run.h5";      ///< HDF5 file, relative to the output directory
     std::int64_t checkpointEvery = 0; ///< steps between checkpoints (`checkpoint.h5`, sph run --restart; 0 = none)
     bool atomic = true; ///< fsync every output file before renaming it into place (false: not, see SnapshotWriter)
 };

@@ -31,7 +31,9 @@ ScanIsa scanIsa() {
     return static_cast<ScanIsa>(std::min(static_cast<int>(cpu), isaLimit().load(std::memory_order_relaxed)));
 }
 
-void setScanIsaLimit(ScanIsa limit) { isaLimit().store(static_cast<int>(limit), std::memory_order_relaxed); }
+void setScanIsaLimit(ScanIsa limit) {
+    isaLimit().store(static_cast<int>(limit), std::memory_order_relaxed);
+}
 
 template <int Dim, class Real, bool Uniform>
 std::uint32_t* scanCandidatesScalar(const ScanQuery<Dim, Real>& q, const CandidateRange* ranges, int count,

@@ -23,10 +23,12 @@ struct Pack4 {
             int k = 0;
             for (int lane = 0; lane < 4; ++lane)
                 if (m & (1 << lane)) {
-                    for (int b = 0; b < 4; ++b) bytes[m][4 * k + b] = static_cast<std::uint8_t>(4 * lane + b);
+                    for (int b = 0; b < 4; ++b)
+                        bytes[m][4 * k + b] = static_cast<std::uint8_t>(4 * lane + b);
                     ++k;
                 }
-            for (int b = 4 * k; b < 16; ++b) bytes[m][b] = 0x80; // zero the rest
+            for (int b = 4 * k; b < 16; ++b)
+                bytes[m][b] = 0x80; // zero the rest
         }
     }
 };
@@ -39,7 +41,8 @@ struct Pack8 {
             int k = 0;
             for (int lane = 0; lane < 8; ++lane)
                 if (m & (1 << lane)) lanes[m][k++] = lane;
-            for (; k < 8; ++k) lanes[m][k] = 0;
+            for (; k < 8; ++k)
+                lanes[m][k] = 0;
         }
     }
 };
@@ -60,7 +63,7 @@ template <>
 struct Avx2Lanes<double> {
     static constexpr int width = 4;
     using V = __m256d;
-    using I = __m128i;   // 4 x 32-bit indices
+    using I = __m128i;    // 4 x 32-bit indices
     using Live = __m256i; // 64-bit lane mask for the loads
     static Live live(std::size_t rest) {
         const long long r = static_cast<long long>(rest < 4 ? rest : 4);
@@ -91,7 +94,8 @@ struct Avx2Lanes<double> {
     }
     static int gtuBits(I a, std::uint32_t s) { // unsigned a > s via the sign-flip trick
         const __m128i flip = _mm_set1_epi32(static_cast<int>(0x80000000u));
-        const __m128i c = _mm_cmpgt_epi32(_mm_xor_si128(a, flip), _mm_xor_si128(_mm_set1_epi32(static_cast<int>(s)), flip));
+        const __m128i c =
+            _mm_cmpgt_epi32(_mm_xor_si128(a, flip), _mm_xor_si128(_mm_set1_epi32(static_cast<int>(s)), flip));
         return _mm_movemask_ps(_mm_castsi128_ps(c));
     }
     static std::uint32_t* store(std::uint32_t* w, int m, I idx) {
@@ -134,8 +138,8 @@ struct Avx2Lanes<float> {
     }
     static int gtuBits(I a, std::uint32_t s) {
         const __m256i flip = _mm256_set1_epi32(static_cast<int>(0x80000000u));
-        const __m256i c =
-            _mm256_cmpgt_epi32(_mm256_xor_si256(a, flip), _mm256_xor_si256(_mm256_set1_epi32(static_cast<int>(s)), flip));
+        const __m256i c = _mm256_cmpgt_epi32(_mm256_xor_si256(a, flip),
+                                             _mm256_xor_si256(_mm256_set1_epi32(static_cast<int>(s)), flip));
         return _mm256_movemask_ps(_mm256_castsi256_ps(c));
     }
     static std::uint32_t* store(std::uint32_t* w, int m, I idx) {
@@ -168,8 +172,10 @@ std::uint32_t* scanAvx2Loop(const ScanQuery<Dim, Real>& q, const CandidateRange*
         typename L::Live live{};
         if constexpr (!Full) live = L::live(rest);
         auto load = [&](const Real* p) {
-            if constexpr (Full) return L::loadFull(p);
-            else return L::load(p, live);
+            if constexpr (Full)
+                return L::loadFull(p);
+            else
+                return L::load(p, live);
         };
         auto d2 = L::set1(Real(0));
         for (int d = 0; d < Dim; ++d) {
@@ -189,9 +195,12 @@ std::uint32_t* scanAvx2Loop(const ScanQuery<Dim, Real>& q, const CandidateRange*
             r2 = L::mul(r, r);
         }
         typename L::I idx;
-        if constexpr (Identity) idx = L::iota(static_cast<std::uint32_t>(j));
-        else if constexpr (Full) idx = L::loadIndexFull(q.order + j);
-        else idx = L::loadIndex(q.order + j, rest);
+        if constexpr (Identity)
+            idx = L::iota(static_cast<std::uint32_t>(j));
+        else if constexpr (Full)
+            idx = L::loadIndexFull(q.order + j);
+        else
+            idx = L::loadIndex(q.order + j, rest);
         int keep = L::bits(L::lt(d2, r2)) & ~L::eqBits(idx, q.self);
         if constexpr (!Full) keep &= L::liveBits(rest);
         if constexpr (Half) keep &= L::gtuBits(idx, q.self);
@@ -210,16 +219,25 @@ std::uint32_t* scanAvx2Loop(const ScanQuery<Dim, Real>& q, const CandidateRange*
 template <int Dim, class Real, bool Uniform>
 std::uint32_t* scanAvx2(const ScanQuery<Dim, Real>& q, const CandidateRange* ranges, int count, std::uint32_t* w) {
     bool periodic = false;
-    for (int d = 0; d < Dim; ++d) periodic = periodic || q.periodic[d];
+    for (int d = 0; d < Dim; ++d)
+        periodic = periodic || q.periodic[d];
     switch ((periodic ? 4 : 0) + (q.order ? 0 : 2) + (q.half ? 1 : 0)) {
-    case 0: return scanAvx2Loop<Dim, Real, Uniform, false, false, false>(q, ranges, count, w);
-    case 1: return scanAvx2Loop<Dim, Real, Uniform, false, false, true>(q, ranges, count, w);
-    case 2: return scanAvx2Loop<Dim, Real, Uniform, false, true, false>(q, ranges, count, w);
-    case 3: return scanAvx2Loop<Dim, Real, Uniform, false, true, true>(q, ranges, count, w);
-    case 4: return scanAvx2Loop<Dim, Real, Uniform, true, false, false>(q, ranges, count, w);
-    case 5: return scanAvx2Loop<Dim, Real, Uniform, true, false, true>(q, ranges, count, w);
-    case 6: return scanAvx2Loop<Dim, Real, Uniform, true, true, false>(q, ranges, count, w);
-    default: return scanAvx2Loop<Dim, Real, Uniform, true, true, true>(q, ranges, count, w);
+    case 0:
+        return scanAvx2Loop<Dim, Real, Uniform, false, false, false>(q, ranges, count, w);
+    case 1:
+        return scanAvx2Loop<Dim, Real, Uniform, false, false, true>(q, ranges, count, w);
+    case 2:
+        return scanAvx2Loop<Dim, Real, Uniform, false, true, false>(q, ranges, count, w);
+    case 3:
+        return scanAvx2Loop<Dim, Real, Uniform, false, true, true>(q, ranges, count, w);
+    case 4:
+        return scanAvx2Loop<Dim, Real, Uniform, true, false, false>(q, ranges, count, w);
+    case 5:
+        return scanAvx2Loop<Dim, Real, Uniform, true, false, true>(q, ranges, count, w);
+    case 6:
+        return scanAvx2Loop<Dim, Real, Uniform, true, true, false>(q, ranges, count, w);
+    default:
+        return scanAvx2Loop<Dim, Real, Uniform, true, true, true>(q, ranges, count, w);
     }
 }
 
@@ -232,10 +250,10 @@ std::uint32_t* scanCandidatesAvx2(const ScanQuery<Dim, Real>& q, const Candidate
     return scanAvx2<Dim, Real, Uniform>(q, ranges, count, w);
 }
 
-#define SPH_SCAN_AVX2_INSTANTIATE(DIM, REAL)                                                                         \
-    template std::uint32_t* scanCandidatesAvx2<DIM, REAL, true>(const ScanQuery<DIM, REAL>&, const CandidateRange*,  \
-                                                                int, std::uint32_t*);                                \
-    template std::uint32_t* scanCandidatesAvx2<DIM, REAL, false>(const ScanQuery<DIM, REAL>&, const CandidateRange*, \
+#define SPH_SCAN_AVX2_INSTANTIATE(DIM, REAL)                                                                           \
+    template std::uint32_t* scanCandidatesAvx2<DIM, REAL, true>(const ScanQuery<DIM, REAL>&, const CandidateRange*,    \
+                                                                int, std::uint32_t*);                                  \
+    template std::uint32_t* scanCandidatesAvx2<DIM, REAL, false>(const ScanQuery<DIM, REAL>&, const CandidateRange*,   \
                                                                  int, std::uint32_t*)
 
 SPH_SCAN_AVX2_INSTANTIATE(1, double);

@@ -96,13 +96,19 @@ template <int Dim, class Real>
 void SortedCellSearch<Dim, Real>::neighbours(NeighbourList& out, ListKind kind) {
     const ScanIsa isa = scanIsa();
     if (uniform_) {
-        if (isa == ScanIsa::Avx512) fill<true, ScanIsa::Avx512>(out, kind);
-        else if (isa == ScanIsa::Avx2) fill<true, ScanIsa::Avx2>(out, kind);
-        else fill<true, ScanIsa::Portable>(out, kind);
+        if (isa == ScanIsa::Avx512)
+            fill<true, ScanIsa::Avx512>(out, kind);
+        else if (isa == ScanIsa::Avx2)
+            fill<true, ScanIsa::Avx2>(out, kind);
+        else
+            fill<true, ScanIsa::Portable>(out, kind);
     } else {
-        if (isa == ScanIsa::Avx512) fill<false, ScanIsa::Avx512>(out, kind);
-        else if (isa == ScanIsa::Avx2) fill<false, ScanIsa::Avx2>(out, kind);
-        else fill<false, ScanIsa::Portable>(out, kind);
+        if (isa == ScanIsa::Avx512)
+            fill<false, ScanIsa::Avx512>(out, kind);
+        else if (isa == ScanIsa::Avx2)
+            fill<false, ScanIsa::Avx2>(out, kind);
+        else
+            fill<false, ScanIsa::Portable>(out, kind);
     }
 }
 

@@ -40,7 +40,7 @@ TEST(ParticleRelaxation, ARegularLatticeIsAFixedPoint) {
     s.tolerance = 0; // run all 20 iterations
     const auto r = relax(p, std::vector<char>(p.size(), 1), periodicSquare(), s);
     EXPECT_EQ(r.steps, 20);
-    EXPECT_LT(r.initialError, 1e-4); // the quintic spline's kernel sum on the lattice at h = dx: 1 to within ~1e-5
+    EXPECT_LT(r.initialError, 1e-4);  // the quintic spline's kernel sum on the lattice at h = dx: 1 to within ~1e-5
     EXPECT_LT(r.largestShift, 1e-12); // grad C is zero up to round-off (sums of ~30 terms of size ~1/h^3)
     for (std::size_t i = 0; i < p.size(); ++i)
         EXPECT_NEAR(p.data("position", 0)[i], before.data("position", 0)[i], 1e-13);
@@ -49,10 +49,11 @@ TEST(ParticleRelaxation, ARegularLatticeIsAFixedPoint) {
 TEST(ParticleRelaxation, AJitteredLatticeGetsAUniformKernelSum) {
     auto p = test::lattice2d(kN, kN, kDx, 1.0, 1.0, 0.2);
     const auto r = relax(p, std::vector<char>(p.size(), 1), periodicSquare());
-    std::printf("jitter 0.2 dx, %d iterations: rms(C - 1) %.3g -> %.3g, largest shift %.3g h\n", r.steps, r.initialError,
-                r.finalError, r.largestShift);
-    // Measured: 0.062 -> 9.5e-4 (65x) in the 500 default iterations (0.064 -> 9.4e-4 at 50 x 50). The descent stalls in a disordered
-    // (glass-like) minimum rather than on the lattice, so it is not a convergence to zero; 20x is the bound.
+    std::printf("jitter 0.2 dx, %d iterations: rms(C - 1) %.3g -> %.3g, largest shift %.3g h\n", r.steps,
+                r.initialError, r.finalError, r.largestShift);
+    // Measured: 0.062 -> 9.5e-4 (65x) in the 500 default iterations (0.064 -> 9.4e-4 at 50 x 50). The descent stalls in
+    // a disordered (glass-like) minimum rather than on the lattice, so it is not a convergence to zero; 20x is the
+    // bound.
     EXPECT_GT(r.initialError, 0.02);
     EXPECT_LT(r.finalError, r.initialError / 20);
     EXPECT_GT(r.largestShift, 0.05); // it did move them
@@ -122,8 +123,8 @@ TEST(ParticleRelaxation, ARelaxedSceneBlockGetsItsVelocityFieldAtTheNewPositions
     const double k = 2 * std::numbers::pi;
     for (std::size_t i = 0; i < b.particles.size(); ++i) {
         const double x = b.particles.data("position", 0)[i], y = b.particles.data("position", 1)[i];
-        largest = std::max(largest, std::hypot(x - a.particles.data("position", 0)[i],
-                                               y - a.particles.data("position", 1)[i]));
+        largest = std::max(largest,
+                           std::hypot(x - a.particles.data("position", 0)[i], y - a.particles.data("position", 1)[i]));
         // u = -U cos(kx) sin(ky), v = U sin(kx) cos(ky) at the relaxed position (U = 1)
         EXPECT_NEAR(b.particles.data("velocity", 0)[i], -std::cos(k * x) * std::sin(k * y), 1e-12) << i;
         EXPECT_NEAR(b.particles.data("velocity", 1)[i], std::sin(k * x) * std::cos(k * y), 1e-12) << i;

@@ -74,7 +74,8 @@ TEST(Convergence, AdaptiveRungeKuttaMeetsItsToleranceAndAdaptsTheStep) {
         auto setup = test::acousticWave(0.01, IntegratorType::AdaptiveRK);
         setup.adaptive = {rtol, rtol * 1e-3};
         Simulation<1> sim(std::move(setup));
-        while (sim.time() < kEnd - 1e-15) sim.step(kEnd - sim.time());
+        while (sim.time() < kEnd - 1e-15)
+            sim.step(kEnd - sim.time());
         steps = sim.stepCount();
         std::vector<double> x(sim.particles().size());
         for (std::size_t i = 0; i < x.size(); ++i)

@@ -15,7 +15,8 @@ SimulationSetup<1> viscousTube(double mu) {
     auto s = test::liuTube(0.005);
     auto& p = s.particles;
     p.addField("velocity", FieldKind::Vector);
-    for (std::size_t i = 0; i < p.size(); ++i) p.data("velocity")[i] = 0.3 * std::sin(7.0 * p.data("position")[i]);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        p.data("velocity")[i] = 0.3 * std::sin(7.0 * p.data("position")[i]);
     for (auto& pass : s.passes) {
         if (auto* m = std::get_if<Momentum>(&pass)) m->viscosity = mu;
         if (auto* e = std::get_if<Energy>(&pass)) e->viscosity = mu;
@@ -45,7 +46,8 @@ TEST(TimeStep, AdaptiveIsTheMostRestrictiveLimit) {
     for (double mu : {0.0, 1e-4, 1e-2}) { // no viscous limit; a mild one; one that dominates
         Simulation<1> sim(viscousTube(mu));
         EXPECT_DOUBLE_EQ(sim.proposedDt(), expectedDt(sim, mu)) << "mu = " << mu;
-        for (int k = 0; k < 5; ++k) sim.step();
+        for (int k = 0; k < 5; ++k)
+            sim.step();
         EXPECT_DOUBLE_EQ(sim.proposedDt(), expectedDt(sim, mu)) << "mu = " << mu << " after 5 steps";
     }
     // The viscous limit dominates for the large viscosity: rho h^2 / mu = 0.25 * 0.015^2 / 0.01 * 0.125 = 7e-4.

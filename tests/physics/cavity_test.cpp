@@ -19,7 +19,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path sourcePath(const char* dir, const char* name) { return fs::path(SPH_SOURCE_DIR) / dir / name; }
+fs::path sourcePath(const char* dir, const char* name) {
+    return fs::path(SPH_SOURCE_DIR) / dir / name;
+}
 
 // Ghia's interior points (0 < coord < 1; the points on the walls are the boundary condition) of one centreline:
 // line "u" holds u(0.5, y) at y = coord, line "v" holds v(x, 0.5) at x = coord.

@@ -192,8 +192,13 @@ Magnitudes magnitudes(State& s) {
             acc.a += std::sqrt(one.a[0] * one.a[0] + one.a[1] * one.a[1] + one.a[2] * one.a[2]);
         }
         void end(std::size_t i, const Acc& acc) const { out->c[i] = acc.c, out->a[i] = acc.a; }
-    } body{&momentum,         s.diffusion ? &*s.diffusion : nullptr, s.fluid, s.p.data(field::density),
-           s.p.data(field::mass), std::as_const(s.p).vector(field::velocity), &out};
+    } body{&momentum,
+           s.diffusion ? &*s.diffusion : nullptr,
+           s.fluid,
+           s.p.data(field::density),
+           s.p.data(field::mass),
+           std::as_const(s.p).vector(field::velocity),
+           &out};
     runPairPass(ctx, body, Rows::Moving);
     return out;
 }
@@ -248,9 +253,8 @@ void checkVariant(Variant variant, KernelType kernel = KernelType::WendlandC2, D
     {
         const auto ctx = context(s);
         s.eos.run(ctx);
-        const std::size_t pairs = runContinuityAndMomentumOverCells(s.continuity, s.momentum, ctx,
-                                                                    *s.search->sortedCells(), nullptr,
-                                                                    s.diffusion ? &*s.diffusion : nullptr);
+        const std::size_t pairs = runContinuityAndMomentumOverCells(
+            s.continuity, s.momentum, ctx, *s.search->sortedCells(), nullptr, s.diffusion ? &*s.diffusion : nullptr);
         std::size_t listPairs = 0;
         for (std::size_t i = 0; i < std::min(s.fluid, s.p.size()); ++i)
             listPairs += s.list.count(i);
@@ -334,8 +338,8 @@ TEST(HydrostaticOffset, SeriesMatchesTheExactPower) {
 }
 
 // The float row kernel (the benchmarks' "float beside it"): on AVX-512 it loads 16 packed 32-byte records and
-// transposes them, on the portable path it gathers field by field; the values are the same, so must be the bits. Against
-// double: the inputs are rounded to float (relative eps_f / 2 = 6e-8) and the position differences lose up to
+// transposes them, on the portable path it gathers field by field; the values are the same, so must be the bits.
+// Against double: the inputs are rounded to float (relative eps_f / 2 = 6e-8) and the position differences lose up to
 // max|x| / dx = 4.3 / 0.11 = 40 times that, 2.4e-6 of a term; the float sums add (2 n_i + 10) eps_f with n_i <= 100,
 // 2.5e-5. So 1e-4 M_i per row (M_i as in expectRoundOff), a margin of 4; measured worst in the report.
 TEST(ContinuityMomentum, FloatKernelSameBitsOnEveryPathAndCloseToDouble) {

@@ -137,8 +137,7 @@ GradientErrors strainRateErrors(std::vector<Pass> passes, double jitter) {
 TEST(GradientCorrection, KernelCorrectionMakesTheStrainRateOfALinearFlowExactAtFreeEdges) {
     const auto plain = strainRateErrors({StrainRate{}}, 0);
     const auto cspm = strainRateErrors({GradientCorrection{GradientCorrectionForm::Cspm}, StrainRate{true}}, 0);
-    const auto kernel =
-        strainRateErrors({GradientCorrection{GradientCorrectionForm::Kernel}, StrainRate{true}}, 0);
+    const auto kernel = strainRateErrors({GradientCorrection{GradientCorrectionForm::Kernel}, StrainRate{true}}, 0);
     // Measured (cubic spline, h = 1.3 dx): plain 2.2e-3 / 0.175 / 0.216, cspm 1e-15 / 2e-15 / 0.257, kernel 2e-15.
     EXPECT_LT(plain.bulk, 5e-3); // the lattice sum of x dW/dx is 1 - O(1e-3), not 1
     EXPECT_GT(plain.edge, 0.1);  // half the support missing: the gradient is off by tens of percent
@@ -159,10 +158,10 @@ TEST(GradientCorrection, KernelCorrectionIsExactOnADisorderedLatticeWhereCspmIsN
     const auto kernel =
         strainRateErrors({GradientCorrection{GradientCorrectionForm::Kernel}, StrainRate{true}}, jitter);
     // Measured: plain 0.15 / 0.26 / 0.25, cspm 0.13 / 0.15 / 0.45, kernel 2e-15.
-    EXPECT_GT(plain.bulk, 0.05);         // disorder: the plain gradient is not even zeroth-order consistent
-    EXPECT_LT(cspm.bulk, plain.bulk);    // CSPM normalises the diagonal: a little better ...
-    EXPECT_GT(cspm.bulk, 0.05);          // ... but the off-diagonal moments of the disorder remain
-    EXPECT_LT(kernel.bulk, 1e-11);       // the full matrix inverse: every linear field exactly
+    EXPECT_GT(plain.bulk, 0.05);      // disorder: the plain gradient is not even zeroth-order consistent
+    EXPECT_LT(cspm.bulk, plain.bulk); // CSPM normalises the diagonal: a little better ...
+    EXPECT_GT(cspm.bulk, 0.05);       // ... but the off-diagonal moments of the disorder remain
+    EXPECT_LT(kernel.bulk, 1e-11);    // the full matrix inverse: every linear field exactly
     EXPECT_LT(kernel.edge, 1e-11);
 }
 
@@ -191,7 +190,7 @@ TEST(Xsph, TheDriftCorrectionConservesTheCentreOfMassMotionAndVanishesForAUnifor
             sum[d] += out.data("mass")[i] * out.data("xsph_correction", d)[i];
             norm += out.data("mass")[i] * std::abs(out.data("xsph_correction", d)[i]);
         }
-    EXPECT_GT(norm, 1e-3);                   // the shear layer is smoothed
+    EXPECT_GT(norm, 1e-3);                    // the shear layer is smoothed
     EXPECT_LT(std::abs(sum[0]), 1e-14 * 256); // pairwise antisymmetric: round-off only
     EXPECT_LT(std::abs(sum[1]), 1e-14 * 256); // and the uniform v_y part contributes nothing at all
 }
@@ -241,15 +240,17 @@ TEST(Xsph, TheCentreOfMassMovesWithTheTotalMomentumInARun) {
         }
         double moved = 0; // how far XSPH moved the particles away from the plain drift
         for (std::size_t i = 0; i < sim.particles().size(); ++i)
-            moved = std::max(moved, std::abs(sim.particles().data("position", 1)[i] - plain.particles().data("position", 1)[i]));
+            moved = std::max(
+                moved, std::abs(sim.particles().data("position", 1)[i] - plain.particles().data("position", 1)[i]));
         for (std::size_t i = 0; i < sim.particles().size(); ++i)
             xsphSize = std::max(xsphSize, std::abs(sim.particles().data("xsph_correction", 1)[i]));
         const auto c1 = centre();
-        EXPECT_GT(xsphSize, 1e-3) << integratorName(integrator); // the correction is there ...
+        EXPECT_GT(xsphSize, 1e-3) << integratorName(integrator);                     // the correction is there ...
         EXPECT_GT(moved, 0.2 * xsphSize * sim.time()) << integratorName(integrator); // ... and the drift uses it
         for (int d = 0; d < 2; ++d)
             EXPECT_NEAR(c1[static_cast<std::size_t>(d)],
-                        c0[static_cast<std::size_t>(d)] + t0.momentum[static_cast<std::size_t>(d)] / t0.mass * sim.time(),
+                        c0[static_cast<std::size_t>(d)] +
+                            t0.momentum[static_cast<std::size_t>(d)] / t0.mass * sim.time(),
                         1e-14)
                 << integratorName(integrator) << " axis " << d;
     }

@@ -26,9 +26,9 @@ using namespace sph;
 
 TEST(DamBreakLobovsky, ArrivalAtTheOppositeWallSensors) {
     const double H = 0.3, g = 9.81, rho0 = 1000, dx = 0.01, h = dx, wall = 1.61;
-    const double tScale = std::sqrt(g / H);                 // t* = t sqrt(g/H)
-    const std::vector<double> sensorY{0.003, 0.03};         // Lobovsky's sensors 1 and 3
-    const std::vector<double> experiment{2.4438, 2.5161};   // their arrival in t* (docs/lobovsky_2014_sensors.csv)
+    const double tScale = std::sqrt(g / H);               // t* = t sqrt(g/H)
+    const std::vector<double> sensorY{0.003, 0.03};       // Lobovsky's sensors 1 and 3
+    const std::vector<double> experiment{2.4438, 2.5161}; // their arrival in t* (docs/lobovsky_2014_sensors.csv)
     Simulation<2> sim(
         buildSetup<2>(loadScene(std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / "dam_break_lobovsky.toml")));
     const std::size_t fluid = sim.particles().size() - sim.setup().boundaryCount;

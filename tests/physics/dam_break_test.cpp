@@ -1,23 +1,24 @@
 // The 2-D dam break of Martin & Moyce (1952), scenes/dam_break_2d.toml: the surge front along the floor against
-// their 2.25-inch column (T = t sqrt(2 g / a), Z = x_front / a; ../shared/reference/data/martin_moyce_1952_pysph_fig3.csv).
+// their 2.25-inch column (T = t sqrt(2 g / a), Z = x_front / a;
+// ../shared/reference/data/martin_moyce_1952_pysph_fig3.csv).
 //
-// What is measured (a / 25, as shipped: sph run dam_break_2d, then tools/dam_break_front.py): the SPH front runs ahead of the experiment, by
-// +12.0 %, +16.4 %, +12.9 %, +9.7 %, +7.5 % at T = 0.832, 1.219, 1.997, 2.547, 3.345; at a / 50 by +14.6 %, +17.8 %,
-// +13.1 %, +10.9 %, +9.1 %; at a / 20 (this test) by +10.9 %, +15.2 %, +12.4 %, +9.6 %, +7.5 % (the front has
-// converged to within 2-3 %: resolution does not close the gap). Every
-// weakly compressible SPH and most mesh methods lead Martin & Moyce's early front the same way (the column in the
-// experiment was released by removing a gate, which holds the foot back for the first tenths of T). The issue's
-// target, within 5 % for T <= 3, is therefore NOT met; this test guards what is: within 20 % for T <= 2, 15 % at
-// T = 2.547, 10 % at T = 3.345, never behind the experiment by more than 5 %, and no particle crossing a wall or
-// leaving the tank. (Before the walls were made unable to pull, wall_pressure.hpp, the film left on the back wall
-// stuck to it and was drawn into it from T = 3.15 on: 416 crossings stopped by the guard by T = 3.5 at a / 20.)
+// What is measured (a / 25, as shipped: sph run dam_break_2d, then tools/dam_break_front.py): the SPH front runs ahead
+// of the experiment, by +12.0 %, +16.4 %, +12.9 %, +9.7 %, +7.5 % at T = 0.832, 1.219, 1.997, 2.547, 3.345; at a / 50
+// by +14.6 %, +17.8 %, +13.1 %, +10.9 %, +9.1 %; at a / 20 (this test) by +10.9 %, +15.2 %, +12.4 %, +9.6 %, +7.5 %
+// (the front has converged to within 2-3 %: resolution does not close the gap). Every weakly compressible SPH and most
+// mesh methods lead Martin & Moyce's early front the same way (the column in the experiment was released by removing a
+// gate, which holds the foot back for the first tenths of T). The target, within 5 % for T <= 3, is therefore
+// NOT met; this test guards what is: within 20 % for T <= 2, 15 % at T = 2.547, 10 % at T = 3.345, never behind the
+// experiment by more than 5 %, and no particle crossing a wall or leaving the tank. (Before the walls were made unable
+// to pull, wall_pressure.hpp, the film left on the back wall stuck to it and was drawn into it from T = 3.15 on: 416
+// crossings stopped by the guard by T = 3.5 at a / 20.)
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <string>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "engine/simulation.hpp"
@@ -38,8 +39,8 @@ TEST(DamBreak2D, SurgeFrontAgainstMartinMoyce) {
         double T, Z, bound;
     };
     // Martin & Moyce, a = 2.25 in; the bounds of the comment above.
-    const std::vector<Point> data{{0.832, 1.217, 0.2}, {1.219, 1.474, 0.2}, {1.997, 2.292, 0.2}, {2.547, 2.995, 0.15},
-                                  {3.345, 4.134, 0.1}};
+    const std::vector<Point> data{
+        {0.832, 1.217, 0.2}, {1.219, 1.474, 0.2}, {1.997, 2.292, 0.2}, {2.547, 2.995, 0.15}, {3.345, 4.134, 0.1}};
     for (const Point& d : data) {
         const double t = d.T / std::sqrt(2 * g / a);
         while (sim.time() < t - 1e-12)

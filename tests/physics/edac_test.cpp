@@ -39,8 +39,8 @@ double worstDeviation(bool pressureWave) {
     double worst = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
         const double x = p.data("position", 0)[i];
-        const double exact = pressureWave ? -nu * kK * kK * std::sin(kK * x)     // nu lap p
-                                          : -kC * kC * kK * std::cos(kK * x);    // -rho c^2 du/dx, rho = 1
+        const double exact = pressureWave ? -nu * kK * kK * std::sin(kK * x)  // nu lap p
+                                          : -kC * kC * kK * std::cos(kK * x); // -rho c^2 du/dx, rho = 1
         const double scale = pressureWave ? nu * kK * kK : kC * kC * kK;
         worst = std::max(worst, std::abs(p.data(kPressureRate)[i] - exact) / scale);
     }

@@ -11,8 +11,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -25,7 +25,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scenePath(const char* name) { return fs::path(SPH_SOURCE_DIR) / "scenes" / name; }
+fs::path scenePath(const char* name) {
+    return fs::path(SPH_SOURCE_DIR) / "scenes" / name;
+}
 
 template <int Dim>
 void runTo(Simulation<Dim>& sim, double t) {
@@ -193,9 +195,11 @@ std::string channelScene(int dim, const char* slip) {
            (three ? "[0.0, -0.5, 0.0]" : "[0.0, -0.5]") + "\nhi = " + (three ? "[0.8, 1.5, 0.8]" : "[0.8, 1.5]") +
            "\nperiodic = " + (three ? "[true, false, true]" : "[true, false]") +
            "\n[integrator]\ntype = \"velocity_verlet\"\n[time_step]\nmode = \"fixed\"\ndt = 5e-4\n"
-           "[[particles]]\nlo = " + lo + "\nhi = " + hi + "\nspacing = 0.1\ndensity = 1.0\n"
-           "smoothing_length_factor = 1.3\n[[particles]]\ngenerator = \"container\"\nlo = " + lo + "\nhi = " + hi +
-           "\nwalls = [\"y_lo\", \"y_hi\"]\nboundary = \"mirror\"\nslip = \"" + slip +
+           "[[particles]]\nlo = " +
+           lo + "\nhi = " + hi +
+           "\nspacing = 0.1\ndensity = 1.0\n"
+           "smoothing_length_factor = 1.3\n[[particles]]\ngenerator = \"container\"\nlo = " +
+           lo + "\nhi = " + hi + "\nwalls = [\"y_lo\", \"y_hi\"]\nboundary = \"mirror\"\nslip = \"" + slip +
            "\"\n[[passes]]\ntype = \"continuity_density\"\n[[passes]]\ntype = \"equation_of_state\"\neos = \"tait\"\n"
            "gamma = 7.0\nrho0 = 1.0\nc0 = 20.0\n[[passes]]\ntype = \"momentum\"\nviscosity = 0.01\n"
            "viscous_form = \"morris\"\nartificial_viscosity = { alpha = 0.1, beta = 0.0 }\n";
@@ -231,7 +235,8 @@ std::array<double, Dim> channelMomentumChange(const char* slip, int steps) {
     std::array<double, Dim> change{};
     for (int d = 0; d < Dim; ++d)
         change[static_cast<std::size_t>(d)] =
-            std::abs(after.momentum[static_cast<std::size_t>(d)] - before.momentum[static_cast<std::size_t>(d)]) / scale;
+            std::abs(after.momentum[static_cast<std::size_t>(d)] - before.momentum[static_cast<std::size_t>(d)]) /
+            scale;
     EXPECT_EQ(sim.wallCrossings(), 0);
     return change;
 }
@@ -280,7 +285,8 @@ TEST(MirrorGhosts, ACornerParticleGetsItsSingleAndDoubleImages) {
     }
     // In 3-D a particle in a corner of three walls has 7 images (2^3 - 1).
     MirrorWalls corner;
-    corner.planes = {{0, 0.0, true, WallSlip::NoSlip}, {1, 0.0, true, WallSlip::NoSlip}, {2, 1.0, false, WallSlip::NoSlip}};
+    corner.planes = {
+        {0, 0.0, true, WallSlip::NoSlip}, {1, 0.0, true, WallSlip::NoSlip}, {2, 1.0, false, WallSlip::NoSlip}};
     Particles<3> q(1);
     q.addField(field::velocity, FieldKind::Vector);
     q.data(field::position, 0)[0] = 0.1, q.data(field::position, 1)[0] = 0.1, q.data(field::position, 2)[0] = 0.9;
@@ -410,9 +416,11 @@ TEST(MirrorWalls, BadSetUpsAreRefusedWithTheFix) {
     };
     const std::string wallParticles = "spacing = 0.05\ndensity = 1000.0\nsmoothing_length_factor = 1.0\n";
     // A mirror block must be a container; it lays no particles, so particle keys are refused.
-    refused(replaced("generator = \"container\"\nlo = [0.0, 0.0]\nhi = [1.0, 1.2]\nboundary = \"mirror\"\nslip = \"no_slip\"\n",
-                     "lo = [0.0, 0.0]\nhi = [1.0, 1.2]\nboundary = \"mirror\"\n" + wallParticles),
-            {}, "mirror walls are the faces of a container: use generator = \"container\"");
+    refused(
+        replaced(
+            "generator = \"container\"\nlo = [0.0, 0.0]\nhi = [1.0, 1.2]\nboundary = \"mirror\"\nslip = \"no_slip\"\n",
+            "lo = [0.0, 0.0]\nhi = [1.0, 1.2]\nboundary = \"mirror\"\n" + wallParticles),
+        {}, "mirror walls are the faces of a container: use generator = \"container\"");
     refused(tank, {"particles.1.spacing=0.05"}, "mirror walls lay no particles");
     refused(tank, {"particles.1.slip=\"sticky\""}, "particles[1].slip = \"sticky\": must be one of no_slip, free_slip");
     // A wall across a periodic axis.
@@ -422,7 +430,8 @@ TEST(MirrorWalls, BadSetUpsAreRefusedWithTheFix) {
     // A fluid particle behind a wall.
     refused(tank, {"particles.0.lo=[-0.1, 0.0]"}, "lies behind the mirror wall at position[0] = 0");
     // Mirror and dummy walls in one scene.
-    refused(replaced("[[passes]]\ntype = \"momentum\"", "[[passes]]\ntype = \"wall_pressure\"\n[[passes]]\ntype = \"momentum\"") +
+    refused(replaced("[[passes]]\ntype = \"momentum\"",
+                     "[[passes]]\ntype = \"wall_pressure\"\n[[passes]]\ntype = \"momentum\"") +
                 "\n[[particles]]\ngenerator = \"container\"\nlo = [0.0, 0.0]\nhi = [1.0, 1.2]\n" + wallParticles,
             {}, "mirror and dummy walls cannot be mixed");
     // slip on a dummy container.

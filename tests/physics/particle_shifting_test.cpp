@@ -45,7 +45,7 @@ TEST(ParticleShifting, NoDriftOnARegularLatticeAndARestoringDriftForADisplacedPa
     const auto moved = shifted(0.2); // +0.2 dx along x
     const std::size_t k = 8 * 16 + 8;
     const double du = moved.data("shifting_velocity", 0)[k];
-    EXPECT_LT(du, 0.0);                                              // back towards the site
+    EXPECT_LT(du, 0.0);                                                // back towards the site
     EXPECT_LT(std::abs(moved.data("shifting_velocity", 1)[k]), 1e-13); // the displacement has no y part
 }
 
@@ -60,7 +60,8 @@ TEST(ParticleShifting, FreeSurfaceTreatmentKeepsATankSurfaceInPlace) {
     std::stringstream text;
     text << in.rdbuf();
     auto tank = [&](bool freeSurface) {
-        const std::string scene = text.str() + "\n[[passes]]\ntype = \"particle_shifting\"\nspeed = 4.43\nspacing = 0.05\n" +
+        const std::string scene = text.str() +
+                                  "\n[[passes]]\ntype = \"particle_shifting\"\nspeed = 4.43\nspacing = 0.05\n" +
                                   "free_surface = " + (freeSurface ? "true" : "false") + "\n";
         return Simulation<2>(buildSetup<2>(parseScene(scene, "tank")));
     };

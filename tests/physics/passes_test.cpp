@@ -480,7 +480,7 @@ TEST(EulerianPass, ConvectiveTermsOfLinearFieldsAreExactWithTheCorrectedGradient
     const double dx = 0.1, h = 1.3 * dx, rho0 = 1000.0;
     const int n = 16;
     const double A[2][2] = {{0.2, -0.7}, {0.5, 0.1}}, v0[2] = {0.3, -0.4}; // v = v0 + A x
-    const double gRho[2] = {2.0, -3.0};                                      // rho = rho0 + gRho . x
+    const double gRho[2] = {2.0, -3.0};                                    // rho = rho0 + gRho . x
     for (bool corrected : {true, false}) {
         EulerianAdvection pass;
         pass.correctedGradient = corrected;

@@ -19,8 +19,8 @@ namespace {
 constexpr double kInner = 0.03, kOuter = 0.04, kE = 1e7, kNu = 0.4, kRho = 1, kSpeed = 180;
 
 struct RingsResult {
-    double minDistance;   // smallest pair distance over the run, / dp
-    double leftVelocity;  // x velocity of the left ring's centre of mass at the end (starts at +kSpeed)
+    double minDistance;  // smallest pair distance over the run, / dp
+    double leftVelocity; // x velocity of the left ring's centre of mass at the end (starts at +kSpeed)
 };
 
 RingsResult collide(bool artificialStress, double dp, double tEnd) {

@@ -17,7 +17,7 @@ using namespace sph;
 
 namespace {
 
-constexpr int kN = 24;                 // particles per side of the periodic square
+constexpr int kN = 24; // particles per side of the periodic square
 constexpr double kDx = 1.0 / kN;
 
 double minimumPairDistance(const Simulation<2>& sim) {

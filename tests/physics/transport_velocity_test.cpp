@@ -1,6 +1,6 @@
 // The transport velocity (physics/transport_velocity.hpp, Adami, Hu & Adams 2013): the background-pressure
-// acceleration a_b = -(p_b/m_i) sum_j (V_i^2 + V_j^2) grad_i W_ij is the SPH gradient of a constant, so it vanishes on a
-// regular lattice, points a displaced particle back to its site, sums to zero over the particles (each pair term is
+// acceleration a_b = -(p_b/m_i) sum_j (V_i^2 + V_j^2) grad_i W_ij is the SPH gradient of a constant, so it vanishes on
+// a regular lattice, points a displaced particle back to its site, sums to zero over the particles (each pair term is
 // antisymmetric), and, added to the drift as dt/2 a_b per step, relaxes a disordered arrangement at rest towards a
 // regular one while the velocities stay zero.
 #include <gtest/gtest.h>
@@ -55,7 +55,8 @@ TEST(TransportVelocity, ZeroOnALatticeRestoringForADisplacedParticleAndMomentumF
     for (std::size_t i = 0; i < p.size(); ++i)
         for (int d = 0; d < 2; ++d)
             total[d] += p.data("mass")[i] * p.data(kTransportAcceleration, d)[i];
-    EXPECT_LT(std::hypot(total[0], total[1]), 1e-12 * p.data("mass")[k] * std::abs(p.data(kTransportAcceleration, 0)[k]) * kN * kN);
+    EXPECT_LT(std::hypot(total[0], total[1]),
+              1e-12 * p.data("mass")[k] * std::abs(p.data(kTransportAcceleration, 0)[k]) * kN * kN);
 }
 
 TEST(TransportVelocity, TheDriftKickRelaxesADisorderedArrangementAtRest) {
@@ -86,7 +87,8 @@ TEST(TransportVelocity, IntegratorAddsHalfTheKickToTheDrift) {
         y.positions.push_back({x.data(), v.data(), nullptr, k.data()});
         y.others.push_back({v.data(), a.data()});
         Integrator<double> integrator(type);
-        integrator.step(y, 0.1, true, [] {}, [] {});
+        integrator.step(
+            y, 0.1, true, [] {}, [] {});
         EXPECT_NEAR(x[0], 1.0 + 0.5 * 0.1 * 0.1 * 3.0, 1e-15) << integratorName(type);
     }
 }

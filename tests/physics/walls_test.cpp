@@ -19,7 +19,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scenePath(const char* name) { return fs::path(SPH_SOURCE_DIR) / "scenes" / name; }
+fs::path scenePath(const char* name) {
+    return fs::path(SPH_SOURCE_DIR) / "scenes" / name;
+}
 
 void runTo(Simulation<2>& sim, double t) {
     while (sim.time() < t - 1e-12)
@@ -57,7 +59,8 @@ double poiseuille(double y, double t) {
     double u = kF / (2 * kNu) * y * (kL - y);
     for (int n = 0; n < 200; ++n) {
         const double k = 2 * n + 1;
-        u -= 4 * kF * kL * kL / (kNu * std::pow(std::numbers::pi, 3) * k * k * k) * std::sin(k * std::numbers::pi * y / kL) *
+        u -= 4 * kF * kL * kL / (kNu * std::pow(std::numbers::pi, 3) * k * k * k) *
+             std::sin(k * std::numbers::pi * y / kL) *
              std::exp(-k * k * std::numbers::pi * std::numbers::pi * kNu * t / (kL * kL));
     }
     return u;
@@ -107,9 +110,9 @@ TEST(HydrostaticTank, PressureFollowsRhoGDepthAndNothingLeaks) {
 
 TEST(HydrostaticTank, DeltaSphFourtakasKeepsThePressureWithinHalfAPercentForTenSeconds) {
     // Issue 8's target: with delta-SPH in the Fourtakas form (the shipped scene: delta = 0.1, dummy walls, 20 x 20
-    // particles), the pressure after 10 s (220 acoustic crossings) is within 0.5 % of rho0 g (H - y), as a mean over the
-    // fluid (the bound is the issue's). Measured: mean 0.36 %, max 0.79 % (the surface row) at t = 10 s; 0.40 % / 1.25 %
-    // at 5 s. ~20 s of the suite's time: the one long-run check of the walls.
+    // particles), the pressure after 10 s (220 acoustic crossings) is within 0.5 % of rho0 g (H - y), as a mean over
+    // the fluid (the bound is the issue's). Measured: mean 0.36 %, max 0.79 % (the surface row) at t = 10 s; 0.40 %
+    // / 1.25 % at 5 s. ~20 s of the suite's time: the one long-run check of the walls.
     Simulation<2> sim(buildSetup<2>(loadScene(scenePath("hydrostatic_tank_2d.toml"))));
     runTo(sim, 10.0);
     const auto& p = sim.particles();
@@ -234,8 +237,8 @@ TEST(RepulsiveWall, ABallisticParticleBouncesBackToItsHeight) {
         points->push_back({0.01 * k, 0.0, 0.0});
     wall.points = points;
     // A single particle feels no pressure force (its only neighbour is itself): momentum gives g alone.
-    s.passes = {EquationOfState{EosType::Isothermal, 1.0, 1.0, 1.0}, Momentum{PressureForm::Symmetric, std::nullopt, 0.0, {0, -9.81, 0}},
-                wall};
+    s.passes = {EquationOfState{EosType::Isothermal, 1.0, 1.0, 1.0},
+                Momentum{PressureForm::Symmetric, std::nullopt, 0.0, {0, -9.81, 0}}, wall};
     s.integrator = IntegratorType::VelocityVerlet;
     s.timestep.dt = 4e-5;
     Simulation<2> sim(std::move(s));
@@ -360,8 +363,7 @@ smoothing_length_factor = 1.0
     expectMessage(base + eos + "c0 = 10.0\n[[passes]]\ntype = \"wall_pressure\"\n",
                   "passes[1] (wall_pressure): no particle block has boundary = \"dummy\"");
     // c0 = "auto" with nothing to scale from.
-    expectMessage(base + eos + "c0 = \"auto\"\n",
-                  "passes[0].c0 = \"auto\": no speed to scale it from");
+    expectMessage(base + eos + "c0 = \"auto\"\n", "passes[0].c0 = \"auto\": no speed to scale it from");
     expectMessage(base + eos + "c0 = \"fast\"\n", "passes[0].c0 = \"fast\": must be a number or \"auto\"");
     // Diffusion before the continuity equation it adds to.
     expectMessage(base + eos + "c0 = 10.0\n[[passes]]\ntype = \"density_diffusion\"\n",

@@ -452,12 +452,13 @@ TEST(Scene, ReadmeExamplesAreValid) {
 }
 
 TEST(Scene, CorrectionAndSolidPassesParseWithTheirChecks) {
-    const std::string solid = replaced(kMinimal, "[[passes]]\ntype = \"momentum\"\nartificial_viscosity = { alpha = 1.0, beta = 1.0 }",
-                                       "[[passes]]\ntype = \"gradient_correction\"\nform = \"cspm\"\n"
-                                       "[[passes]]\ntype = \"elastic_stress\"\nshear_modulus = 2.0\ncorrected_gradient = true\n"
-                                       "[[passes]]\ntype = \"xsph\"\nepsilon = 0.25\n"
-                                       "[[passes]]\ntype = \"stress_momentum\"\ncorrected_gradient = true\n"
-                                       "artificial_stress = { epsilon = 0.2, spacing = 0.1 }");
+    const std::string solid =
+        replaced(kMinimal, "[[passes]]\ntype = \"momentum\"\nartificial_viscosity = { alpha = 1.0, beta = 1.0 }",
+                 "[[passes]]\ntype = \"gradient_correction\"\nform = \"cspm\"\n"
+                 "[[passes]]\ntype = \"elastic_stress\"\nshear_modulus = 2.0\ncorrected_gradient = true\n"
+                 "[[passes]]\ntype = \"xsph\"\nepsilon = 0.25\n"
+                 "[[passes]]\ntype = \"stress_momentum\"\ncorrected_gradient = true\n"
+                 "artificial_stress = { epsilon = 0.2, spacing = 0.1 }");
     const auto setup = sph::buildSetup<1>(sph::parseScene(solid, "solid"));
     ASSERT_EQ(setup.passes.size(), 6u);
     const auto& gc = std::get<sph::GradientCorrection>(setup.passes[2]);
@@ -479,6 +480,7 @@ TEST(Scene, CorrectionAndSolidPassesParseWithTheirChecks) {
     EXPECT_CONTAINS(errorOf(replaced(solid, "spacing = 0.1", "spasing = 0.1")), "did you mean 'spacing'");
     EXPECT_CONTAINS(errorOf(replaced(solid, "{ epsilon = 0.2, spacing = 0.1 }", "{ epsilon = 0.2 }")),
                     "passes[5].artificial_stress.spacing");
-    EXPECT_CONTAINS(errorOf(replaced(solid, "epsilon = 0.25", "epsilon = 1.5")), "passes[4].epsilon = 1.5: must be in [0, 1]");
+    EXPECT_CONTAINS(errorOf(replaced(solid, "epsilon = 0.25", "epsilon = 1.5")),
+                    "passes[4].epsilon = 1.5: must be in [0, 1]");
     EXPECT_CONTAINS(errorOf(replaced(solid, "form = \"cspm\"", "form = \"cspn\"")), "did you mean 'cspm'");
 }
