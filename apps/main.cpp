@@ -26,7 +26,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -34,11 +33,13 @@
 
 #include "apps/progress.hpp"
 #include "core/error.hpp"
+#include "core/text.hpp"
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
 #include "io/snapshot_writer.hpp"
 #include "physics/exact_riemann.hpp"
 #include "scenes/scene.hpp"
+#include "scenes/scene_catalogue.hpp"
 
 #ifndef SPH_VERSION
 #define SPH_VERSION "unknown"
@@ -71,10 +72,6 @@ std::string fmt(const char* format, auto... args) {
     return buf;
 }
 
-std::string num(double v) {
-    return fmt("%.6g", v);
-}
-
 std::string relaxationLine(const sph::RelaxationReport& r) {
     return fmt("relaxed the particles in %d iteration(s): kernel-sum error (rms of sum_j V_j W_ij - 1) %.3g -> %.3g, "
                "largest shift %.3g h",
@@ -98,15 +95,10 @@ std::vector<fs::path> builtinDirs() {
     return existing;
 }
 
-/// name -> file, the first directory winning.
-std::map<std::string, fs::path> builtinScenes() {
-    std::map<std::string, fs::path> scenes;
-    for (const auto& dir : builtinDirs()) {
-        std::error_code ec;
-        for (const auto& e : fs::directory_iterator(dir, ec))
-            if (e.path().extension() == ".toml") scenes.emplace(e.path().stem().string(), e.path());
-    }
-    return scenes;
+/// Every built-in scene, by group then name (scenes/scene_catalogue.hpp), the first directory winning.
+std::vector<CatalogueEntry> builtinScenes() {
+    const auto dirs = builtinDirs();
+    return findScenes(dirs);
 }
 
 fs::path resolveScene(const std::string& arg) {
@@ -116,11 +108,12 @@ fs::path resolveScene(const std::string& arg) {
     const auto builtins = builtinScenes();
     if (p.parent_path().empty()) {
         const std::string stem = p.extension() == ".toml" ? p.stem().string() : arg;
-        if (auto it = builtins.find(stem); it != builtins.end()) return it->second;
+        for (const auto& s : builtins)
+            if (s.name == stem) return s.file;
     }
     std::string names;
-    for (const auto& [name, file] : builtins)
-        names += (names.empty() ? "" : ", ") + name;
+    for (const auto& s : builtins)
+        names += (names.empty() ? "" : ", ") + s.name;
     throw BadInput("no scene file '" + arg + "' and no built-in scene of that name (built-in: " +
                    (names.empty() ? "none found" : names) + "; see `sph list`)");
 }
@@ -131,18 +124,6 @@ fs::path resolveScene(const std::string& arg) {
 std::string describePass(const Pass& pass) {
     const std::string params = std::visit([](const auto& p) { return p.describe(); }, pass);
     return std::string(passName(pass)) + (params.empty() ? "" : " (" + params + ")");
-}
-
-std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
-    std::string s;
-    for (const auto& x : v)
-        s += (s.empty() ? "" : sep) + x;
-    return s;
-}
-
-const char* hsymName(HSymmetrisation h) {
-    constexpr const char* names[] = {"arithmetic_mean", "harmonic_mean", "min", "max", "averaged_kernel", "none"};
-    return names[static_cast<int>(h)];
 }
 
 // Steps a fixed-dt run takes, output times included (a step is cut short to land on each).
@@ -271,7 +252,7 @@ int runScene(const Scene& scene, const RunOptions& opt) {
         info.extra = {{"description", scene.description},
                       {"integrator", std::string(integratorName(setup.integrator))},
                       {"search", std::string(searchName(setup.search))},
-                      {"h_symmetrisation", hsymName(setup.hsym)},
+                      {"h_symmetrisation", std::string(hsymName(setup.hsym))},
                       {"scene_file", fs::absolute(opt.sceneFile).string()},
                       {"scene_overrides", join(opt.sets, "\n")},
                       {"scene_toml", sceneToml(scene)}};
@@ -516,48 +497,50 @@ int infoScene(const Scene& scene, const fs::path& file) {
     for (std::size_t k = 0; k < plan.size(); ++k)
         std::printf("%-13s%s\n", k == 0 ? "plan" : "", plan[k].c_str());
     std::printf("kernel       %s (h symmetrisation %s)\n", std::string(kernelName(setup.kernel)).c_str(),
-                hsymName(setup.hsym));
+                std::string(hsymName(setup.hsym)).c_str());
     std::printf("search       %s (reorder every %d steps%s)\n", std::string(searchName(setup.search)).c_str(),
                 setup.reorderEvery,
                 setup.search == SearchType::VerletList
-                    ? (", skin " + (setup.verletSkin > 0 ? num(setup.verletSkin) : "auto")).c_str()
+                    ? (", skin " + (setup.verletSkin > 0 ? formatNumber(setup.verletSkin) : "auto")).c_str()
                     : "");
     std::string domain;
     for (int d = 0; d < Dim; ++d)
-        domain +=
-            (d ? " x " : "") + ("[" + num(box.lo[d]) + ", " + num(box.hi[d]) + (box.periodic[d] ? ") periodic" : "]"));
+        domain += (d ? " x " : "") + ("[" + formatNumber(box.lo[d]) + ", " + formatNumber(box.hi[d]) +
+                                      (box.periodic[d] ? ") periodic" : "]"));
     std::printf("domain       %s\n", domain.c_str());
     if (setup.relaxation) std::printf("relaxation   %s\n", relaxationLine(*setup.relaxation).c_str());
     std::printf("integrator   %s", std::string(integratorName(setup.integrator)).c_str());
     if (setup.integrator == IntegratorType::AdaptiveRK)
-        std::printf(" (rtol %s, atol %s)", num(setup.adaptive.rtol).c_str(), num(setup.adaptive.atol).c_str());
+        std::printf(" (rtol %s, atol %s)", formatNumber(setup.adaptive.rtol).c_str(),
+                    formatNumber(setup.adaptive.atol).c_str());
     std::printf("\n");
-    const std::string until = std::isfinite(scene.endTime) ? "t = " + num(scene.endTime) : "";
+    const std::string until = std::isfinite(scene.endTime) ? "t = " + formatNumber(scene.endTime) : "";
     const std::string limit = scene.maxSteps > 0 ? "at most " + std::to_string(scene.maxSteps) + " steps" : "";
     std::printf("end          %s%s%s\n", until.c_str(), !until.empty() && !limit.empty() ? ", " : "", limit.c_str());
     if (setup.timestep.mode == TimeStepMode::Fixed) {
-        std::printf("time step    fixed dt = %s: %lld steps expected\n", num(setup.timestep.dt).c_str(),
+        std::printf("time step    fixed dt = %s: %lld steps expected\n", formatNumber(setup.timestep.dt).c_str(),
                     static_cast<long long>(fixedSteps(scene, setup.timestep.dt)));
     } else {
         const double dt0 = sim->proposedDt();
         std::printf("time step    adaptive (cfl %s, force %s, viscous %s): first dt = %s",
-                    num(setup.timestep.cfl).c_str(), num(setup.timestep.force).c_str(),
-                    num(setup.timestep.viscous).c_str(), num(dt0).c_str());
+                    formatNumber(setup.timestep.cfl).c_str(), formatNumber(setup.timestep.force).c_str(),
+                    formatNumber(setup.timestep.viscous).c_str(), formatNumber(dt0).c_str());
         if (std::isfinite(scene.endTime) && dt0 > 0)
             std::printf(" (~%lld steps at that rate)", static_cast<long long>(fixedSteps(scene, dt0)));
         std::printf("\n");
     }
     const auto& o = scene.output;
     std::string when = o.every > 0      ? "every " + std::to_string(o.every) + " steps"
-                       : o.interval > 0 ? "every t = " + num(o.interval)
+                       : o.interval > 0 ? "every t = " + formatNumber(o.interval)
                                         : "first and last state only";
     std::printf("output       %s, fields: %s -> <out>/%s\n", when.c_str(),
                 o.fields.empty() ? "all live" : join(o.fields).c_str(), o.file.c_str());
     if (const auto& r = scene.verification.riemann)
         std::printf("verification exact Riemann solution: left (rho %s, u %s, p %s) | right (rho %s, u %s, p %s) at x0 "
                     "= %s, gamma %s\n",
-                    num(r->left.rho).c_str(), num(r->left.u).c_str(), num(r->left.p).c_str(), num(r->right.rho).c_str(),
-                    num(r->right.u).c_str(), num(r->right.p).c_str(), num(r->x0).c_str(), num(r->gamma).c_str());
+                    formatNumber(r->left.rho).c_str(), formatNumber(r->left.u).c_str(), formatNumber(r->left.p).c_str(),
+                    formatNumber(r->right.rho).c_str(), formatNumber(r->right.u).c_str(),
+                    formatNumber(r->right.p).c_str(), formatNumber(r->x0).c_str(), formatNumber(r->gamma).c_str());
     std::printf("memory       %.2f MiB\n", static_cast<double>(sim->memoryBytes()) / (1024.0 * 1024.0));
     if (sim->stepThreads() < omp_get_max_threads())
         std::printf("threads      1 (%zu pairs per evaluation, below the %zu where a second thread pays)\n",
@@ -590,16 +573,24 @@ int listScenes() {
         return 0;
     }
     std::size_t width = 0;
-    for (const auto& [name, file] : scenes)
-        width = std::max(width, name.size());
-    for (const auto& [name, file] : scenes) {
+    for (const auto& s : scenes)
+        width = std::max(width, s.name.size());
+    const std::string* group = nullptr;
+    for (const auto& s : scenes) {
+        if (!group || *group != s.group) { // a heading per group folder
+            std::string title = s.group.empty() ? "Other scenes" : s.group;
+            for (const auto& g : kSceneGroups)
+                if (g.folder == s.group) title = std::string(g.title);
+            std::printf("%s%s (scenes/%s)\n", group ? "\n" : "", title.c_str(), s.group.c_str());
+            group = &s.group;
+        }
         std::string description;
         try {
-            description = loadScene(file).description;
+            description = loadScene(s.file).description;
         } catch (const std::exception& e) {
             description = std::string("(invalid: ") + e.what() + ")";
         }
-        std::printf("%-*s  %s\n", static_cast<int>(width), name.c_str(), description.c_str());
+        std::printf("  %-*s  %s\n", static_cast<int>(width), s.name.c_str(), description.c_str());
     }
     return 0;
 }

@@ -13,6 +13,7 @@
 
 #include "engine/simulation.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
 
 namespace {
 
@@ -39,6 +40,7 @@ void runScene(benchmark::State& state, const Scene& scene, bool everyThread) {
     const double n = double(sim.particles().size()), steps = double(state.iterations());
     state.counters["particle-steps/s"] = benchmark::Counter(n * steps, benchmark::Counter::kIsRate);
     state.counters["pairs/s"] = benchmark::Counter(pairs, benchmark::Counter::kIsRate);
+    state.counters["pairs/step"] = pairs / steps;
     state.counters["nb/particle"] = double(sim.pairCount()) / n;
     state.counters["particles"] = n;
     state.counters["threads"] = sim.stepThreads();
@@ -46,7 +48,7 @@ void runScene(benchmark::State& state, const Scene& scene, bool everyThread) {
 
 void sceneBenchmark(benchmark::State& state, const std::string& name, std::vector<std::string> sets,
                     bool everyThread = false) {
-    const Scene scene = loadScene(std::string(SPH_SOURCE_DIR) + "/scenes/" + name + ".toml", sets);
+    const Scene scene = loadScene(sceneFile(name), sets);
     switch (scene.dimension) {
     case 1:
         return runScene<1>(state, scene, everyThread);
@@ -80,7 +82,7 @@ const int registered = [] {
         {"hydrostatic_tank_2d", "hydrostatic_tank_2d", {}},
         {"poiseuille_2d", "poiseuille_2d", {}},
         {"shock_tube_liu", "shock_tube_liu", {}},
-        {"taylor_green_eulerian", "taylor_green_eulerian", {}},
+        {"taylor_green", "taylor_green", {}},
         {"cavity_re100", "cavity_re100", {}},
         {"sod_gradh", "sod_gradh", {}},
         // 100^3 (the gas benchmark of other codes); 16^3 in the smoke run
@@ -102,7 +104,7 @@ const int registered = [] {
         {"hydrostatic_tank_2d", "hydrostatic_tank_2d", {}},
         {"poiseuille_2d", "poiseuille_2d", {}},
         {"dam_break_2d", "dam_break_2d", {}},
-        {"taylor_green_eulerian", "taylor_green_eulerian", {}},
+        {"taylor_green", "taylor_green", {}},
     };
     for (auto& c : small) {
         benchmark::RegisterBenchmark(("BM_SceneEveryThread/" + c.label).c_str(),
@@ -110,6 +112,20 @@ const int registered = [] {
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
     }
+    // The per-step fixed cost (issue 18's "small scenes without overhead"): hydrostatic_tank_2d at n x n water
+    // particles, n = 4 .. 40. The step time against the pairs per evaluation is a line; its intercept (the time of a
+    // step with no pair work: parallel regions, health scans, the plan, allocation) is the fixed cost, its slope the
+    // cost per pair. docs/performance.md ("Small scenes") fits it.
+    for (const int n : {4, 10, 20, 40})
+        benchmark::RegisterBenchmark(
+            ("BM_StepCost/hydrostatic_tank_2d/" + std::to_string(n)).c_str(),
+            [n](benchmark::State& state) {
+                sceneBenchmark(state, "hydrostatic_tank_2d", spacing(2, std::to_string(1.0 / n)));
+                state.counters["us/step"] = benchmark::Counter(
+                    1e-6 * double(state.iterations()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+            })
+            ->Unit(benchmark::kMicrosecond)
+            ->UseRealTime();
     return 0;
 }();
 

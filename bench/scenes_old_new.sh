@@ -16,7 +16,7 @@ for round in 1 2 3; do
     run $b $bin dam_break_2d
     run $b $bin dam_break_3d --set particles.0.spacing=0.0009525 --set particles.1.spacing=0.0009525 --set scene.max_steps=6
     run $b $bin hydrostatic_tank_3d --set scene.max_steps=300
-    run $b $bin taylor_green_eulerian --set scene.max_steps=1500
+    run $b $bin taylor_green --set scene.max_steps=1500
     run $b $bin cavity_re100_wcsph --set scene.max_steps=1500
     run $b $bin poiseuille_2d --set scene.max_steps=3000
     run $b $bin dam_break_lobovsky --set scene.max_steps=1500

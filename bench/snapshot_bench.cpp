@@ -23,6 +23,7 @@
 #include "engine/simulation.hpp"
 #include "io/snapshot_writer.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
 
 namespace {
 
@@ -32,7 +33,7 @@ namespace fs = std::filesystem;
 // The names and kinds of the fields a sedov_3d run writes (every live field of the simulation's store).
 const std::vector<std::pair<std::string, FieldKind>>& sedovFields() {
     static const auto fields = [] {
-        const Scene scene = loadScene(fs::path(SPH_SOURCE_DIR) / "scenes" / "sedov_3d.toml");
+        const Scene scene = loadScene(sceneFile("sedov_3d.toml"));
         const Simulation<3> sim(buildSetup<3>(scene));
         std::vector<std::pair<std::string, FieldKind>> out;
         for (const std::string& name : sim.particles().fieldNames())

@@ -6,7 +6,7 @@ Usage: /usr/bin/python3 bench/speed_accuracy.py --sph build/sph [--problems shoc
            [--out out/speed_accuracy] [--docs docs] [--replot] [--clean]
 
 Problems
-  shock_tube    scenes/shock_tube_liu.toml (Liu & Liu 2003) at level k: spacings, particle mass, h and the fixed
+  shock_tube    scenes/lecture/shock_tube_liu.toml (Liu & Liu 2003) at level k: spacings, particle mass, h and the fixed
                 dt divided by k, so the moving particles number 400 k and the CFL number stays fixed; levels
                 k = 0.5, 1, 2, ..., 64 give 200 ... 25 600 particles. Each closed end is a layer of fixed boundary
                 particles 2 kappa h thick (kappa h: the kernel's support radius), so the wall particles that
@@ -16,12 +16,12 @@ Problems
                 group, which is sampled at 2000 points only: too coarse beside 25 600 particles). With leap_frog
                 the snapshot's u and e are the half-step values the scheme carries (docs/running.md, Output files).
   sod           the issue's standard Sod tube, (1, 0, 1) | (0.125, 0, 0.1), gamma 1.4, in the gas-dynamics schemes
-                (docs/gas_dynamics.md): scenes/sod_gradh.toml (grad-h + Morris & Monaghan switch, the
-                baseline), the Cullen & Dehnen switch, the conductivity, scenes/sod_pressure_energy.toml and
-                scenes/sod_godunov.toml (second and first order), at 8n + n equal-mass particles, n = 80, 160, 320
+                (docs/gas_dynamics.md): scenes/gas/sod_gradh.toml (grad-h + Morris & Monaghan switch, the
+                baseline), the Cullen & Dehnen switch, the conductivity, scenes/gas/sod_pressure_energy.toml and
+                scenes/gas/sod_godunov.toml (second and first order), at 8n + n equal-mass particles, n = 80, 160, 320
                 (--sod-levels; 720 ... 2880), six wall layers beyond each end; adaptive step, CFL 0.3. Error as for
                 the shock tube, over -0.4 < x < 0.4 at t = 0.2. Not in the default --problems: --problems sod.
-  taylor_green  scenes/taylor_green.toml (2-D periodic unit square, Re = 100) on n x n lattices, n = 25, 50, 100;
+  taylor_green  scenes/water/taylor_green_shifting.toml (2-D periodic unit square, Re = 100) on n x n lattices, n = 25, 50, 100;
                 every kernel at the scene's support radius in units of dx; errors from tools/taylor_green_error.py
                 (kinetic-energy decay and mean |v - v_exact| / (U e^{bt}) at t = 1).
 
@@ -45,6 +45,7 @@ python3-h5py.
 """
 import argparse
 import csv
+import glob
 import json
 import math
 import os
@@ -56,6 +57,15 @@ import subprocess
 import sys
 import time
 import tomllib
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+def scene_path(name):
+    """The shipped scene file of a name, in whichever group folder of scenes/ holds it."""
+    found = glob.glob(os.path.join(ROOT, "scenes", "*", name + ".toml"))
+    if len(found) != 1:
+        sys.exit("no single shipped scene named %r under %s" % (name, os.path.join(ROOT, "scenes")))
+    return found[0]
 
 try:
     import h5py
@@ -70,8 +80,8 @@ except ImportError as e:
 KAPPA = {"cubic_spline": 2, "wendland_c2": 2, "wendland_c4": 2, "wendland_c6": 2, "quintic_spline": 3,
          "gaussian": 3}  # support radius / h (kernels/*.hpp)
 
-# The baseline of each problem: the shock tube's as scenes/shock_tube_liu.toml has it; the Taylor-Green vortex's
-# as scenes/taylor_green.toml has it (read from the file in main()).
+# The baseline of each problem: the shock tube's as scenes/lecture/shock_tube_liu.toml has it; the Taylor-Green vortex's
+# as scenes/water/taylor_green_shifting.toml has it (read from the file in main()).
 BASELINE = {"shock_tube": {"kernel": "cubic_spline", "density": "summation_density", "integrator": "leap_frog",
                            "dt": "fixed"},
             "sod": {"kernel": "cubic_spline", "density": "gradh_density", "integrator": "velocity_verlet",
@@ -150,7 +160,7 @@ def config(problem, changes):
 
 def label(problem, name, changes):
     if not changes and problem == "sod":
-        return "baseline: grad-h + Morris & Monaghan switch (scenes/sod_gradh.toml)"
+        return "baseline: grad-h + Morris & Monaghan switch (scenes/gas/sod_gradh.toml)"
     if not changes:
         b = BASELINE[problem]
         kernel = {"cubic_spline": "cubic", "quintic_spline": "quintic"}.get(b["kernel"], b["kernel"])
@@ -220,7 +230,7 @@ def riemann_exact(left, right, gamma, x0, t, x):
 # ---- shock tube ------------------------------------------------------------------------------------------------
 
 def shock_tube_sets(k, cfg):
-    """--set overrides of scenes/shock_tube_liu.toml at level k for the configuration cfg."""
+    """--set overrides of scenes/lecture/shock_tube_liu.toml at level k for the configuration cfg."""
     dl, dr, h, m = 0.001875 / k, 0.0075 / k, 0.015 / k, 0.001875 / k
     wall = 2 * KAPPA[cfg["kernel"]] * h  # wall thickness: 2 x the support radius
     nl, nr = round(wall / dl), round(wall / dr)
@@ -259,7 +269,7 @@ def shock_tube_errors(h5, states=((1.0, 0.0, 1.0), (0.25, 0.0, 0.1795))):
         sph_fields = {"density": snap["density"][()], "velocity": snap["velocity"][:, 0],
                       "pressure": snap["pressure"][()], "internal_energy": snap["internal_energy"][()]}
         file_exact = {k: snap["exact"][k][()] for k in ("x", "density", "velocity", "pressure")}
-    # scenes/shock_tube_liu.toml [verification].riemann (Sod: the sod_*.toml scenes')
+    # scenes/lecture/shock_tube_liu.toml [verification].riemann (Sod: the sod_*.toml scenes')
     (left, right), gamma, x0 = states, 1.4, 0.0
     check = riemann_exact(left, right, gamma, x0, t, file_exact["x"])
     for key in ("density", "velocity", "pressure"):  # same solution as sph's, but for points on a wave
@@ -352,7 +362,7 @@ def jobs_of(problem, variants, levels, a):
                 scene = "shock_tube_liu"
             elif problem == "sod":
                 sets, info = sod_sets(int(level), changes)
-                scene = os.path.join(SCENES_DIR, changes.get("scene", "sod_gradh") + ".toml")
+                scene = scene_path(changes.get("scene", "sod_gradh"))
             else:
                 sets, info = taylor_green_sets(level, cfg)
                 scene = TGV_SCENE
@@ -432,10 +442,9 @@ def sweep(jobs, a, env):
 CHEAP_S = 0.5
 
 
-# ---- Taylor-Green vortex (scenes/taylor_green.toml) --------------------------------------------------------------
+# ---- Taylor-Green vortex (scenes/water/taylor_green_shifting.toml) --------------------------------------------------------------
 
-SCENES_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scenes")
-TGV_SCENE = os.path.join(SCENES_DIR, "taylor_green.toml")
+TGV_SCENE = scene_path("taylor_green_shifting")
 
 
 def taylor_green_scene():
@@ -453,7 +462,7 @@ def taylor_green_baseline():
 
 
 def taylor_green_sets(n, cfg):
-    """--set overrides of scenes/taylor_green.toml for an n x n lattice and the configuration cfg: h keeps the
+    """--set overrides of scenes/water/taylor_green_shifting.toml for an n x n lattice and the configuration cfg: h keeps the
     scene's support radius (kappa h) in units of dx whatever the kernel; dt follows from the scene's CFL limit."""
     sc = taylor_green_scene()
     block = sc["particles"][0]

@@ -5,9 +5,9 @@ Usage: /usr/bin/python3 bench/speed_accuracy_walls.py --sph build/sph [--problem
            [--threads 2] [--out out/speed_accuracy_walls] [--docs docs]
 
 Problems (the shipped scenes, changed only through --set and, for the wall treatment, one pass line):
-  poiseuille  scenes/poiseuille_2d.toml from rest to t = 0.5 s with 20, 25, 30, 40 rows across the channel; error: the
+  poiseuille  scenes/walls/poiseuille_2d.toml from rest to t = 0.5 s with 20, 25, 30, 40 rows across the channel; error: the
               L2 norm of u - u_series over the fluid particles at t = 0.5, relative (Morris et al. 1997, eq. 22).
-  dam_break   scenes/dam_break_2d.toml to T = t sqrt(2 g / a) = 3 at a/10, a/15, a/20, a/25; error: the mean of
+  dam_break   scenes/water/dam_break_2d.toml to T = t sqrt(2 g / a) = 3 at a/10, a/15, a/20, a/25; error: the mean of
               |Z - Z_MM| / Z_MM over Martin & Moyce's four points with T <= 3 (the front Z from
               tools/dam_break_front.py). This error does not go to zero: the experiment lags (docs/walls.md).
 Methods: the kernel (quintic h = dx, the scenes' choice; Wendland C2 h = 1.3 dx) and, for the channel, the wall
@@ -18,6 +18,7 @@ Writes OUT/speed_accuracy_walls.csv and OUT/speed_accuracy_walls.png, copied to 
 """
 import argparse
 import csv
+import glob
 import json
 import math
 import os
@@ -35,6 +36,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+def scene_path(name):
+    """The shipped scene file of a name, in whichever group folder of scenes/ holds it."""
+    found = glob.glob(os.path.join(ROOT, "scenes", "*", name + ".toml"))
+    if len(found) != 1:
+        sys.exit("no single shipped scene named %r under %s" % (name, os.path.join(ROOT, "scenes")))
+    return found[0]
+
 A = 0.05715  # the dam-break column width
 
 
@@ -48,7 +56,7 @@ def poiseuille_exact(y, t, F=1e-4, nu=1e-6, L=1e-3):
 
 
 def scene_text(name, dynamic_walls):
-    text = open(os.path.join(ROOT, "scenes", name)).read()
+    text = open(scene_path(name[:-5] if name.endswith(".toml") else name)).read()
     if dynamic_walls:  # fixed particles at rest instead of Adami's dummy walls
         text = re.sub(r'\[\[passes\]\]\ntype = "wall_pressure"\nslip = "[a-z_]+"\n\n', "", text)
         text = text.replace('generator = "container"\n', 'generator = "container"\nboundary = "dynamic"\n')
@@ -120,7 +128,7 @@ def main():
                         "kernel.type=" + kernel, "particles.0.spacing=%r" % dx, "particles.1.spacing=%r" % dx,
                         "particles.1.hi=[%r, %r]" % (cells * dx, 3 * A), "domain.lo=[-0.03, -0.03]",
                         "particles.0.smoothing_length_factor=%r" % hf, "particles.1.smoothing_length_factor=%r" % hf]
-                loop, cpu, wall = run(args.sph, os.path.join(ROOT, "scenes", "dam_break_2d.toml"), sets, out, args.threads)
+                loop, cpu, wall = run(args.sph, scene_path("dam_break_2d"), sets, out, args.threads)
                 r = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "dam_break_front.py"), out],
                                    capture_output=True, text=True, check=True)
                 points = [p for p in json.loads(r.stdout)["points"] if p["T"] <= 3]

@@ -17,6 +17,7 @@
 #include "engine/simulation.hpp"
 #include "physics/continuity_momentum.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
 
 namespace {
 
@@ -124,13 +125,13 @@ void runSteps(benchmark::State& state, SimulationSetup<Dim> setup, bool fuse = t
     timeSteps(state, setup);
 }
 
-/// The built-in Sedov-Taylor scene (scenes/sedov_3d.toml) on an n^3 lattice, n = round(cbrt(N)), the energy into
+/// The built-in Sedov-Taylor scene (scenes/gas/sedov_3d.toml) on an n^3 lattice, n = round(cbrt(N)), the energy into
 /// the 32 central particles as in the scene: every pass, the kd-tree search and the adaptive leap-frog of the file.
 SimulationSetup<3> sedov3d(std::size_t count) {
     const int n = std::max(4, static_cast<int>(std::lround(std::cbrt(double(count)))));
     const std::vector<std::string> sets{"particles.0.spacing=" + std::to_string(1.0 / n),
                                         "particles.0.energy_deposit.radius=" + std::to_string(1.92 / n)};
-    return buildSetup<3>(loadScene(std::string(SPH_SOURCE_DIR) + "/scenes/sedov_3d.toml", sets));
+    return buildSetup<3>(loadScene(sceneFile("sedov_3d"), sets));
 }
 
 void BM_Step_Tube1D(benchmark::State& state) {

@@ -1,12 +1,12 @@
 // BM_WaterScheme: the cost of one step of each weakly compressible scheme beside plain WCSPH, on the Taylor-Green
-// vortex of scenes/taylor_green.toml (50 x 50 periodic, quintic spline h = dx, Morris viscosity; issue 8): 0 plain
-// (summation density, Tait, momentum), 1 + particle_shifting (delta+-SPH), 2 transport velocity (Tait gamma = 1 and the
-// transport_velocity pass with p_b = rho0 c0^2, Adami et al. 2013), 3 scenes/taylor_green_tvf_kgc.toml (the best
-// Lagrangian scheme: transport velocity, corrected gradient, h = 1.5 dx, from a relaxed start), 4
-// scenes/taylor_green_eulerian.toml (Eulerian WCSPH: fixed nodes, continuity density, the eulerian pass, h = dx).
-// Reports the time of 50 steps (the construction, the relaxation and the first evaluation excluded) and
-// particle-steps/s; the accuracy of each is in README.md (Accurate water).
-// Run: OMP_NUM_THREADS=2 OMP_WAIT_POLICY=PASSIVE ./build/sph_bench --benchmark_filter=BM_WaterScheme
+// vortex of scenes/water/taylor_green_shifting.toml (50 x 50 periodic, quintic spline h = dx, Morris viscosity; issue
+// 8): 0 plain (summation density, Tait, momentum), 1 + particle_shifting (delta+-SPH), 2 transport velocity (Tait gamma
+// = 1 and the transport_velocity pass with p_b = rho0 c0^2, Adami et al. 2013), 3
+// scenes/water/taylor_green_tvf_kgc.toml (the best Lagrangian scheme: transport velocity, corrected gradient, h = 1.5
+// dx, from a relaxed start), 4 scenes/water/taylor_green.toml (Eulerian WCSPH: fixed nodes, continuity density, the
+// eulerian pass, h = dx). Reports the time of 50 steps (the construction, the relaxation and the first evaluation
+// excluded) and particle-steps/s; the accuracy of each is in README.md (Accurate water). Run: OMP_NUM_THREADS=2
+// OMP_WAIT_POLICY=PASSIVE ./build/sph_bench --benchmark_filter=BM_WaterScheme
 #include <benchmark/benchmark.h>
 
 #include <fstream>
@@ -16,6 +16,7 @@
 
 #include "engine/simulation.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
 
 namespace {
 
@@ -25,16 +26,17 @@ constexpr const char* kLabels[] = {"plain", "particle_shifting", "transport_velo
 
 std::string sceneText(int scheme) {
     const char* file = scheme == 3   ? "taylor_green_tvf_kgc.toml"
-                       : scheme == 4 ? "taylor_green_eulerian.toml"
-                                     : "taylor_green.toml";
-    std::ifstream in(std::string(SPH_SOURCE_DIR) + "/scenes/" + file);
+                       : scheme == 4 ? "taylor_green.toml"
+                                     : "taylor_green_shifting.toml";
+    std::ifstream in(sceneFile(file));
     std::stringstream buffer;
     buffer << in.rdbuf();
     std::string text = buffer.str();
     if (scheme >= 3) return text;
     const std::string shifting = "[[passes]]\ntype = \"particle_shifting\"";
     const auto cut = text.find(shifting);
-    if (cut == std::string::npos) throw std::runtime_error("scenes/taylor_green.toml has no particle_shifting pass");
+    if (cut == std::string::npos)
+        throw std::runtime_error("scenes/water/taylor_green_shifting.toml has no particle_shifting pass");
     if (scheme == 0) return text.substr(0, cut);
     if (scheme == 1) return text;
     std::string tvf = text.substr(0, cut) + "[[passes]]\ntype = \"transport_velocity\"\n";

@@ -5,7 +5,7 @@
 #   <prefix>/include/sph/{core,kernels,search,physics,integrators,engine,io,scenes}/*.hpp
 #       the same relative layout as the source tree: a consumer includes "engine/simulation.hpp" whether it uses the
 #       installed package (the include directory is <prefix>/include/sph) or add_subdirectory.
-#   <prefix>/bin/sph, <prefix>/share/sph/scenes/*.toml (found by the installed `sph` as <exe dir>/../share/sph/scenes)
+#   <prefix>/bin/sph, <prefix>/share/sph/scenes/<group>/*.toml (found by the installed `sph` as <exe dir>/../share/sph/scenes)
 #   <prefix>/lib/cmake/sph/
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

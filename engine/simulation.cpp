@@ -10,34 +10,15 @@
 #include <utility>
 #include <vector>
 
+#include "core/text.hpp"
 #include "engine/pipeline_plan.hpp"
+#include "engine/simulation_impl.hpp"
 #include "physics/continuity_momentum.hpp"
 #include "physics/force_bodies.hpp"
 
 namespace sph {
 
-template <int Dim, class Real>
-struct Simulation<Dim, Real>::Impl {
-    NeighbourSearch<Dim, Real> search;
-    NeighbourList list;
-    AlignedVector<Real> radius;
-    Integrator<Real> integrator;
-    double kappa;
-    double viscosity = 0;                   // largest mu of the passes, for the viscous time-step limit
-    std::size_t visitedPairs = 0;           // pairs of the last evaluation run without a stored list (listFreePipeline)
-    MirrorGhosts<Dim, Real> ghosts{};       // the mirror walls' ghosts of the step under way (SimulationSetup::mirror)
-    std::vector<std::uint32_t> realOrder{}; // mirror walls: the search's cell order without the ghosts
-    PipelinePlan plan{};                    // how evaluate() runs the passes, decided at construction
-};
-
 namespace {
-
-std::string join(const std::set<std::string>& names) {
-    std::string s;
-    for (const auto& n : names)
-        s += (s.empty() ? "" : ", ") + n;
-    return s;
-}
 
 // While alive (and on), the parallel regions this thread starts run on one thread; the old count is restored after.
 class OneThreadScope {
@@ -54,15 +35,6 @@ public:
 private:
     int saved_;
 };
-
-// The health checks' O(N) loops run in parallel from this many particles on (below it a team costs more than the loop).
-constexpr std::int64_t kParallelChecks = 4096;
-
-std::string formatValue(double v, int digits = 6) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    return buf;
-}
 
 // The neighbour search covers this multiple of the kernel support: room for a pass that changes h (gradh_density).
 double searchScale(const std::vector<Pass>& passes) {
@@ -301,19 +273,6 @@ std::vector<std::string> Simulation<Dim, Real>::describePlan() const {
     return impl_->plan.describe(setup_.passes, setup_.kernel, setup_.hsym);
 }
 
-void HealthChecks::validate() const {
-    if (!(energyJump >= 0))
-        throw InvalidArgument("health.energy_jump = " + formatValue(energyJump) + ": must be >= 0 (0 = off)");
-    if (!(dtCollapse >= 0 && dtCollapse < 1))
-        throw InvalidArgument("health.dt_collapse = " + formatValue(dtCollapse) + ": must be in [0, 1) (0 = off)");
-    if (!(neighbourExplosion == 0 || neighbourExplosion > 1))
-        throw InvalidArgument("health.neighbour_explosion = " + formatValue(neighbourExplosion) +
-                              ": must be > 1 (0 = off)");
-    if (!(neighbourCollapse >= 0 && neighbourCollapse < 1))
-        throw InvalidArgument("health.neighbour_collapse = " + formatValue(neighbourCollapse) +
-                              ": must be in [0, 1) (0 = off)");
-}
-
 template <int Dim, class Real>
 void Simulation<Dim, Real>::invalidate() {
     scanCurrent_ = false;
@@ -412,10 +371,10 @@ void Simulation<Dim, Real>::guardWalls(bool count) {
                 if (count && g.failOnCrossing)
                     throw HealthCheckFailed(
                         HealthCheckFailed::Cause::WallCrossing,
-                        "during step " + std::to_string(steps_ + 1) + " (from t = " + formatValue(time_) +
+                        "during step " + std::to_string(steps_ + 1) + " (from t = " + formatNumber(time_) +
                             "): particle id " + std::to_string(p.ids()[i]) + " crossed the wall at position[" +
-                            std::to_string(d) + "] = " + formatValue(below ? lo : hi) + " (it reached " +
-                            formatValue(x[i]) +
+                            std::to_string(d) + "] = " + formatNumber(below ? lo : hi) + " (it reached " +
+                            formatNumber(x[i]) +
                             "; health.fail_on_wall_crossing = true): the wall treatment let it "
                             "through; check the wall layers (at least the kernel support thick), the wall pass and the "
                             "time step (" +
@@ -481,135 +440,6 @@ double Simulation<Dim, Real>::policyDt(const StepLimit& limit) const {
     return std::clamp(dt, ts.dtMin, ts.dtMax);
 }
 
-// The stable-step estimate is needed every step in adaptive mode; with a fixed step it only explains a failure, so it
-// is refreshed every 16 steps (its cost, two square roots and a division per particle, is then negligible).
-template <int Dim, class Real>
-bool Simulation<Dim, Real>::limitDue() const {
-    return setup_.timestep.mode == TimeStepMode::Adaptive || steps_ % 16 == 0;
-}
-
-// One pass over the particles after each step (the memory traffic of the finiteness check alone): the lowest particle
-// with a non-finite value in any field, the energies (as totals()), the fastest particle, and when asked the time-step
-// policy's limits over the moving particles (fixed boundary particles do not limit the step). Per-thread partials are
-// combined in thread order, minima and maxima with ties to the lowest index: the result does not depend on scheduling.
-template <int Dim, class Real>
-typename Simulation<Dim, Real>::Scan Simulation<Dim, Real>::scan(bool withLimit) const {
-    const auto& p = particles_;
-    const auto& ts = setup_.timestep;
-    const std::size_t n = p.size(), moving = n - setup_.boundaryCount;
-    std::vector<const Real*> columns;
-    for (const auto& name : p.fieldNames())
-        for (int c = 0; c < componentCount(p.kind(name), Dim); ++c)
-            columns.push_back(p.data(name, c));
-    const std::size_t ncol = columns.size();
-    const Real* m = p.data(field::mass);
-    const Real* h = p.data(field::smoothing_length);
-    const auto v = p.vector(field::velocity);
-    const Real* c = p.hasField(field::sound_speed) ? p.data(field::sound_speed) : nullptr;
-    const Real* e = p.hasField(field::internal_energy) ? p.data(field::internal_energy) : nullptr;
-    const Real* rho = p.hasField(field::density) ? p.data(field::density) : nullptr;
-    const bool hasA = p.hasField(field::acceleration);
-    std::array<const Real*, Dim> a{};
-    if (hasA) a = p.vector(field::acceleration);
-    const double mu = impl_->viscosity;
-    constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
-    struct Partial {
-        double kinetic = 0, internal = 0, acoustic = 0, v2max = -1, dt = std::numeric_limits<double>::infinity();
-        std::size_t bad = none, fastest = none, limiting = none;
-        int kind = 0;
-    };
-    const int threads = omp_get_max_threads();
-    const bool parallel = static_cast<std::int64_t>(n) >= kParallelChecks;
-    std::vector<Partial> parts(static_cast<std::size_t>(threads));
-#pragma omp parallel num_threads(threads) if (parallel)
-    {
-        Partial q;
-#pragma omp for schedule(static)
-        for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(n); ++ii) {
-            const auto i = static_cast<std::size_t>(ii);
-            if (q.bad == none)
-                for (std::size_t f = 0; f < ncol; ++f)
-                    if (!std::isfinite(columns[f][i])) q.bad = i;
-            double v2 = 0, a2 = 0;
-            for (int d = 0; d < Dim; ++d) {
-                v2 += double(v[d][i]) * v[d][i];
-                if (hasA) a2 += double(a[d][i]) * a[d][i];
-            }
-            q.kinetic += 0.5 * double(m[i]) * v2;
-            if (e) q.internal += double(m[i]) * e[i];
-            if (c) q.acoustic += 0.5 * double(m[i]) * double(c[i]) * c[i];
-            if (v2 > q.v2max) q.v2max = v2, q.fastest = i;
-            if (!withLimit || i >= moving) continue;
-            // The expressions of the policy (integrators/time_step.hpp), in the same order as always.
-            const double hi = h[i];
-            const double speed = (c ? double(c[i]) : 0.0) + std::sqrt(v2);
-            auto take = [&](double dt, int kind) {
-                if (dt < q.dt) q.dt = dt, q.limiting = i, q.kind = kind;
-            };
-            if (speed > 0) take(ts.cfl * hi / speed, 1);
-            if (a2 > 0) take(ts.force * std::sqrt(hi / std::sqrt(a2)), 2);
-            if (mu > 0 && rho) take(ts.viscous * double(rho[i]) * hi * hi / mu, 3);
-        }
-        parts[static_cast<std::size_t>(omp_get_thread_num())] = q;
-    }
-    Scan s;
-    double kinetic = 0, internal = 0, acoustic = 0, v2max = -1;
-    std::size_t bad = none, fastest = none, limiting = none;
-    int kind = 0;
-    for (const Partial& q : parts) { // static schedule: thread k holds a lower index range than thread k + 1
-        kinetic += q.kinetic, internal += q.internal, acoustic += q.acoustic;
-        if (bad == none) bad = q.bad;
-        if (q.v2max > v2max) v2max = q.v2max, fastest = q.fastest;
-        if (q.dt < s.limit.dt) s.limit.dt = q.dt, limiting = q.limiting, kind = q.kind;
-    }
-    s.energy = kinetic + internal;
-    s.scale = kinetic + std::abs(internal) + acoustic;
-    s.vmax = std::sqrt(std::max(v2max, 0.0));
-    s.nonFinite = bad == none ? -1 : static_cast<std::int64_t>(bad);
-    if (fastest != none) s.fastestId = p.ids()[fastest];
-    if (withLimit) s.limit.step = steps_;
-    if (limiting != none) s.limit.id = p.ids()[limiting];
-    s.limit.kind = kind == 1 ? "CFL" : kind == 2 ? "force" : kind == 3 ? "viscous" : "";
-    return s;
-}
-
-template <int Dim, class Real>
-std::string Simulation<Dim, Real>::at() const {
-    return "step " + std::to_string(steps_) + " (t = " + formatValue(time_) + ")";
-}
-
-// What most likely broke the run: the step taken against the policy's stable-step estimate (CFL, force, viscous
-// limits with the policy's factors) of the initial state and the latest one before the failing step. The factors
-// (C_cfl = 0.3 by default) leave a margin: a step up to 2x the estimate is usually still stable.
-template <int Dim, class Real>
-std::string Simulation<Dim, Real>::likelyCause() const {
-    if (!(stepDt_ > 0)) return "the initial state is inconsistent (check the particles' fields and the passes)";
-    const StepLimit& first = firstLimit_;
-    const StepLimit& now = stepLimit_;
-    const bool hasFirst = first.id >= 0, hasNow = now.id >= 0 && now.step > 0;
-    if (!hasFirst && !hasNow) return "no stable-step estimate could be formed (no particle moves or has a sound speed)";
-    const double r0 = hasFirst ? stepDt_ / first.dt : 0, r1 = hasNow ? stepDt_ / now.dt : 0;
-    auto limit = [](const StepLimit& l) {
-        return formatValue(l.dt) + " (the " + l.kind + " limit of particle id " + std::to_string(l.id) + ")";
-    };
-    const std::string when = now.step == steps_ ? "at the start of this step" : "at step " + std::to_string(now.step);
-    const std::string estimates =
-        (hasFirst ? formatValue(r0, 2) + "x the stable-step estimate of the initial state, " + limit(first) : "") +
-        (hasFirst && hasNow ? ", and " : "") +
-        (hasNow
-             ? formatValue(r1, 2) + "x " + (hasFirst ? "that " : "the stable-step estimate ") + when + ", " + limit(now)
-             : "");
-    // An adaptive step follows the current estimate; only dt_min can hold it above.
-    const bool adaptive = setup_.timestep.mode == TimeStepMode::Adaptive;
-    const std::string dt = "the time step dt = " + formatValue(stepDt_) + " is " + estimates;
-    if ((adaptive ? r1 : std::max(r0, r1)) > 2)
-        return dt + (adaptive ? ": time_step.dt_min holds it there; lower time_step.dt_min"
-                              : ": lower time_step.dt or use time_step.mode = \"adaptive\"");
-    return dt + "; within the 2x margin of the policy's safety factors that is not the likely cause: check the initial "
-                "state (overlapping particles, a discontinuity without artificial viscosity), the boundaries, and the "
-                "kernel and density form (docs/stability.md)";
-}
-
 template <int Dim, class Real>
 double Simulation<Dim, Real>::step(double maxDt) {
     if (!(maxDt > 0)) throw InvalidArgument("Simulation::step: maxDt must be > 0, got " + std::to_string(maxDt));
@@ -631,11 +461,11 @@ double Simulation<Dim, Real>::step(double maxDt) {
         if (!varies || !(health.dtCollapse > 0) || !(dt < health.dtCollapse * firstDt_)) return;
         throw HealthCheckFailed(
             HealthCheckFailed::Cause::DtCollapse,
-            at() + ": the time step collapsed to " + formatValue(dt) + ", " + formatValue(dt / firstDt_, 2) +
-                " of the first step " + formatValue(firstDt_) +
-                " (bound health.dt_collapse = " + formatValue(health.dtCollapse) + "); " +
+            at() + ": the time step collapsed to " + formatNumber(dt) + ", " + formatNumber(dt / firstDt_, 2) +
+                " of the first step " + formatNumber(firstDt_) +
+                " (bound health.dt_collapse = " + formatNumber(health.dtCollapse) + "); " +
                 (adaptiveRK ? "adaptive_rk's error control keeps shortening it; " : "") + "the stable-step estimate " +
-                formatValue(stepLimit_.dt) + " is set by the " + stepLimit_.kind + " limit of particle id " +
+                formatNumber(stepLimit_.dt) + " is set by the " + stepLimit_.kind + " limit of particle id " +
                 std::to_string(stepLimit_.id) + describeParticle(stepLimit_.id) +
                 ": the step is chasing a blow-up (particles about to overlap, a pressure or sound speed running away); "
                 "check the scene where that particle is. The state is that " +
@@ -666,7 +496,7 @@ double Simulation<Dim, Real>::step(double maxDt) {
         throw;
     } catch (const Error& e) {
         throw HealthCheckFailed(HealthCheckFailed::Cause::Other, "during step " + std::to_string(steps_ + 1) +
-                                                                     " (from t = " + formatValue(time_) +
+                                                                     " (from t = " + formatNumber(time_) +
                                                                      "): " + e.what() + "; " + likelyCause());
     }
     guardWalls(false); // the velocities of the step's end, into a face (a scheme may restore them after a drift)
@@ -680,146 +510,6 @@ double Simulation<Dim, Real>::step(double maxDt) {
     checkNeighbours();
     if (adaptiveRK && taken < dt) collapse(taken, false);
     return taken;
-}
-
-template <int Dim, class Real>
-std::string Simulation<Dim, Real>::describeParticle(std::int64_t id) const {
-    const auto& p = particles_;
-    const auto ids = p.ids();
-    const auto it = std::find(ids.begin(), ids.end(), id);
-    if (it == ids.end()) return "";
-    const auto i = static_cast<std::size_t>(it - ids.begin());
-    double v2 = 0, a2 = 0;
-    const bool hasA = p.hasField(field::acceleration);
-    for (int d = 0; d < Dim; ++d) {
-        v2 += double(p.data(field::velocity, d)[i]) * p.data(field::velocity, d)[i];
-        if (hasA) a2 += double(p.data(field::acceleration, d)[i]) * p.data(field::acceleration, d)[i];
-    }
-    std::string s =
-        " (h = " + formatValue(p.data(field::smoothing_length)[i]) + ", |v| = " + formatValue(std::sqrt(v2));
-    if (p.hasField(field::sound_speed)) s += ", c = " + formatValue(p.data(field::sound_speed)[i]);
-    if (hasA) s += ", |a| = " + formatValue(std::sqrt(a2));
-    return s + ")";
-}
-
-// After the neighbour search rejected the positions: finite positions and smoothing lengths, and particles inside the
-// box on its bounded non-periodic axes. Throws naming the lowest offending particle (the one the search names too);
-// returns if there is none (the search failed for another reason).
-template <int Dim, class Real>
-void Simulation<Dim, Real>::checkPositions() const {
-    const auto& p = particles_;
-    const auto& box = setup_.box;
-    const Real* h = p.data(field::smoothing_length);
-    const auto x = p.positions();
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        const std::string who = "during step " + std::to_string(steps_ + 1) + " (from t = " + formatValue(time_) +
-                                "): particle id " + std::to_string(p.ids()[i]);
-        if (!(h[i] > 0 && std::isfinite(h[i])))
-            throw HealthCheckFailed(std::isfinite(h[i]) ? HealthCheckFailed::Cause::Other
-                                                        : HealthCheckFailed::Cause::NonFinite,
-                                    who + " has smoothing_length " + formatValue(h[i]) +
-                                        " (it must be positive and finite); " + likelyCause());
-        for (int d = 0; d < Dim; ++d) {
-            const Real xd = x[d][i];
-            if (!std::isfinite(xd))
-                throw HealthCheckFailed(HealthCheckFailed::Cause::NonFinite, who + " has a non-finite position (axis " +
-                                                                                 std::to_string(d) + "); " +
-                                                                                 likelyCause());
-            if (!box.periodic[d] && box.bounded(d) && !(xd >= box.lo[d] && xd <= box.hi[d]))
-                throw HealthCheckFailed(HealthCheckFailed::Cause::Domain,
-                                        who + " left the domain: position[" + std::to_string(d) +
-                                            "] = " + formatValue(xd) + " is outside [" + formatValue(box.lo[d]) + ", " +
-                                            formatValue(box.hi[d]) + "] (a non-periodic axis); " + likelyCause() +
-                                            ". (If particles may leave, enlarge [domain] or make the axis open)");
-        }
-    }
-}
-
-template <int Dim, class Real>
-void Simulation<Dim, Real>::checkEnergy(const Scan& before, const Scan& after) const {
-    const double bound = setup_.health.energyJump;
-    if (!(bound > 0) || !(before.scale > 0)) return;
-    const double jump = std::abs(after.energy - before.energy) / before.scale;
-    if (!(jump > bound)) return;
-    throw HealthCheckFailed(HealthCheckFailed::Cause::EnergyJump,
-                            at() + ": the total energy (kinetic + internal) jumped from " + formatValue(before.energy) +
-                                " to " + formatValue(after.energy) + " in one step, " + formatValue(jump, 2) +
-                                " of the energy scale " + formatValue(before.scale) +
-                                " (bound health.energy_jump = " + formatValue(bound) +
-                                "); the fastest particle is id " + std::to_string(after.fastestId) +
-                                describeParticle(after.fastestId) + "; " + likelyCause());
-}
-
-template <int Dim, class Real>
-double Simulation<Dim, Real>::meanNeighbours() const {
-    const std::size_t moving = particles_.size() - setup_.boundaryCount;
-    const auto& list = impl_->list;
-    if (moving == 0 || list.particleCount() != particles_.size()) return 0;
-    return double(list.offsets[moving] - list.offsets[0]) / double(moving); // rows are contiguous
-}
-
-// The neighbour list of the last evaluation against the initial mean count (HealthChecks::neighbourExplosion,
-// neighbourCollapse).
-template <int Dim, class Real>
-void Simulation<Dim, Real>::checkNeighbours() const {
-    const auto& health = setup_.health;
-    const auto& list = impl_->list;
-    const std::size_t moving = particles_.size() - setup_.boundaryCount;
-    if (!(initialNeighbours_ > 0) || list.particleCount() != particles_.size()) return;
-    if (health.neighbourExplosion > 0) {
-        const double bound = health.neighbourExplosion * initialNeighbours_;
-        for (std::size_t i = 0; i < moving; ++i) {
-            if (!(double(list.count(i)) > bound)) continue;
-            const std::int64_t id = particles_.ids()[i];
-            throw HealthCheckFailed(
-                HealthCheckFailed::Cause::NeighbourCount,
-                at() + ": particle id " + std::to_string(id) + describeParticle(id) + " has " +
-                    std::to_string(list.count(i)) + " neighbours, " +
-                    formatValue(double(list.count(i)) / initialNeighbours_, 3) + "x the initial mean " +
-                    formatValue(initialNeighbours_, 4) +
-                    " (bound health.neighbour_explosion = " + formatValue(health.neighbourExplosion) +
-                    "): particles are piling up there (a pairing or compression blow-up) or its smoothing length ran "
-                    "away; " +
-                    likelyCause());
-        }
-    }
-    if (health.neighbourCollapse > 0) {
-        const double mean = meanNeighbours();
-        if (mean < health.neighbourCollapse * initialNeighbours_)
-            throw HealthCheckFailed(
-                HealthCheckFailed::Cause::NeighbourCount,
-                at() + ": the mean neighbour count fell to " + formatValue(mean, 4) + ", " +
-                    formatValue(mean / initialNeighbours_, 3) + " of the initial " +
-                    formatValue(initialNeighbours_, 4) +
-                    " (bound health.neighbour_collapse = " + formatValue(health.neighbourCollapse) +
-                    "): the smoothing lengths are shrinking away or the particles flying apart (check the "
-                    "smoothing_length pass and the boundaries); " +
-                    likelyCause());
-    }
-}
-
-template <int Dim, class Real>
-void Simulation<Dim, Real>::throwNonFinite(std::size_t i) const {
-    const auto& p = particles_;
-    for (const auto& name : p.fieldNames()) {
-        const int comps = componentCount(p.kind(name), Dim);
-        for (int c = 0; c < comps; ++c) {
-            const Real value = p.data(name, c)[i];
-            if (std::isfinite(value)) continue;
-            throw HealthCheckFailed(HealthCheckFailed::Cause::NonFinite,
-                                    at() + ": particle id " + std::to_string(p.ids()[i]) + " has a non-finite " + name +
-                                        (comps > 1 ? "[" + std::to_string(c) + "]" : "") + " (" + formatValue(value) +
-                                        "); " + likelyCause());
-        }
-    }
-    throw HealthCheckFailed(HealthCheckFailed::Cause::NonFinite,
-                            at() + ": particle " + std::to_string(i) + " has a non-finite value; " + likelyCause());
-}
-
-template <int Dim, class Real>
-void Simulation<Dim, Real>::checkFinite() const {
-    const Scan s = scan(false);
-    if (s.nonFinite >= 0) throwNonFinite(static_cast<std::size_t>(s.nonFinite));
 }
 
 template <int Dim, class Real>

@@ -12,6 +12,7 @@
 #include <system_error>
 #include <type_traits>
 
+#include "core/text.hpp"
 #include "io/atomic_file.hpp"
 #include "io/hdf5_detail.hpp"
 
@@ -293,12 +294,6 @@ std::string xmlEscape(std::string_view text) {
     return out;
 }
 
-std::string formatDouble(double v) {
-    std::array<char, 32> buf{};
-    const auto result = std::to_chars(buf.data(), buf.data() + buf.size(), v); // shortest round-trip form
-    return std::string(buf.data(), result.ptr);
-}
-
 // The connectivity of n particles: its dataset name, in its own file and (as a link) under /xdmf of the run file.
 std::string polyvertexName(std::size_t n) {
     return "polyvertex_" + std::to_string(n);
@@ -331,7 +326,7 @@ std::string xdmfText(const std::string& dir, int dim, int realBytes, const std::
         const std::string n = std::to_string(s.n);
         const std::string name = s.group.substr(s.group.rfind('/') + 1);
         x += "      <Grid Name=\"" + name + "\" GridType=\"Uniform\">\n";
-        x += "        <Time Value=\"" + formatDouble(s.time) + "\"/>\n";
+        x += "        <Time Value=\"" + formatExact(s.time) + "\"/>\n";
         x += "        <Information Name=\"step\" Value=\"" + std::to_string(s.step) + "\"/>\n";
         x += "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n + "\" NodesPerElement=\"1\">\n";
         x += dataItem("          ", n, intType, polyvertexName(s.n) + ".h5", polyvertexName(s.n));

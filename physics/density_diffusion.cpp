@@ -11,9 +11,9 @@
 namespace sph {
 
 std::string DensityDiffusion::describe() const {
-    if (form == DiffusionForm::Molteni) return "molteni, delta=" + describeNumber(delta) + " c0=" + describeNumber(c0);
-    return "fourtakas, delta=" + describeNumber(delta) + " c0=" + describeNumber(c0) + " rho0=" + describeNumber(rho0) +
-           " gamma=" + describeNumber(gamma);
+    if (form == DiffusionForm::Molteni) return "molteni, delta=" + formatNumber(delta) + " c0=" + formatNumber(c0);
+    return "fourtakas, delta=" + formatNumber(delta) + " c0=" + formatNumber(c0) + " rho0=" + formatNumber(rho0) +
+           " gamma=" + formatNumber(gamma);
 }
 
 std::vector<FieldUse> DensityDiffusion::fields() const {

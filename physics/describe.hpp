@@ -5,12 +5,11 @@
 #include <optional>
 #include <string>
 
+#include "core/text.hpp"
 #include "physics/artificial_viscosity.hpp"
 
 namespace sph {
 
-/// A number in six significant digits (%.6g).
-std::string describeNumber(double v);
 /// "true" or "false".
 std::string describeFlag(bool v);
 /// "[x, y, z]".

@@ -9,7 +9,7 @@
 namespace sph {
 
 std::string Edac::describe() const {
-    return "c0=" + describeNumber(c0) + " alpha=" + describeNumber(alpha);
+    return "c0=" + formatNumber(c0) + " alpha=" + formatNumber(alpha);
 }
 
 std::vector<FieldUse> Edac::fields() const {

@@ -6,7 +6,7 @@
 namespace sph {
 
 std::string ElasticStress::describe() const {
-    return "shear_modulus=" + describeNumber(shearModulus) + " corrected_gradient=" + describeFlag(correctedGradient);
+    return "shear_modulus=" + formatNumber(shearModulus) + " corrected_gradient=" + describeFlag(correctedGradient);
 }
 
 std::vector<FieldUse> ElasticStress::fields() const {

@@ -11,10 +11,10 @@ std::string Energy::describe() const {
     std::string s = form == PressureForm::Symmetric ? "form=symmetric" : "form=average";
     s += describeViscosity(artificialViscosity);
     if (viscosity > 0)
-        s += ", viscosity mu=" + describeNumber(viscosity) +
-             (viscousForm == ViscousForm::Morris ? " morris eta=" + describeNumber(viscousEta) : " strain_rate");
+        s += ", viscosity mu=" + formatNumber(viscosity) +
+             (viscousForm == ViscousForm::Morris ? " morris eta=" + formatNumber(viscousEta) : " strain_rate");
     if (artificialHeat)
-        s += ", artificial heat g1=" + describeNumber(artificialHeat->g1) + " g2=" + describeNumber(artificialHeat->g2);
+        s += ", artificial heat g1=" + formatNumber(artificialHeat->g1) + " g2=" + formatNumber(artificialHeat->g2);
     if (correctedGradient) s += ", corrected_gradient=true";
     return s;
 }

@@ -12,11 +12,11 @@ namespace sph {
 std::string EquationOfState::describe() const {
     switch (type) {
     case EosType::IdealGas:
-        return "ideal_gas, gamma=" + describeNumber(gamma);
+        return "ideal_gas, gamma=" + formatNumber(gamma);
     case EosType::Tait:
-        return "tait, gamma=" + describeNumber(gamma) + " rho0=" + describeNumber(rho0) + " c0=" + describeNumber(c0);
+        return "tait, gamma=" + formatNumber(gamma) + " rho0=" + formatNumber(rho0) + " c0=" + formatNumber(c0);
     case EosType::Isothermal:
-        return "isothermal, c0=" + describeNumber(c0);
+        return "isothermal, c0=" + formatNumber(c0);
     }
     return "";
 }

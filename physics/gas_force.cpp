@@ -21,11 +21,11 @@ void GasForce::validate() const {
 }
 
 std::string GasForce::describe() const {
-    std::string s = alphaFromSwitch ? "alpha from the viscosity_switch" : "alpha=" + describeNumber(alpha);
-    s += ", beta=" + describeNumber(beta) + ", conductivity=" + describeNumber(conductivity);
+    std::string s = alphaFromSwitch ? "alpha from the viscosity_switch" : "alpha=" + formatNumber(alpha);
+    s += ", beta=" + formatNumber(beta) + ", conductivity=" + formatNumber(conductivity);
     if (conductivity > 0) s += signal == ConductivitySignal::Pressure ? " (pressure signal)" : " (velocity signal)";
     if (formulation == GasFormulation::DensityEnergy) return s + ", formulation=density_energy";
-    return s + ", formulation=pressure_energy gamma=" + describeNumber(gamma);
+    return s + ", formulation=pressure_energy gamma=" + formatNumber(gamma);
 }
 
 std::vector<FieldUse> GasForce::fields() const {

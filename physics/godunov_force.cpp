@@ -19,7 +19,7 @@ void GodunovForce::validate() const {
 }
 
 std::string GodunovForce::describe() const {
-    return "gamma=" + describeNumber(gamma) + " order=" + std::to_string(order);
+    return "gamma=" + formatNumber(gamma) + " order=" + std::to_string(order);
 }
 
 std::vector<FieldUse> GodunovForce::fields() const {

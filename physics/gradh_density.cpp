@@ -18,7 +18,7 @@ void GradhDensity::validate() const {
 }
 
 std::string GradhDensity::describe() const {
-    return "eta=" + describeNumber(eta) + " tolerance=" + describeNumber(tolerance) +
+    return "eta=" + formatNumber(eta) + " tolerance=" + formatNumber(tolerance) +
            " max_iterations=" + std::to_string(maxIterations);
 }
 

@@ -5,19 +5,14 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 
 namespace sph {
 
 namespace {
 
-std::string number(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-}
-
 std::string describe(const MirrorPlane& w) {
-    return "the mirror wall at position[" + std::to_string(w.axis) + "] = " + number(w.position) + " (" +
+    return "the mirror wall at position[" + std::to_string(w.axis) + "] = " + formatNumber(w.position) + " (" +
            (w.lowSide ? "a lower" : "an upper") + " face)";
 }
 
@@ -45,16 +40,17 @@ void MirrorGhosts<Dim, Real>::validate(const MirrorWalls& walls, const Box<Dim, 
         // The ghosts lie up to `reach` behind the wall: a bounded (non-periodic) axis of the box must hold them.
         const double behind = w.lowSide ? w.position - reach : w.position + reach;
         if (box.bounded(w.axis) && (behind < double(box.lo[w.axis]) || behind > double(box.hi[w.axis])))
-            throw InvalidArgument(describe(w) + ": its ghost particles reach " + number(behind) +
-                                  " (the kernel support " + number(reach) + " behind the wall), outside the domain [" +
-                                  number(double(box.lo[w.axis])) + ", " + number(double(box.hi[w.axis])) +
+            throw InvalidArgument(describe(w) + ": its ghost particles reach " + formatNumber(behind) +
+                                  " (the kernel support " + formatNumber(reach) +
+                                  " behind the wall), outside the domain [" + formatNumber(double(box.lo[w.axis])) +
+                                  ", " + formatNumber(double(box.hi[w.axis])) +
                                   "] on that axis; widen [domain] by the kernel support beyond the wall");
         const Real* x = p.data(field::position, w.axis);
         const auto ids = p.ids();
         for (std::size_t i = 0; i < fluid; ++i)
             if (w.lowSide ? double(x[i]) < w.position : double(x[i]) > w.position)
                 throw InvalidArgument("mirror walls: fluid particle id " + std::to_string(ids[i]) + " at position[" +
-                                      std::to_string(w.axis) + "] = " + number(double(x[i])) + " lies behind " +
+                                      std::to_string(w.axis) + "] = " + formatNumber(double(x[i])) + " lies behind " +
                                       describe(w) + "; the fluid must start inside the container's inner faces");
     }
 }

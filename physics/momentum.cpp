@@ -9,8 +9,8 @@ std::string Momentum::describe() const {
     std::string s = form == PressureForm::Symmetric ? "form=symmetric" : "form=average";
     s += describeViscosity(artificialViscosity);
     if (viscosity > 0)
-        s += ", viscosity mu=" + describeNumber(viscosity) +
-             (viscousForm == ViscousForm::Morris ? " morris eta=" + describeNumber(viscousEta) : " strain_rate");
+        s += ", viscosity mu=" + formatNumber(viscosity) +
+             (viscousForm == ViscousForm::Morris ? " morris eta=" + formatNumber(viscousEta) : " strain_rate");
     if (bodyForce != std::array<double, 3>{0, 0, 0}) s += ", body force " + describeVector(bodyForce);
     if (correctedGradient) s += ", corrected_gradient=true";
     return s;

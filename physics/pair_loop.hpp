@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "core/box.hpp"
 #include "core/error.hpp"
@@ -25,6 +26,12 @@ namespace sph {
 /// opposite and total momentum is not conserved (tests/physics/stability_test.cpp shows it); it exists to show why the
 /// others do.
 enum class HSymmetrisation { ArithmeticMean, HarmonicMean, Min, Max, AveragedKernel, None };
+/// The scene names of HSymmetrisation, in its order ([kernel].h_symmetrisation).
+inline constexpr std::string_view kHSymmetrisationNames[] = {"arithmetic_mean", "harmonic_mean", "min", "max",
+                                                             "averaged_kernel", "none"};
+constexpr std::string_view hsymName(HSymmetrisation h) {
+    return kHSymmetrisationNames[static_cast<int>(h)];
+}
 
 /// @brief Everything a pass may need about pair (i, j): dx = x_i - x_j (minimum image), r = |dx|, the symmetrised
 /// kernel W_ij, dW_ij/dr, the gradient grad_i W_ij = dW/dr dx / r, and h_ij.

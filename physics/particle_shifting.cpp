@@ -9,10 +9,10 @@
 namespace sph {
 
 std::string ParticleShifting::describe() const {
-    std::string s = "coefficient=" + describeNumber(coefficient) + " speed=" + describeNumber(speed) +
-                    " spacing=" + describeNumber(spacing) + " free_surface=" + describeFlag(freeSurface);
+    std::string s = "coefficient=" + formatNumber(coefficient) + " speed=" + formatNumber(speed) +
+                    " spacing=" + formatNumber(spacing) + " free_surface=" + describeFlag(freeSurface);
     if (freeSurface)
-        s += " surface_threshold=" + (surfaceThreshold > 0 ? describeNumber(surfaceThreshold) : std::string("dim-0.5"));
+        s += " surface_threshold=" + (surfaceThreshold > 0 ? formatNumber(surfaceThreshold) : std::string("dim-0.5"));
     return s;
 }
 

@@ -31,7 +31,7 @@ struct RepulsiveWall::Grid {
 };
 
 std::string RepulsiveWall::describe() const {
-    return "D=" + describeNumber(strength) + " r0=" + describeNumber(range) + " n=" + std::to_string(n1) + "," +
+    return "D=" + formatNumber(strength) + " r0=" + formatNumber(range) + " n=" + std::to_string(n1) + "," +
            std::to_string(n2) + ", " + std::to_string(points ? points->size() : 0) + " wall points";
 }
 

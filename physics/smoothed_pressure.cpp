@@ -15,7 +15,7 @@ void SmoothedPressure::validate() const {
 }
 
 std::string SmoothedPressure::describe() const {
-    return "gamma=" + describeNumber(gamma);
+    return "gamma=" + formatNumber(gamma);
 }
 
 std::vector<FieldUse> SmoothedPressure::fields() const {

@@ -14,9 +14,9 @@ std::string StressMomentum::describe() const {
     std::string s = "deviatoric=" + describeFlag(deviatoric); // set when an elastic_stress pass exists
     s += describeViscosity(artificialViscosity);
     if (artificialStress)
-        s += ", artificial stress epsilon=" + describeNumber(artificialStress->epsilon) +
-             " exponent=" + describeNumber(artificialStress->exponent) +
-             " spacing=" + describeNumber(artificialStress->spacing);
+        s += ", artificial stress epsilon=" + formatNumber(artificialStress->epsilon) +
+             " exponent=" + formatNumber(artificialStress->exponent) +
+             " spacing=" + formatNumber(artificialStress->spacing);
     if (bodyForce != std::array<double, 3>{0, 0, 0}) s += ", body force " + describeVector(bodyForce);
     if (correctedGradient) s += ", corrected_gradient=true";
     return s;

@@ -9,7 +9,7 @@
 namespace sph {
 
 std::string TransportVelocity::describe() const {
-    return "background_pressure=" + describeNumber(backgroundPressure) +
+    return "background_pressure=" + formatNumber(backgroundPressure) +
            (extraStress ? ", extra stress term" : ", no extra stress term");
 }
 

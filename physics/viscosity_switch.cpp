@@ -22,8 +22,8 @@ void ViscositySwitch::validate() const {
 
 std::string ViscositySwitch::describe() const {
     return std::string(form == SwitchForm::MorrisMonaghan ? "form=morris_monaghan" : "form=cullen_dehnen") +
-           ", alpha_min=" + describeNumber(alphaMin) + " alpha_max=" + describeNumber(alphaMax) +
-           " decay=" + describeNumber(decay) + " balsara=" + describeFlag(balsara);
+           ", alpha_min=" + formatNumber(alphaMin) + " alpha_max=" + formatNumber(alphaMax) +
+           " decay=" + formatNumber(decay) + " balsara=" + describeFlag(balsara);
 }
 
 std::vector<FieldUse> ViscositySwitch::fields() const {

@@ -5,7 +5,7 @@
 namespace sph {
 
 std::string Xsph::describe() const {
-    return "epsilon=" + describeNumber(epsilon);
+    return "epsilon=" + formatNumber(epsilon);
 }
 
 std::vector<FieldUse> Xsph::fields() const {

@@ -101,7 +101,7 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
         for (std::size_t d = 0; d < dim; ++d)
             q.check("hi", std::isfinite(lo[d]) && std::isfinite(hi[d]) && lo[d] < hi[d],
                     "must exceed " + q.path() + ".lo on every axis, both finite (axis " + std::to_string(d) +
-                        ": lo = " + formatNumber(lo[d]) + ", hi = " + formatNumber(hi[d]) + ")");
+                        ": lo = " + formatExact(lo[d]) + ", hi = " + formatExact(hi[d]) + ")");
     };
     if (const toml::node* boxes = r.find("boxes")) { // a union of boxes on one lattice
         r.check("boxes", !r.has("lo") && !r.has("hi"), "give either boxes or lo and hi, not both");
@@ -149,7 +149,7 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
                         "must divide the container's inside into whole cells (axis " + std::to_string(d) +
                             ": (hi - lo) / "
                             "spacing = " +
-                            formatNumber(n) + "), so the fluid lattice and the walls line up");
+                            formatExact(n) + "), so the fluid lattice and the walls line up");
             }
             c.walled = containerWalls(r, s);
             b.container = c;

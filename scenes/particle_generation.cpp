@@ -73,7 +73,7 @@ void depositEnergy(const Block& b, const EnergyDeposit& d, Particles<Dim>& p, st
         sum += m[first + q] * w[q];
     }
     if (!(sum > 0))
-        throw InvalidArgument(b.path + ".energy_deposit.radius = " + formatNumber(d.radius) +
+        throw InvalidArgument(b.path + ".energy_deposit.radius = " + formatExact(d.radius) +
                               ": no particle of the block lies within it of the centre; make it a few spacings");
     for (std::size_t q = 0; q < w.size(); ++q)
         e[first + q] += d.energy * w[q] / sum;

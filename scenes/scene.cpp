@@ -204,9 +204,9 @@ SimulationSetup<Dim> buildSetup(const Scene& scene) {
                     if (setup.box.periodic[d]) continue;
                     if (x[d][i] < setup.box.lo[d] || x[d][i] > setup.box.hi[d])
                         throw InvalidArgument(fileLineOf(b.node) + b.path + ": particle " + std::to_string(i - first) +
-                                              " at x[" + std::to_string(d) + "] = " + formatNumber(x[d][i]) +
-                                              " lies outside the [domain] [" + formatNumber(setup.box.lo[d]) + ", " +
-                                              formatNumber(setup.box.hi[d]) + "] on that (non-periodic) axis");
+                                              " at x[" + std::to_string(d) + "] = " + formatExact(x[d][i]) +
+                                              " lies outside the [domain] [" + formatExact(setup.box.lo[d]) + ", " +
+                                              formatExact(setup.box.hi[d]) + "] on that (non-periodic) axis");
                 }
         }
         first += static_cast<std::size_t>(b.total);

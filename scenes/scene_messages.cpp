@@ -12,14 +12,6 @@
 
 namespace sph::scene_detail {
 
-std::string formatNumber(double v) {
-    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-    if (std::isnan(v)) return "nan";
-    std::array<char, 32> buf{};
-    const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-    return std::string(buf.data(), r.ptr);
-}
-
 std::string quoteString(std::string_view text) {
     std::string out = "\"";
     for (const char c : text) {
@@ -80,7 +72,7 @@ std::string formatNode(const toml::node& node) {
     if (const auto* i = node.as_integer()) return std::to_string(i->get());
     if (const auto* b = node.as_boolean()) return b->get() ? "true" : "false";
     if (const auto* f = node.as_floating_point()) {
-        std::string text = formatNumber(f->get());
+        std::string text = formatExact(f->get());
         if (std::isfinite(f->get()) && text.find_first_of(".eE") == std::string::npos) text += ".0";
         return text;
     }

@@ -9,10 +9,10 @@
 
 #include <toml++/toml.h>
 
+#include "core/text.hpp"
+
 namespace sph::scene_detail {
 
-/// A number as the shortest text that reads back to it ("inf", "nan" for those).
-std::string formatNumber(double v);
 /// A TOML basic string, quoted and escaped.
 std::string quoteString(std::string_view text);
 /// A key as TOML writes it: bare when it can be, else quoted.

@@ -51,9 +51,6 @@ inline constexpr std::string_view kEosTypes[] = {"ideal_gas", "tait", "isotherma
 inline constexpr std::string_view kGenerators[] = {"lattice", "random", "container"};
 // boundary = true is "dynamic"; in BoundaryKind's order.
 inline constexpr std::string_view kBoundaryKinds[] = {"none", "dynamic", "dummy", "repulsive", "mirror"};
-// In HSymmetrisation's order ("none": the unsymmetrised gather form, for demonstrating its momentum error).
-inline constexpr std::string_view kHsymNames[] = {"arithmetic_mean", "harmonic_mean", "min", "max",
-                                                  "averaged_kernel", "none"};
 
 /// The string under `key`, or `fallback` when absent or not a string (for choosing a schema before reading).
 std::string_view stringAt(const toml::table& t, std::string_view key, std::string_view fallback);

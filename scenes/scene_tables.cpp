@@ -60,7 +60,7 @@ void parseKernel(const toml::table& root, Spec& s) {
     for (KernelType k : allKernelTypes)
         if (kernelName(k) == type) s.kernel = k, found = true;
     if (!found) r.fail("type", "must be one of " + joinNames(names) + suggestion(type, names));
-    s.hsym = static_cast<HSymmetrisation>(r.choice("h_symmetrisation", kHsymNames, "arithmetic_mean"));
+    s.hsym = static_cast<HSymmetrisation>(r.choice("h_symmetrisation", kHSymmetrisationNames, "arithmetic_mean"));
 }
 
 void parseSearch(const toml::table& root, Spec& s) {
@@ -106,8 +106,8 @@ void parseDomain(const toml::table& root, Spec& s) {
     }
     for (std::size_t d = 0; d < dim; ++d) {
         r.check("hi", !std::isnan(s.lo[d]) && !std::isnan(s.hi[d]) && s.lo[d] < s.hi[d],
-                "must exceed domain.lo on every axis (axis " + std::to_string(d) + ": lo = " + formatNumber(s.lo[d]) +
-                    ", hi = " + formatNumber(s.hi[d]) + ")");
+                "must exceed domain.lo on every axis (axis " + std::to_string(d) + ": lo = " + formatExact(s.lo[d]) +
+                    ", hi = " + formatExact(s.hi[d]) + ")");
         if (s.periodic[d])
             r.check("periodic", std::isfinite(s.lo[d]) && std::isfinite(s.hi[d]),
                     "a periodic axis needs finite domain.lo and domain.hi (axis " + std::to_string(d) + ")");
@@ -154,7 +154,7 @@ void parseTimeStep(const toml::table& root, Spec& s) {
     ts.dtMin = r.number("dt_min", 0.0);
     nonNegative(r, "dt_min", ts.dtMin);
     ts.dtMax = r.number("dt_max", kInf);
-    r.check("dt_max", ts.dtMax > ts.dtMin, "must exceed time_step.dt_min = " + formatNumber(ts.dtMin));
+    r.check("dt_max", ts.dtMax > ts.dtMin, "must exceed time_step.dt_min = " + formatExact(ts.dtMin));
 }
 
 void parseRelaxation(const toml::table& root, Spec& s) {

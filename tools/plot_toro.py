@@ -9,6 +9,7 @@ prints the mean |q - q_exact| over -0.4 < x < 0.4 and the smallest density and p
 Debian's python3-numpy, python3-matplotlib and python3-h5py (tools/setup.sh installs them).
 """
 import argparse
+import glob
 import os
 import subprocess
 import sys
@@ -24,6 +25,13 @@ except ImportError as e:  # the pyenv python3 first on PATH has no numpy
     sys.exit(f"plot_toro: {e}; run with /usr/bin/python3 after tools/setup.sh")
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+def scene_path(name):
+    """The shipped scene file of a name, in whichever group folder of scenes/ holds it."""
+    found = glob.glob(os.path.join(ROOT, "scenes", "*", name + ".toml"))
+    if len(found) != 1:
+        sys.exit("no single shipped scene named %r under %s" % (name, os.path.join(ROOT, "scenes")))
+    return found[0]
+
 SCENES = [("toro_123", "test 2: 123 problem"), ("toro_blast_left", "test 3: left blast wave"),
           ("toro_blast_right", "test 4: right blast wave"), ("toro_colliding", "test 5: colliding shocks")]
 FIELDS = [("density", r"$\rho$"), ("velocity", "$u$"), ("pressure", "$p$")]
@@ -51,7 +59,7 @@ def main():
         h5 = os.path.join(run, "run.h5")
         if not os.path.exists(h5):
             env = dict(os.environ, OMP_NUM_THREADS="1")
-            subprocess.run([a.sph, "run", os.path.join(ROOT, "scenes", scene + ".toml"), "--out", run, "-q"],
+            subprocess.run([a.sph, "run", scene_path(scene), "--out", run, "-q"],
                            check=True, env=env)
         t, x, data, exact = last_snapshot(h5)
         order = np.argsort(x)

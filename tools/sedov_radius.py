@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Shock radius and density peak of a 3-D Sedov-Taylor run (scenes/sedov_3d.toml) against the similarity solution,
+"""Shock radius and density peak of a 3-D Sedov-Taylor run (scenes/gas/sedov_3d.toml) against the similarity solution,
 as JSON on stdout.
 
 Usage: /usr/bin/python3 tools/sedov_radius.py OUT_DIR_OR_RUN_H5 [--snapshot N] [--bins B]

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Errors of a Taylor-Green run (scenes/taylor_green.toml) against the analytic vortex, as JSON on stdout.
+"""Errors of a Taylor-Green run (scenes/water/taylor_green_shifting.toml) against the analytic vortex, as JSON on stdout.
 
 Usage: /usr/bin/python3 tools/taylor_green_error.py OUT_DIR_OR_RUN_H5 [--snapshot N] [--all]
 

@@ -6,13 +6,13 @@ Usage: /usr/bin/python3 tools/taylor_green_schemes.py [--sph build/sph] [--out /
        [--end 2.0] [--threads 2] [--schemes NAME ...] [--plot-only]
 
 Schemes (scene files; the resolution set with --set particles.0.spacing=1/n, and the shifting pass's spacing):
-  plain               scenes/taylor_green.toml with particle_shifting's coefficient = 0
-  particle_shifting   scenes/taylor_green.toml (delta+-SPH shifting, Sun et al. 2017)
-  transport_velocity  scenes/taylor_green_tvf.toml (Adami et al. 2013)
+  plain               scenes/water/taylor_green_shifting.toml with particle_shifting's coefficient = 0
+  particle_shifting   scenes/water/taylor_green_shifting.toml (delta+-SPH shifting, Sun et al. 2017)
+  transport_velocity  scenes/failures/taylor_green_tvf_lattice.toml (Adami et al. 2013)
   tvf_jitter          the same with the lattice jittered by 0.01 dx (breaks the lattice's symmetry)
   tvf_relaxed         the same jittered by 0.2 dx and relaxed before the run (particles.relax, [relaxation])
-  tvf_kgc_relaxed     scenes/taylor_green_tvf_kgc.toml (relaxed start + the corrected pressure gradient)
-  eulerian            scenes/taylor_green_eulerian.toml (Eulerian WCSPH: fixed lattice, convective terms)
+  tvf_kgc_relaxed     scenes/water/taylor_green_tvf_kgc.toml (relaxed start + the corrected pressure gradient)
+  eulerian            scenes/water/taylor_green.toml (Eulerian WCSPH: fixed lattice, convective terms)
 Rows of schemes not run this time are kept from the existing docs/taylor_green_schemes.csv (--schemes runs a subset).
 Errors at t = 0.5 and t = end (tools/taylor_green_error.py): max_velocity_error = |max|v| - U e^{bt}| / U e^{bt},
 l1_velocity_error, kinetic_energy_error. Convergence orders are the slopes of log(error) over log(n) between sizes.
@@ -27,13 +27,13 @@ import sys
 import time
 
 SCHEMES = {
-    "plain": ("scenes/taylor_green.toml", ["--set", "passes.3.coefficient=0.0"]),
-    "particle_shifting": ("scenes/taylor_green.toml", []),
-    "transport_velocity": ("scenes/taylor_green_tvf.toml", []),
-    "tvf_jitter": ("scenes/taylor_green_tvf.toml", ["--set", "particles.0.jitter=0.01"]),
-    "tvf_relaxed": ("scenes/taylor_green_tvf.toml", ["--set", "particles.0.jitter=0.2", "--set", "particles.0.relax=true"]),
-    "tvf_kgc_relaxed": ("scenes/taylor_green_tvf_kgc.toml", []),
-    "eulerian": ("scenes/taylor_green_eulerian.toml", []),
+    "plain": ("scenes/water/taylor_green_shifting.toml", ["--set", "passes.3.coefficient=0.0"]),
+    "particle_shifting": ("scenes/water/taylor_green_shifting.toml", []),
+    "transport_velocity": ("scenes/failures/taylor_green_tvf_lattice.toml", []),
+    "tvf_jitter": ("scenes/failures/taylor_green_tvf_lattice.toml", ["--set", "particles.0.jitter=0.01"]),
+    "tvf_relaxed": ("scenes/failures/taylor_green_tvf_lattice.toml", ["--set", "particles.0.jitter=0.2", "--set", "particles.0.relax=true"]),
+    "tvf_kgc_relaxed": ("scenes/water/taylor_green_tvf_kgc.toml", []),
+    "eulerian": ("scenes/water/taylor_green.toml", []),
 }
 
 
@@ -43,7 +43,7 @@ def run(args, scheme, n):
     out = os.path.join(args.out, f"{scheme}_{n}")
     sets = ["--set", f"particles.0.spacing={dx!r}", "--set", f"scene.end_time={args.end!r}",
             "--set", "output.interval=0.5"]
-    if "taylor_green.toml" in scene:
+    if "taylor_green_shifting.toml" in scene:
         sets += ["--set", f"passes.3.spacing={dx!r}"]
     env = dict(os.environ, OMP_NUM_THREADS=str(args.threads), OMP_WAIT_POLICY="PASSIVE")
     t0 = time.time()

@@ -55,12 +55,20 @@ grep -qF "late.toml:18: scene 'late': pass 1 ('momentum') reads 'pressure'" "$wo
 grep -qF "late.toml:9: scene 'late': particles[0]: particle 5 at x[0] = 0.55 lies outside the [domain]" "$work/late.err" \
   || fail "the domain error is not placed at particles[0]'s line: $(cat "$work/late.err")"
 
-"$sph" list | grep -q shock_tube_liu || fail "sph list does not show shock_tube_liu"
+"$sph" list >"$work/list.txt" || fail "sph list exited $?"
+grep -q '^  shock_tube_liu ' "$work/list.txt" || fail "sph list does not show shock_tube_liu: $(cat "$work/list.txt")"
+# sph list groups the scenes by their folder, each under its title, the failure gallery last.
+for g in water walls gas lecture failures; do
+  grep -q "(scenes/$g)\$" "$work/list.txt" || fail "sph list has no heading for scenes/$g: $(cat "$work/list.txt")"
+done
+[ "$(grep -c '(scenes/' "$work/list.txt")" -eq 5 ] || fail "sph list: not 5 group headings: $(cat "$work/list.txt")"
+tail -n +"$(grep -n '(scenes/failures)$' "$work/list.txt" | cut -d: -f1)" "$work/list.txt" | grep -q '^  taylor_green_wcsph ' \
+  || fail "sph list: taylor_green_wcsph is not under the failure gallery: $(cat "$work/list.txt")"
 "$sph" info sod_shock_tube --set time_step.cfl=0.2 | grep -q "particles" || fail "sph info prints no particle count"
 
 # Every shipped scene: sph info works, and each pass line is "N. name" or "N. name (parameters)" with key=value in
 # the parameters (every pass describes itself; a pass without parameters prints its name only).
-for scene in "$src"/scenes/*.toml; do
+for scene in "$src"/scenes/*/*.toml; do
   name=$(basename "$scene" .toml)
   "$sph" info "$scene" >"$work/info_$name.txt" 2>&1 || fail "sph info $name exited $?: $(cat "$work/info_$name.txt")"
   grep -Eq '^passes +1\. ' "$work/info_$name.txt" || fail "sph info $name lists no passes"

@@ -15,6 +15,7 @@
 #include "../support/lattice.hpp"
 #include "engine/particle_relaxation.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
 
 using namespace sph;
 
@@ -108,7 +109,7 @@ TEST(ParticleRelaxation, DoesNotDependOnTheThreadCount) {
 }
 
 TEST(ParticleRelaxation, ARelaxedSceneBlockGetsItsVelocityFieldAtTheNewPositions) {
-    const auto scene = std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / "taylor_green_tvf.toml";
+    const auto scene = sceneFile("taylor_green_tvf_lattice.toml");
     const std::vector<std::string> jittered{"particles.0.jitter=0.2", "particles.0.relax=false",
                                             "particles.0.spacing=0.05"};
     std::vector<std::string> relaxed = jittered;

@@ -22,6 +22,7 @@
 #include "io/checkpoint.hpp"
 #include "io/snapshot_writer.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
 
 using namespace sph;
 namespace fs = std::filesystem;
@@ -161,7 +162,7 @@ TEST(AtomicWrite, SnapshotFileNotAtomicKilledMidWriteKeepsEverySnapshotItListsCo
 
 TEST(AtomicWrite, CheckpointKilledMidWriteLeavesTheLastWholeOne) {
     const fs::path dir = tempDir("checkpoint");
-    const Scene scene = loadScene(fs::path(SPH_SOURCE_DIR) / "scenes" / "gas_lattice_3d.toml");
+    const Scene scene = loadScene(sceneFile("gas_lattice_3d.toml"));
     // Built before the fork: a child must not start OpenMP work once the parent's thread pool exists (libgomp
     // does not survive fork), and writing a checkpoint uses none.
     const Simulation<3> sim(buildSetup<3>(scene)); // 8000 particles: each checkpoint takes a few ms

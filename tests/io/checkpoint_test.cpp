@@ -16,6 +16,7 @@
 #include "io/checkpoint.hpp"
 #include "io/snapshot_writer.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
 
 using namespace sph;
 namespace fs = std::filesystem;
@@ -80,7 +81,7 @@ class Restart : public ::testing::TestWithParam<RestartCase> {};
 
 TEST_P(Restart, TwoNStepsEqualNStepsRestartedFromTheCheckpointForNMore) {
     const RestartCase& c = GetParam();
-    const Scene scene = loadScene(fs::path(SPH_SOURCE_DIR) / "scenes" / c.scene, c.overrides);
+    const Scene scene = loadScene(sceneFile(c.scene), c.overrides);
     const fs::path dir = tempDir(c.name);
     const fs::path file = dir / "checkpoint.h5";
     switch (scene.dimension) {
@@ -112,9 +113,11 @@ INSTANTIATE_TEST_SUITE_P(
                     "gas_lattice_3d.toml",
                     {"particles.0.spacing=0.1", "search.reorder_every=3", "integrator.type=velocity_verlet"},
                     6},
-        RestartCase{
-            "taylor_green_shifting", "taylor_green.toml", {"particles.0.spacing=0.05", "passes.3.spacing=0.05"}, 5},
-        RestartCase{"taylor_green_eulerian", "taylor_green_eulerian.toml", {"particles.0.spacing=0.05"}, 5},
+        RestartCase{"taylor_green_shifting",
+                    "taylor_green_shifting.toml",
+                    {"particles.0.spacing=0.05", "passes.3.spacing=0.05"},
+                    5},
+        RestartCase{"taylor_green", "taylor_green.toml", {"particles.0.spacing=0.05"}, 5},
         RestartCase{"sedov_kd_tree",
                     "sedov_3d.toml",
                     {"particles.0.spacing=0.125", "particles.0.energy_deposit.radius=0.24"},
@@ -122,7 +125,7 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Checkpoint, RefusesAnotherScenesCheckpointNamingIt) {
-    const Scene liu = loadScene(fs::path(SPH_SOURCE_DIR) / "scenes" / "shock_tube_liu.toml");
+    const Scene liu = loadScene(sceneFile("shock_tube_liu.toml"));
     const fs::path dir = tempDir("identity");
     Simulation<1> sim(buildSetup<1>(liu));
     sim.step();
@@ -138,7 +141,7 @@ TEST(Checkpoint, RefusesAnotherScenesCheckpointNamingIt) {
     }
     EXPECT_EQ(other.stepCount(), 0); // untouched
     // The fields of another pipeline (no energy pass: no internal_energy_rate) are refused by the simulation.
-    const Scene sod = loadScene(fs::path(SPH_SOURCE_DIR) / "scenes" / "sod_shock_tube.toml");
+    const Scene sod = loadScene(sceneFile("sod_shock_tube.toml"));
     Simulation<1> sodSim(buildSetup<1>(sod));
     try {
         restoreCheckpoint(dir / "c.h5", sodSim);
@@ -169,7 +172,7 @@ TEST(Checkpoint, RefusesFilesThatAreNotCheckpointsWithAClearMessage) {
     EXPECT_NE(snap.find("is an HDF5 file but not an sph checkpoint"), std::string::npos) << snap;
     EXPECT_NE(message(dir / "missing.h5").find("no such file"), std::string::npos);
     // A checkpoint of another dimension.
-    const Scene liu = loadScene(fs::path(SPH_SOURCE_DIR) / "scenes" / "shock_tube_liu.toml");
+    const Scene liu = loadScene(sceneFile("shock_tube_liu.toml"));
     Simulation<1> sim(buildSetup<1>(liu));
     writeCheckpoint(dir / "c.h5", sim, CheckpointInfo{"shock_tube_liu", "x", "leap_frog"});
     try {
@@ -183,7 +186,7 @@ TEST(Checkpoint, RefusesFilesThatAreNotCheckpointsWithAClearMessage) {
 
 TEST(Checkpoint, UnwritableLocationThrowsAndLeavesThePreviousFile) {
     const fs::path dir = tempDir("unwritable");
-    const Scene liu = loadScene(fs::path(SPH_SOURCE_DIR) / "scenes" / "shock_tube_liu.toml");
+    const Scene liu = loadScene(sceneFile("shock_tube_liu.toml"));
     Simulation<1> sim(buildSetup<1>(liu));
     std::ofstream(dir / "file") << "a file where a directory should be\n";
     try {

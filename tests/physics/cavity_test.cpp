@@ -1,4 +1,4 @@
-// Lid-driven cavity (scenes/cavity_re100.toml): the unit square closed by dummy walls, the lid sliding at U = 1,
+// Lid-driven cavity (scenes/walls/cavity_re100.toml): the unit square closed by dummy walls, the lid sliding at U = 1,
 // against the centreline velocities of Ghia, Ghia & Shin (1982) (docs/cavity_ghia_1982.csv); and the container's
 // face_velocity, which gives the lid its velocity.
 #include <gtest/gtest.h>
@@ -13,6 +13,7 @@
 
 #include "engine/simulation.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
 
 using namespace sph;
 namespace fs = std::filesystem;
@@ -90,7 +91,7 @@ TEST(LidDrivenCavity, FaceVelocityMovesTheLidAndItsCornersOnly) {
     // face_velocity = { y_hi = [1, 0] }: every wall particle above y = 1 (the corners above the side walls included)
     // carries U = (1, 0), every other one is at rest.
     const std::vector<std::string> sets{"particles.0.spacing=0.04", "particles.1.spacing=0.04"};
-    const auto setup = buildSetup<2>(loadScene(sourcePath("scenes", "cavity_re100.toml"), sets));
+    const auto setup = buildSetup<2>(loadScene(sceneFile("cavity_re100.toml"), sets));
     ASSERT_EQ(setup.boundaryCount, 336u);
     const auto& p = setup.particles;
     std::size_t lid = 0;
@@ -174,7 +175,7 @@ walls = ["x_lo", "x_hi", "y_lo"]
 // fluidMassChange, when given, gets (M(10) - M(0)) / M(0) of the fluid (the moving particles).
 double cavityError(const char* scene, std::int64_t& crossings, double* fluidMassChange = nullptr) {
     const std::vector<std::string> sets{"particles.0.spacing=0.04", "particles.1.spacing=0.04"};
-    Simulation<2> sim(buildSetup<2>(loadScene(sourcePath("scenes", scene), sets)));
+    Simulation<2> sim(buildSetup<2>(loadScene(sceneFile(scene), sets)));
     auto fluidMass = [&] {
         double m = 0;
         const auto mass = sim.particles().scalar("mass");

@@ -1,6 +1,7 @@
-// The dam break of Lobovsky et al. (2014, J. Fluids Struct. 48, 407-434), H = 300 mm, scenes/dam_break_lobovsky.toml
-// as shipped (H/30): when the water reaches the pressure sensors on the opposite wall, against the experiment
-// (docs/lobovsky_2014_sensors.csv, from the public copy of their Fig. 18 in TNL-Project/TNL-SPH).
+// The dam break of Lobovsky et al. (2014, J. Fluids Struct. 48, 407-434), H = 300 mm,
+// scenes/water/dam_break_lobovsky.toml as shipped (H/30): when the water reaches the pressure sensors on the opposite
+// wall, against the experiment (docs/lobovsky_2014_sensors.csv, from the public copy of their Fig. 18 in
+// TNL-Project/TNL-SPH).
 //
 // The sensor pressure is tools/dam_break_pressure.py's: the Shepard interpolation over the fluid particles, with the
 // scene's quintic spline and h = dx, at the sensor point on the wall face; the arrival is the first time it exceeds
@@ -21,6 +22,7 @@
 #include "engine/simulation.hpp"
 #include "kernels/quintic_spline.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
 
 using namespace sph;
 
@@ -29,8 +31,7 @@ TEST(DamBreakLobovsky, ArrivalAtTheOppositeWallSensors) {
     const double tScale = std::sqrt(g / H);               // t* = t sqrt(g/H)
     const std::vector<double> sensorY{0.003, 0.03};       // Lobovsky's sensors 1 and 3
     const std::vector<double> experiment{2.4438, 2.5161}; // their arrival in t* (docs/lobovsky_2014_sensors.csv)
-    Simulation<2> sim(
-        buildSetup<2>(loadScene(std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / "dam_break_lobovsky.toml")));
+    Simulation<2> sim(buildSetup<2>(loadScene(sceneFile("dam_break_lobovsky.toml"))));
     const std::size_t fluid = sim.particles().size() - sim.setup().boundaryCount;
     ASSERT_EQ(fluid, 1800u); // the shipped H/30
 

@@ -1,4 +1,4 @@
-// The 2-D dam break of Martin & Moyce (1952), scenes/dam_break_2d.toml: the surge front along the floor against
+// The 2-D dam break of Martin & Moyce (1952), scenes/water/dam_break_2d.toml: the surge front along the floor against
 // their 2.25-inch column (T = t sqrt(2 g / a), Z = x_front / a;
 // ../shared/reference/data/martin_moyce_1952_pysph_fig3.csv).
 //
@@ -23,6 +23,7 @@
 
 #include "engine/simulation.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
 
 using namespace sph;
 
@@ -31,8 +32,7 @@ TEST(DamBreak2D, SurgeFrontAgainstMartinMoyce) {
     const double a = 0.05715, g = 9.81, dx = a / 20, tankLength = 107 * dx, tankHeight = 0.17145;
     const std::vector<std::string> sets{"particles.0.spacing=0.0028575", "particles.1.spacing=0.0028575",
                                         "particles.1.hi=[0.3057525, 0.17145]"};
-    Simulation<2> sim(
-        buildSetup<2>(loadScene(std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / "dam_break_2d.toml", sets)));
+    Simulation<2> sim(buildSetup<2>(loadScene(sceneFile("dam_break_2d.toml"), sets)));
     const std::size_t fluid = sim.particles().size() - sim.setup().boundaryCount;
     ASSERT_EQ(fluid, 800u);
     struct Point {

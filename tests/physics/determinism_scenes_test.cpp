@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
 
 using namespace sph;
 namespace fs = std::filesystem;
@@ -72,7 +73,7 @@ class DeterminismScenes : public ::testing::TestWithParam<SceneRun> {};
 
 TEST_P(DeterminismScenes, OneAndTwoThreadsAndRunToRunAreBitIdentical) {
     const SceneRun& c = GetParam();
-    const Scene scene = loadScene(fs::path(SPH_SOURCE_DIR) / "scenes" / c.scene, c.overrides);
+    const Scene scene = loadScene(sceneFile(c.scene), c.overrides);
     if (scene.dimension == 1) check<1>(scene, c.steps);
     if (scene.dimension == 2) check<2>(scene, c.steps);
     if (scene.dimension == 3) check<3>(scene, c.steps);
@@ -83,12 +84,15 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         SceneRun{"liu_tube", "shock_tube_liu.toml", {}, 20},
         SceneRun{"sod_adaptive_rk", "sod_shock_tube.toml", {"integrator.type=adaptive_rk"}, 10},
-        SceneRun{"taylor_green", "taylor_green.toml", {"particles.0.spacing=0.05", "passes.3.spacing=0.05"}, 8},
+        SceneRun{"taylor_green_shifting",
+                 "taylor_green_shifting.toml",
+                 {"particles.0.spacing=0.05", "passes.3.spacing=0.05"},
+                 8},
         SceneRun{"sedov_kd_tree",
                  "sedov_3d.toml",
                  {"particles.0.spacing=0.0625", "particles.0.energy_deposit.radius=0.12"},
                  4},
         SceneRun{"gas_3d_resort", "gas_lattice_3d.toml", {"particles.0.spacing=0.1", "search.reorder_every=3"}, 7},
         SceneRun{"hydrostatic_tank", "hydrostatic_tank_2d.toml", {}, 5},
-        SceneRun{"taylor_green_eulerian", "taylor_green_eulerian.toml", {"particles.0.spacing=0.05"}, 8}),
+        SceneRun{"taylor_green", "taylor_green.toml", {"particles.0.spacing=0.05"}, 8}),
     [](const auto& info) { return std::string(info.param.name); });

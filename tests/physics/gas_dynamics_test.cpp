@@ -23,6 +23,7 @@
 #include "../support/sedov.hpp"
 #include "core/error.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
 
 using namespace sph;
 
@@ -163,9 +164,8 @@ TEST(GasDynamics, SodGodunovSph) {
     EXPECT_LE(e2.u, 3.37e-3);
     EXPECT_LE(e2.p, 2.44e-3);
     EXPECT_LT(drift, 1e-5);
-    // scenes/sod_godunov.toml is this tube: the same errors from the file.
-    Simulation<1> scene(
-        buildSetup<1>(loadScene(std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / "sod_godunov.toml")));
+    // scenes/gas/sod_godunov.toml is this tube: the same errors from the file.
+    Simulation<1> scene(buildSetup<1>(loadScene(sceneFile("sod_godunov.toml"))));
     test::runTo(scene, 0.2);
     const auto es = test::gasErrors(scene, kSod, -0.4, 0.4);
     EXPECT_NEAR(es.rho, e2.rho, 1e-3 * e2.rho);
@@ -275,7 +275,7 @@ TEST(GasDynamics, ToroScenesRunPositive) {
     const char* files[] = {"toro_123.toml", "toro_blast_left.toml", "toro_blast_right.toml", "toro_colliding.toml"};
     for (int k = 0; k < 4; ++k) {
         const Toro& t = kToro[k];
-        Simulation<1> sim(buildSetup<1>(loadScene(std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / files[k])));
+        Simulation<1> sim(buildSetup<1>(loadScene(sceneFile(files[k]))));
         test::runTo(sim, t.end);
         const auto e = test::gasErrors(sim, ExactRiemann(t.left, t.right, 1.4), -0.4, 0.4);
         report(files[k], sim.particles().size(), e);
@@ -360,12 +360,12 @@ TEST(GasDynamics, CullenDehnenStrongBlast) {
     expectStrongBlastShock(scheme, "Cullen & Dehnen switch");
 }
 
-// scenes/sod_gradh.toml is the test's 720-particle tube: run from the scene file it gives the same errors (to the
+// scenes/gas/sod_gradh.toml is the test's 720-particle tube: run from the scene file it gives the same errors (to the
 // last digit printed, 1.676e-3 / 3.026e-3 / 1.984e-3; the scene's walls are the same six layers), and a bad
 // gas_force key is named in the error.
 TEST(GasDynamics, SodGradhSceneIsTheTestSetup) {
     const OneThread serial;
-    const auto scene = std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / "sod_gradh.toml";
+    const auto scene = sceneFile("sod_gradh.toml");
     Simulation<1> sim(buildSetup<1>(loadScene(scene)));
     EXPECT_EQ(sim.particles().size(), 732u);
     test::runTo(sim, 0.2);
@@ -435,7 +435,7 @@ TEST(GasDynamics, ResultsDoNotDependOnTheThreadCount) {
     }
 }
 
-// The 3-D Sedov blast in the modern scheme (scenes/sedov_3d_gradh.toml at 24^3 = 13 824 particles, t = 0.05):
+// The 3-D Sedov blast in the modern scheme (scenes/gas/sedov_3d_gradh.toml at 24^3 = 13 824 particles, t = 0.05):
 // the grad-h passes, the switch with its Balsara limiter (curl v) and the 3-D pair loops. The shock radius is
 // measured as in Sedov.* (the radius of the mass moving faster than half the post-shock velocity, less the
 // similarity solution's slow fraction): measured -1.7 % (-2.6 % at 32^3, -4.7 % at 20^3), so within 3 % is asserted;
@@ -443,7 +443,7 @@ TEST(GasDynamics, ResultsDoNotDependOnTheThreadCount) {
 // blast's first steps), bound 3e-3 as in Sedov.*; momentum stays zero to round-off (measured 5e-17).
 TEST(GasDynamics, SedovBlast3DConservesEnergyAndPlacesTheShock) {
     const OneThread serial;
-    const auto scene = std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / "sedov_3d_gradh.toml";
+    const auto scene = sceneFile("sedov_3d_gradh.toml");
     const std::vector<std::string> sets{"particles.0.spacing=" + std::to_string(1.0 / 24),
                                         "particles.0.energy_deposit.radius=" + std::to_string(1.92 / 24)};
     Simulation<3> sim(buildSetup<3>(loadScene(scene, sets)));

@@ -1,5 +1,5 @@
 // Liu & Liu's type II virtual particles (physics/mirror_walls.hpp): the ghosts' construction (single and corner images,
-// the slip rules), water at rest in a mirror-walled tank in 2-D and 3-D (scenes/hydrostatic_tank_2d_mirror.toml),
+// the slip rules), water at rest in a mirror-walled tank in 2-D and 3-D (scenes/walls/hydrostatic_tank_2d_mirror.toml),
 // Poiseuille flow between mirror plates against the series solution of Morris, Fox & Zhu (1997), the exact
 // conservation of the momentum along free-slip mirror walls, determinism, and the set-ups that are refused.
 #include <gtest/gtest.h>
@@ -19,6 +19,7 @@
 #include "engine/simulation.hpp"
 #include "physics/mirror_walls.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
 
 using namespace sph;
 namespace fs = std::filesystem;
@@ -26,7 +27,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path scenePath(const char* name) {
-    return fs::path(SPH_SOURCE_DIR) / "scenes" / name;
+    return sceneFile(name);
 }
 
 template <int Dim>

@@ -12,6 +12,7 @@
 
 #include "../support/lattice.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
 
 using namespace sph;
 
@@ -49,14 +50,14 @@ TEST(ParticleShifting, NoDriftOnARegularLatticeAndARestoringDriftForADisplacedPa
     EXPECT_LT(std::abs(moved.data("shifting_velocity", 1)[k]), 1e-13); // the displacement has no y part
 }
 
-// The hydrostatic tank (scenes/hydrostatic_tank_2d.toml: 20 x 20, dummy walls, delta-SPH) with shifting after the
+// The hydrostatic tank (scenes/walls/hydrostatic_tank_2d.toml: 20 x 20, dummy walls, delta-SPH) with shifting after the
 // momentum pass (U = sqrt(2 g H) = 4.43 m/s, dp = 0.05). Without the free-surface treatment the concentration gradient
 // at the open surface pushes the top row outwards: measured, a particle leaves the domain (y > 1.5 m) at t = 0.32 s.
 // With free_surface = true the shift there is only along the surface: measured at t = 1 s, the highest particle at
 // 1.011 m (from 0.975, +0.7 dx), the top 20 particles within 0.012 m (0.25 dx). Bounds: the run fails before 0.5 s
 // without; with, the surface stays below H + dx/2 and the top row within dx/2.
 TEST(ParticleShifting, FreeSurfaceTreatmentKeepsATankSurfaceInPlace) {
-    std::ifstream in(std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / "hydrostatic_tank_2d.toml");
+    std::ifstream in(sceneFile("hydrostatic_tank_2d.toml"));
     std::stringstream text;
     text << in.rdbuf();
     auto tank = [&](bool freeSurface) {

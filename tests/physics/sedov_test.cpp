@@ -1,4 +1,4 @@
-// The 3-D Sedov-Taylor blast (scenes/sedov_3d.toml) against the similarity solution (tests/support/sedov.hpp):
+// The 3-D Sedov-Taylor blast (scenes/gas/sedov_3d.toml) against the similarity solution (tests/support/sedov.hpp):
 // R(t) = xi0 (E t^2 / rho0)^(1/5), xi0 = 1.15167 for gamma = 5/3, density jump (gamma+1)/(gamma-1) = 4 at the shock.
 //
 // The measured shock radius. SPH smears the front over a few h (h = 1.2 dx, 0.05 at 24^3, against R = 0.35), so a
@@ -31,12 +31,13 @@
 #include "../support/sedov.hpp"
 #include "core/error.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
 
 using namespace sph;
 
 namespace {
 
-const std::filesystem::path kScene = std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / "sedov_3d.toml";
+const std::filesystem::path kScene = sceneFile("sedov_3d.toml");
 constexpr double kGamma = 5.0 / 3.0, kE = 1.0, kRho0 = 1.0;
 
 const test::SedovSimilarity& similarity() {

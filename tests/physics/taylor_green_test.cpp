@@ -1,4 +1,5 @@
-// The Taylor-Green vortex (scenes/taylor_green.toml) against the analytic decaying vortex, Re = 100, t = 1:
+// The Taylor-Green vortex (scenes/water/taylor_green_shifting.toml) against the analytic decaying vortex, Re = 100, t =
+// 1:
 //   u = -U e^{bt} cos 2 pi x sin 2 pi y,  v = U e^{bt} sin 2 pi x cos 2 pi y,  b = -8 pi^2 nu,  E(t) = E(0) e^{2bt}.
 // Errors at t = 1 (as tools/taylor_green_error.py computes them):
 //   kinetic energy error |E(t)/E(0) - e^{2bt}| / e^{2bt};  L1 velocity error mean_i |v_i - v(x_i, t)| / (U e^{bt}).
@@ -15,7 +16,7 @@
 // rearrangement), continuity or normalised density, XSPH, Monaghan viscosity alpha <= 0.1, h = 1.3-3 dx with the
 // quintic spline or Wendland C2/C4/C6: each breaks down between t = 0.05 and 0.3.
 // The cure, particle shifting (delta+-SPH, physics/particle_shifting.hpp), keeps the arrangement isotropic; measured
-// at t = 1 (sph run taylor_green --set particles.0.spacing=1/n --set passes.3.spacing=1/n, then
+// at t = 1 (sph run taylor_green_shifting --set particles.0.spacing=1/n --set passes.3.spacing=1/n, then
 // tools/taylor_green_error.py):
 //   n = 25:  E(1)/E(0) 0.2195 (kinetic energy error +0.064),  L1 0.185
 //   n = 50:  E(1)/E(0) 0.2060 (-0.0006, a crossing),          L1 0.130
@@ -39,12 +40,13 @@
 
 #include "core/error.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
 
 using namespace sph;
 
 namespace {
 
-const std::filesystem::path kScene = std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / "taylor_green.toml";
+const std::filesystem::path kScene = sceneFile("taylor_green_shifting.toml");
 constexpr double kNu = 0.01, kU = 1.0;
 const double kB = -8 * std::numbers::pi * std::numbers::pi * kNu;
 
@@ -82,13 +84,18 @@ Errors errorsAt(const Simulation<2>& sim, double e0, std::array<double, 2> drift
     return {ratio, std::abs(ratio - decay) / decay, l1 / double(p.size()) / amp, std::abs(vmax - amp) / amp};
 }
 
+// shifting = false: the failure gallery's scenes/failures/taylor_green_wcsph.toml, the same scene without the pass.
 SimulationSetup<2> setupAt(int n, bool shifting) {
     const std::string dx = std::to_string(1.0 / n);
+    if (!shifting) {
+        auto plain = buildSetup<2>(loadScene(sceneFile("taylor_green_wcsph"), {{"particles.0.spacing=" + dx}}));
+        EXPECT_FALSE(std::ranges::any_of(plain.passes, [](const Pass& p) {
+            return std::holds_alternative<ParticleShifting>(p);
+        })) << "the failure gallery's plain WCSPH scene must not shift its particles";
+        return plain;
+    }
     const std::vector<std::string> sets{"particles.0.spacing=" + dx, "passes.3.spacing=" + dx};
-    auto setup = buildSetup<2>(loadScene(kScene, sets));
-    if (!shifting)
-        std::erase_if(setup.passes, [](const Pass& p) { return std::holds_alternative<ParticleShifting>(p); });
-    return setup;
+    return buildSetup<2>(loadScene(kScene, sets));
 }
 
 Errors runTo(SimulationSetup<2> setup, double end, std::array<double, 2> drift = {0, 0}) {
@@ -188,23 +195,23 @@ namespace {
 // A Taylor-Green scene file at n x n, run to t = end; the errors as above.
 Errors runScene(const char* scene, int n, double end, std::vector<std::string> sets = {}) {
     sets.push_back("particles.0.spacing=" + std::to_string(1.0 / n));
-    return runTo(buildSetup<2>(loadScene(std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / scene, sets)), end);
+    return runTo(buildSetup<2>(loadScene(sceneFile(scene), sets)), end);
 }
 
 } // namespace
 
 TEST(TaylorGreen, TransportVelocityFollowsTheDecayFromARelaxedStartNotFromALattice) {
-    // The transport velocity (taylor_green_tvf.toml) at 25^2 to t = 0.5. From the lattice the flow stretches the
-    // arrangement at the hyperbolic points and breaks it down by t ~ 0.1 (README, Accurate water: an independent
+    // The transport velocity (taylor_green_tvf_lattice.toml) at 25^2 to t = 0.5. From the lattice the flow stretches
+    // the arrangement at the hyperbolic points and breaks it down by t ~ 0.1 (README, Accurate water: an independent
     // replica of PySPH's equations does the same); from a 0.2 dx jitter relaxed before the run ([relaxation],
     // engine/particle_relaxation.hpp) it follows the decay. Measured: lattice energy error 0.53, L1 0.25; relaxed
     // 0.176 and 0.099. With the corrected gradient, h = 1.5 dx and Morris's viscosity without its guard as well
     // (taylor_green_tvf_kgc.toml): 0.0156 and 0.0317 (with the guard, viscous_eta = 0.1: 0.022 and 0.033). Bounds:
     // the lattice's breakdown halfway to the relaxed values, the relaxed runs' measured values with a 30 % margin (as
     // above).
-    const Errors lattice = runScene("taylor_green_tvf.toml", 25, 0.5);
+    const Errors lattice = runScene("taylor_green_tvf_lattice.toml", 25, 0.5);
     const Errors relaxed =
-        runScene("taylor_green_tvf.toml", 25, 0.5, {"particles.0.jitter=0.2", "particles.0.relax=true"});
+        runScene("taylor_green_tvf_lattice.toml", 25, 0.5, {"particles.0.jitter=0.2", "particles.0.relax=true"});
     const Errors corrected = runScene("taylor_green_tvf_kgc.toml", 25, 0.5);
     std::printf("t = 0.5, 25^2: lattice energy error %.3f, L1 %.3f; relaxed %.3f, %.3f; relaxed + corrected "
                 "gradient, h = 1.5 dx: %.4f, %.4f\n",
@@ -218,7 +225,7 @@ TEST(TaylorGreen, TransportVelocityFollowsTheDecayFromARelaxedStartNotFromALatti
 }
 
 TEST(TaylorGreen, EulerianFrameMeetsTheMaximumVelocityTargetsAndConvergesAtSecondOrder) {
-    // Eulerian weakly compressible SPH (taylor_green_eulerian.toml, physics/eulerian.hpp): the particles stay on the
+    // Eulerian weakly compressible SPH (taylor_green.toml, physics/eulerian.hpp): the particles stay on the
     // lattice, so no disorder noise; what is left is the kernel's smooth O((kh)^2) error (of the viscous term above
     // all), second order at fixed h / dx. Issue 8's targets at 50 x 50: the maximum speed within 0.5 % of U e^{bt} at
     // t = 0.5 and 2 % at t = 2; measured 0.059 % and 0.41 %. Measured orders over 25^2 -> 50^2 at t = 2: L1 2.01
@@ -231,8 +238,7 @@ TEST(TaylorGreen, EulerianFrameMeetsTheMaximumVelocityTargetsAndConvergesAtSecon
     // term's phase error); bounds: second order within 0.3, and the 50^2 value with the 30 % margin.
     auto setup = [](int n, std::vector<std::string> sets = {}) {
         sets.push_back("particles.0.spacing=" + std::to_string(1.0 / n));
-        return buildSetup<2>(
-            loadScene(std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / "taylor_green_eulerian.toml", sets));
+        return buildSetup<2>(loadScene(sceneFile("taylor_green.toml"), sets));
     };
     Simulation<2> sim(setup(50));
     const auto& p = sim.particles();

@@ -15,6 +15,7 @@
 #include "core/error.hpp"
 #include "engine/simulation.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
 
 using namespace sph;
 
@@ -112,7 +113,7 @@ TEST(ViscositySwitch, CullenDehnenDetectsABallisticConvergence) {
 
 // The scene key: form = "cullen_dehnen" builds the switch, an unknown form is an error naming the key.
 TEST(ViscositySwitch, SceneFormKey) {
-    const auto scene = std::filesystem::path(SPH_SOURCE_DIR) / "scenes" / "sod_gradh.toml";
+    const auto scene = sceneFile("sod_gradh.toml");
     const auto setup = buildSetup<1>(loadScene(scene, std::vector<std::string>{"passes.2.form=cullen_dehnen"}));
     const auto* sw = std::get_if<ViscositySwitch>(&setup.passes[2]);
     ASSERT_NE(sw, nullptr);

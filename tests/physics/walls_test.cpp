@@ -1,6 +1,7 @@
-// Walls and free surfaces: water at rest in a tank (scenes/hydrostatic_tank_2d.toml), the channel flows of Morris,
-// Fox & Zhu (1997) started from rest against their series solutions (scenes/poiseuille_2d.toml, couette_2d.toml),
-// delta-SPH's density diffusion on a hydrostatic state, Monaghan's repulsive wall, and the wall guard.
+// Walls and free surfaces: water at rest in a tank (scenes/walls/hydrostatic_tank_2d.toml), the channel flows of
+// Morris, Fox & Zhu (1997) started from rest against their series solutions (scenes/walls/poiseuille_2d.toml,
+// couette_2d.toml), delta-SPH's density diffusion on a hydrostatic state, Monaghan's repulsive wall, and the wall
+// guard.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 
 #include "engine/simulation.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
 
 using namespace sph;
 namespace fs = std::filesystem;
@@ -20,7 +22,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path scenePath(const char* name) {
-    return fs::path(SPH_SOURCE_DIR) / "scenes" / name;
+    return sceneFile(name);
 }
 
 void runTo(Simulation<2>& sim, double t) {

@@ -12,6 +12,8 @@
 
 #include "core/error.hpp"
 #include "scenes/scene.hpp"
+#include "scenes/scene_catalogue.hpp"
+#include "tests/support/scene_files.hpp"
 
 namespace fs = std::filesystem;
 using sph::Scene;
@@ -22,9 +24,9 @@ const fs::path kScenes = fs::path(SPH_SOURCE_DIR) / "scenes";
 
 std::vector<fs::path> builtinScenes() {
     std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(kScenes))
-        if (e.path().extension() == ".toml") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
+    const fs::path dirs[] = {kScenes};
+    for (const auto& s : sph::findScenes(dirs))
+        files.push_back(s.file);
     return files;
 }
 
@@ -108,7 +110,7 @@ TEST(Scene, EveryBuiltinSceneParsesAndBuilds) {
 }
 
 TEST(Scene, LiuShockTubeHasTheParticlesOfTheBook) {
-    const Scene s = sph::loadScene(kScenes / "shock_tube_liu.toml");
+    const Scene s = sph::loadScene(sceneFile("shock_tube_liu"));
     EXPECT_EQ(s.dimension, 1);
     EXPECT_EQ(s.endTime, 0.2);
     EXPECT_EQ(s.output.interval, 0.05);
@@ -161,7 +163,7 @@ TEST(Scene, LiuShockTubeHasTheParticlesOfTheBook) {
 }
 
 TEST(Scene, SodTubeIsEqualMassAndConvertsPressures) {
-    const auto setup = sph::buildSetup<1>(sph::loadScene(kScenes / "sod_shock_tube.toml"));
+    const auto setup = sph::buildSetup<1>(sph::loadScene(sceneFile("sod_shock_tube")));
     const auto& p = setup.particles;
     ASSERT_EQ(p.size(), 356u + 44u + 8u + 6u);
     ASSERT_EQ(setup.boundaryCount, 14u);
@@ -175,7 +177,7 @@ TEST(Scene, SodTubeIsEqualMassAndConvertsPressures) {
 }
 
 TEST(Scene, GasLatticeIsAPeriodicCubeWithASoundWave) {
-    const auto setup = sph::buildSetup<3>(sph::loadScene(kScenes / "gas_lattice_3d.toml"));
+    const auto setup = sph::buildSetup<3>(sph::loadScene(sceneFile("gas_lattice_3d")));
     const auto& p = setup.particles;
     ASSERT_EQ(p.size(), 8000u);
     for (int d = 0; d < 3; ++d)
@@ -398,7 +400,7 @@ TEST(Scene, OutOfRangeValuesNameKeyAndValue) {
 
 TEST(Scene, LoadSceneNamesTheFile) {
     try {
-        sph::loadScene(kScenes / "shock_tube_liu.toml", std::vector<std::string>{"time_step.dt=-1"});
+        sph::loadScene(sceneFile("shock_tube_liu"), std::vector<std::string>{"time_step.dt=-1"});
         FAIL() << "expected a throw";
     } catch (const sph::InvalidArgument& e) {
         EXPECT_CONTAINS(e.what(), "shock_tube_liu.toml: time_step.dt = -1: must be > 0");

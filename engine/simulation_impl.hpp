@@ -1,0 +1,28 @@
+#pragma once
+/// @file
+/// @brief Simulation's private state beyond the store (its search, list, integrator, mirror ghosts and plan), shared
+/// by the files that implement it (simulation.cpp, health_checks.cpp). Internal to engine/.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "engine/pipeline_plan.hpp"
+#include "engine/simulation.hpp"
+
+namespace sph {
+
+template <int Dim, class Real>
+struct Simulation<Dim, Real>::Impl {
+    NeighbourSearch<Dim, Real> search;
+    NeighbourList list;
+    AlignedVector<Real> radius;
+    Integrator<Real> integrator;
+    double kappa;
+    double viscosity = 0;                   // largest mu of the passes, for the viscous time-step limit
+    std::size_t visitedPairs = 0;           // pairs of the last evaluation run without a stored list (listFreePipeline)
+    MirrorGhosts<Dim, Real> ghosts{};       // the mirror walls' ghosts of the step under way (SimulationSetup::mirror)
+    std::vector<std::uint32_t> realOrder{}; // mirror walls: the search's cell order without the ghosts
+    PipelinePlan plan{};                    // how evaluate() runs the passes, decided at construction
+};
+
+} // namespace sph
