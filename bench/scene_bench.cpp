@@ -113,17 +113,19 @@ const int registered = [] {
             ->UseRealTime();
     }
     // The per-step fixed cost (issue 18's "small scenes without overhead"): hydrostatic_tank_2d at n x n water
-    // particles, n = 4 .. 40. The step time against the pairs per evaluation is a line; its intercept (the time of a
-    // step with no pair work: parallel regions, health scans, the plan, allocation) is the fixed cost, its slope the
-    // cost per pair. docs/performance.md ("Small scenes") fits it.
-    for (const int n : {4, 10, 20, 40})
-        benchmark::RegisterBenchmark(
-            ("BM_StepCost/hydrostatic_tank_2d/" + std::to_string(n)).c_str(),
-            [n](benchmark::State& state) {
-                sceneBenchmark(state, "hydrostatic_tank_2d", spacing(2, std::to_string(1.0 / n)));
-                state.counters["us/step"] = benchmark::Counter(
-                    1e-6 * double(state.iterations()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-            })
+    // particles, n = 5 .. 40 (the domain widened for the coarse walls). The step time against the pairs per evaluation
+    // is a line; its intercept (the time of a step with no pair work: parallel regions, health scans, the plan,
+    // allocation) is the fixed cost, its slope the cost per pair. docs/performance.md ("Small scenes") fits it.
+    for (const int n : {5, 10, 20, 40})
+        benchmark::RegisterBenchmark(("BM_StepCost/hydrostatic_tank_2d/" + std::to_string(n)).c_str(),
+                                     [n](benchmark::State& state) {
+                                         auto sets = spacing(2, std::to_string(1.0 / n));
+                                         sets.insert(sets.end(), {"domain.lo=[-1.0, -1.0]", "domain.hi=[2.0, 2.0]"});
+                                         sceneBenchmark(state, "hydrostatic_tank_2d", sets);
+                                         state.counters["us/step"] = benchmark::Counter(
+                                             1e-6 * double(state.iterations()),
+                                             benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+                                     })
             ->Unit(benchmark::kMicrosecond)
             ->UseRealTime();
     return 0;

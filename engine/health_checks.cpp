@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/parallel.hpp"
 #include "core/text.hpp"
 #include "engine/simulation.hpp"
 #include "engine/simulation_impl.hpp"
@@ -75,37 +76,38 @@ typename Simulation<Dim, Real>::Scan Simulation<Dim, Real>::scan(bool withLimit)
     const int threads = omp_get_max_threads();
     const bool parallel = static_cast<std::int64_t>(n) >= kParallelChecks;
     std::vector<Partial> parts(static_cast<std::size_t>(threads));
-#pragma omp parallel num_threads(threads) if (parallel)
-    {
-        Partial q;
+    parallelRegion(
+        [&] {
+            Partial q;
 #pragma omp for schedule(static)
-        for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(n); ++ii) {
-            const auto i = static_cast<std::size_t>(ii);
-            if (q.bad == none)
-                for (std::size_t f = 0; f < ncol; ++f)
-                    if (!std::isfinite(columns[f][i])) q.bad = i;
-            double v2 = 0, a2 = 0;
-            for (int d = 0; d < Dim; ++d) {
-                v2 += double(v[d][i]) * v[d][i];
-                if (hasA) a2 += double(a[d][i]) * a[d][i];
+            for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(n); ++ii) {
+                const auto i = static_cast<std::size_t>(ii);
+                if (q.bad == none)
+                    for (std::size_t f = 0; f < ncol; ++f)
+                        if (!std::isfinite(columns[f][i])) q.bad = i;
+                double v2 = 0, a2 = 0;
+                for (int d = 0; d < Dim; ++d) {
+                    v2 += double(v[d][i]) * v[d][i];
+                    if (hasA) a2 += double(a[d][i]) * a[d][i];
+                }
+                q.kinetic += 0.5 * double(m[i]) * v2;
+                if (e) q.internal += double(m[i]) * e[i];
+                if (c) q.acoustic += 0.5 * double(m[i]) * double(c[i]) * c[i];
+                if (v2 > q.v2max) q.v2max = v2, q.fastest = i;
+                if (!withLimit || i >= moving) continue;
+                // The expressions of the policy (integrators/time_step.hpp), in the same order as always.
+                const double hi = h[i];
+                const double speed = (c ? double(c[i]) : 0.0) + std::sqrt(v2);
+                auto take = [&](double dt, int kind) {
+                    if (dt < q.dt) q.dt = dt, q.limiting = i, q.kind = kind;
+                };
+                if (speed > 0) take(ts.cfl * hi / speed, 1);
+                if (a2 > 0) take(ts.force * std::sqrt(hi / std::sqrt(a2)), 2);
+                if (mu > 0 && rho) take(ts.viscous * double(rho[i]) * hi * hi / mu, 3);
             }
-            q.kinetic += 0.5 * double(m[i]) * v2;
-            if (e) q.internal += double(m[i]) * e[i];
-            if (c) q.acoustic += 0.5 * double(m[i]) * double(c[i]) * c[i];
-            if (v2 > q.v2max) q.v2max = v2, q.fastest = i;
-            if (!withLimit || i >= moving) continue;
-            // The expressions of the policy (integrators/time_step.hpp), in the same order as always.
-            const double hi = h[i];
-            const double speed = (c ? double(c[i]) : 0.0) + std::sqrt(v2);
-            auto take = [&](double dt, int kind) {
-                if (dt < q.dt) q.dt = dt, q.limiting = i, q.kind = kind;
-            };
-            if (speed > 0) take(ts.cfl * hi / speed, 1);
-            if (a2 > 0) take(ts.force * std::sqrt(hi / std::sqrt(a2)), 2);
-            if (mu > 0 && rho) take(ts.viscous * double(rho[i]) * hi * hi / mu, 3);
-        }
-        parts[static_cast<std::size_t>(omp_get_thread_num())] = q;
-    }
+            parts[static_cast<std::size_t>(omp_get_thread_num())] = q;
+        },
+        parallel);
     Scan s;
     double kinetic = 0, internal = 0, acoustic = 0, v2max = -1;
     std::size_t bad = none, fastest = none, limiting = none;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 
 namespace sph {
 
@@ -66,17 +67,30 @@ namespace {
 // (a few microseconds, and far more when the machine is oversubscribed). Element-wise: the result is the same.
 constexpr std::int64_t kParallelFrom = 32768;
 
+// Below kParallelFrom (or on one thread) no region is entered at all: it would cost its fork and join anyway.
 template <class Real>
 void axpy(std::size_t n, Real* __restrict y, const Real* __restrict x, Real a) {
-#pragma omp parallel for schedule(static) if (static_cast <std::int64_t>(n) >= kParallelFrom)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
+    const auto m = static_cast<std::int64_t>(n);
+    if (m < kParallelFrom || oneThreadHere()) {
+        for (std::int64_t i = 0; i < m; ++i)
+            y[i] += a * x[i];
+        return;
+    }
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < m; ++i)
         y[i] += a * x[i];
 }
 
 template <class Real>
 void copy(std::size_t n, Real* __restrict dst, const Real* __restrict src) {
-#pragma omp parallel for schedule(static) if (static_cast <std::int64_t>(n) >= kParallelFrom)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
+    const auto m = static_cast<std::int64_t>(n);
+    if (m < kParallelFrom || oneThreadHere()) {
+        for (std::int64_t i = 0; i < m; ++i)
+            dst[i] = src[i];
+        return;
+    }
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < m; ++i)
         dst[i] = src[i];
 }
 

@@ -139,6 +139,7 @@ struct Isa<float> {
                                                          _mm256_castps_pd(hi), 1));
     }
 };
+#include "core/parallel.hpp"
 #include "physics/continuity_momentum_rows.inc"
 } // namespace avx512
 #pragma GCC pop_options
@@ -214,19 +215,17 @@ ContinuityMomentumArgs<Dim, Real> fastArgs(const ContinuityDensity& c, const Mom
     const Real* pr = cp.data(field::pressure);
     const bool symmetric = m.form == PressureForm::Symmetric;
     const auto n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < n; ++i) {
+    parallelFor(0, n, [&](std::int64_t i) {
         const Real inv = Real(1) / a.rho[i];
         q[i] = symmetric ? pr[i] * inv * inv : pr[i];
-    }
+    });
     a.q = q;
     if constexpr (std::is_same_v<Real, double>) {
         if (useAvx512()) {
             AlignedVector<Real>& packed = packedBuffer<Real>();
             if (packed.size() < 8 * p.size()) packed.resize(8 * p.size());
             Real* w = packed.data();
-#pragma omp parallel for schedule(static)
-            for (std::int64_t i = 0; i < n; ++i) {
+            parallelFor(0, n, [&](std::int64_t i) {
                 Real* r = w + 8 * i;
                 for (int d = 0; d < Dim; ++d)
                     r[d] = a.x[d][i], r[Dim + d] = a.v[d][i];
@@ -234,7 +233,7 @@ ContinuityMomentumArgs<Dim, Real> fastArgs(const ContinuityDensity& c, const Mom
                 r[2 * Dim + 1] = a.c[i];
                 for (int f = 2 * Dim + 2; f < 8; ++f)
                     r[f] = 0;
-            }
+            });
             a.packed = w;
         }
     }
@@ -305,11 +304,10 @@ void runContinuityAndMomentum(const ContinuityDensity& c, const Momentum& m, con
     // The moving particles' rows only (Rows::Moving, as the generic path): a fixed wall particle's density rate and
     // acceleration are never integrated. The walls stay neighbours.
     const auto n = static_cast<std::int64_t>(ctx.movingCount());
-#pragma omp parallel for schedule(dynamic, 256)
-    for (std::int64_t ii = 0; ii < n; ++ii) {
+    parallelForDynamic(0, n, [&](std::int64_t ii) {
         const auto i = static_cast<std::size_t>(ii);
         row(a, i, indices + offsets[i], offsets[i + 1] - offsets[i]);
-    }
+    });
 }
 
 template <int Dim, class Real>

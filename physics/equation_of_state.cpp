@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/parallel.hpp"
 #include "physics/describe.hpp"
 
 namespace sph {
@@ -50,27 +51,24 @@ void EquationOfState::run(const PassContext<Dim, Real>& ctx) const {
     const Real g = Real(gamma);
     if (type == EosType::IdealGas) {
         const Real* __restrict e = p.data(field::internal_energy);
-#pragma omp parallel for schedule(static)
-        for (std::int64_t i = 0; i < n; ++i) {
+        parallelFor(0, n, [&](std::int64_t i) {
             pr[i] = (g - 1) * rho[i] * e[i];
             c[i] = std::sqrt(g * (g - 1) * std::max(e[i], Real(0)));
-        }
+        });
     } else if (type == EosType::Tait) {
         const Real r0 = Real(rho0), cc = Real(c0), B = cc * cc * r0 / g;
         const RealPower pressurePower(gamma), soundPower(0.5 * (gamma - 1)); // whole numbers for gamma = 7
-#pragma omp parallel for schedule(static)
-        for (std::int64_t i = 0; i < n; ++i) {
+        parallelFor(0, n, [&](std::int64_t i) {
             const Real ratio = rho[i] / r0;
             pr[i] = B * (pressurePower(ratio) - 1);
             c[i] = cc * soundPower(ratio);
-        }
+        });
     } else {
         const Real cc = Real(c0);
-#pragma omp parallel for schedule(static)
-        for (std::int64_t i = 0; i < n; ++i) {
+        parallelFor(0, n, [&](std::int64_t i) {
             pr[i] = cc * cc * rho[i];
             c[i] = cc;
-        }
+        });
     }
 }
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "core/text.hpp"
 
 namespace sph {
@@ -109,28 +110,31 @@ void MirrorGhosts<Dim, Real>::append(const MirrorWalls& walls, Particles<Dim, Re
         const int components = componentCount(kind, Dim);
         for (int c = 0; c < components; ++c) {
             Real* a = p.data(name, c);
-#pragma omp parallel for schedule(static) if (count > 4096)
-            for (std::int64_t gg = 0; gg < count; ++gg) {
-                const auto g = static_cast<std::size_t>(gg);
-                const Real v = a[parent[g]];
-                Real out = v;
-                if (name == field::position) {
-                    if (image[g][c] >= 0)
-                        out = Real(2 * walls.planes[static_cast<std::size_t>(image[g][c])].position) - v;
-                } else if (name == field::velocity) {
-                    // Each wall in turn: no-slip reverses the whole velocity, free-slip its normal component.
-                    for (int d = 0; d < Dim; ++d)
-                        if (image[g][d] >= 0 &&
-                            (walls.planes[static_cast<std::size_t>(image[g][d])].slip == WallSlip::NoSlip || d == c))
-                            out = -out;
-                } else if (kind == FieldKind::Vector) {
-                    if (image[g][c] >= 0) out = -out; // reflected
-                } else if (kind == FieldKind::Tensor) {
-                    const int row = c / Dim, col = c % Dim; // R T R: the sign of each mirrored index
-                    if ((image[g][row] >= 0) != (image[g][col] >= 0)) out = -out;
-                }
-                a[first + g] = out;
-            }
+            parallelFor(
+                0, count,
+                [&](std::int64_t gg) {
+                    const auto g = static_cast<std::size_t>(gg);
+                    const Real v = a[parent[g]];
+                    Real out = v;
+                    if (name == field::position) {
+                        if (image[g][c] >= 0)
+                            out = Real(2 * walls.planes[static_cast<std::size_t>(image[g][c])].position) - v;
+                    } else if (name == field::velocity) {
+                        // Each wall in turn: no-slip reverses the whole velocity, free-slip its normal component.
+                        for (int d = 0; d < Dim; ++d)
+                            if (image[g][d] >= 0 &&
+                                (walls.planes[static_cast<std::size_t>(image[g][d])].slip == WallSlip::NoSlip ||
+                                 d == c))
+                                out = -out;
+                    } else if (kind == FieldKind::Vector) {
+                        if (image[g][c] >= 0) out = -out; // reflected
+                    } else if (kind == FieldKind::Tensor) {
+                        const int row = c / Dim, col = c % Dim; // R T R: the sign of each mirrored index
+                        if ((image[g][row] >= 0) != (image[g][col] >= 0)) out = -out;
+                    }
+                    a[first + g] = out;
+                },
+                count > 4096);
         }
     }
 }

@@ -17,6 +17,7 @@
 
 #include "core/box.hpp"
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "search/neighbour_list.hpp"
 
 namespace sph {
@@ -90,8 +91,7 @@ void runPairLoopImpl(HSymmetrisation s, const PairLoopInput<Dim, Real>& in, Pass
     const Box<Dim, Real> box = *in.box;
     const auto x = in.x;
     const std::int64_t n = static_cast<std::int64_t>(std::min(in.n, in.rows));
-#pragma omp parallel for schedule(dynamic, 256)
-    for (std::int64_t ii = 0; ii < n; ++ii) {
+    parallelForDynamic(0, n, [&](std::int64_t ii) {
         const auto i = static_cast<std::size_t>(ii);
         auto acc = pass.begin(i);
         const Real hi = h[i];
@@ -125,7 +125,7 @@ void runPairLoopImpl(HSymmetrisation s, const PairLoopInput<Dim, Real>& in, Pass
             pass.pair(i, j, g, acc);
         }
         pass.end(i, acc);
-    }
+    });
 }
 
 /// @brief Runs a pair pass with kernel K and the h-symmetrisation s.

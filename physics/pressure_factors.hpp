@@ -7,6 +7,7 @@
 
 #include "core/aligned_allocator.hpp"
 #include "core/fields.hpp"
+#include "core/parallel.hpp"
 #include "core/particles.hpp"
 #include "physics/momentum.hpp"
 
@@ -22,12 +23,11 @@ struct PressureFactors {
         const Real* pr = p.data(field::pressure);
         const bool sym = form == PressureForm::Symmetric;
         const auto n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for schedule(static)
-        for (std::int64_t i = 0; i < n; ++i) {
+        parallelFor(0, n, [&](std::int64_t i) {
             const Real inv = Real(1) / rho[i];
             q[i] = sym ? pr[i] * inv * inv : pr[i];
             w[i] = sym ? inv * inv : inv;
-        }
+        });
     }
 };
 

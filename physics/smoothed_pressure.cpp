@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "physics/describe.hpp"
 #include "physics/gradh_density.hpp"
 
@@ -41,22 +42,24 @@ void SmoothedPressure::run(const PassContext<Dim, Real>& ctx) const {
     const std::int64_t n = static_cast<std::int64_t>(p.size());
     visitKernel<Dim>(ctx.kernel, [&](auto kernel) {
         using K = decltype(kernel);
-#pragma omp parallel for schedule(dynamic, 256) if (n >= kGasParallelFrom)
-        for (std::int64_t ii = 0; ii < n; ++ii) {
-            const auto i = static_cast<std::size_t>(ii);
-            const Real hi = h[i];
-            Real sum = m[i] * u[i] * K::W(Real(0), hi);
-            for (const std::uint32_t j : list.neighbours(i)) {
-                Real r2 = 0;
-                for (int d = 0; d < Dim; ++d) {
-                    const Real dx = box.minimumImage(x[d][i] - x[d][j], d);
-                    r2 += dx * dx;
+        parallelForDynamic(
+            0, n,
+            [&](std::int64_t ii) {
+                const auto i = static_cast<std::size_t>(ii);
+                const Real hi = h[i];
+                Real sum = m[i] * u[i] * K::W(Real(0), hi);
+                for (const std::uint32_t j : list.neighbours(i)) {
+                    Real r2 = 0;
+                    for (int d = 0; d < Dim; ++d) {
+                        const Real dx = box.minimumImage(x[d][i] - x[d][j], d);
+                        r2 += dx * dx;
+                    }
+                    sum += m[j] * u[j] * K::W(std::sqrt(r2), hi);
                 }
-                sum += m[j] * u[j] * K::W(std::sqrt(r2), hi);
-            }
-            pr[i] = (g - 1) * sum;
-            c[i] = std::sqrt(g * (g - 1) * std::max(u[i], Real(0)));
-        }
+                pr[i] = (g - 1) * sum;
+                c[i] = std::sqrt(g * (g - 1) * std::max(u[i], Real(0)));
+            },
+            n >= kGasParallelFrom);
     });
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/parallel.hpp"
 #include "physics/describe.hpp"
 
 namespace sph {
@@ -37,12 +38,11 @@ void SmoothingLengthUpdate::run(const PassContext<Dim, Real>& ctx) const {
         return;
     }
     Real* __restrict href = p.data(kSmoothingLengthReference);
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < n; ++i) {
+    parallelFor(0, n, [&](std::int64_t i) {
         const Real root = std::pow(rho[i], invDim);
         if (href[i] == 0) href[i] = h[i] * root; // first call: remember h0 rho0^(1/d)
         h[i] = href[i] / root;
-    }
+    });
 }
 
 template void SmoothingLengthUpdate::run<1, double>(const PassContext<1, double>&) const;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/parallel.hpp"
 #include "physics/describe.hpp"
 
 namespace sph {
@@ -67,8 +68,7 @@ void WallPressure::run(const PassContext<Dim, Real>& ctx) const {
     visitKernel<Dim>(ctx.kernel, [&](auto kernel) {
         using K = decltype(kernel);
         // Each wall particle reads only fluid particles and writes only itself: rows are independent.
-#pragma omp parallel for schedule(static)
-        for (std::int64_t ww = first; ww < last; ++ww) {
+        parallelFor(first, last, [&](std::int64_t ww) {
             const auto w = static_cast<std::size_t>(ww);
             Real sumW = 0, sumP = 0, sumV[Dim] = {}, sumRhoX[Dim] = {}, minP = 0;
             for (std::size_t k = offsets[w]; k < offsets[w + 1]; ++k) {
@@ -117,7 +117,7 @@ void WallPressure::run(const PassContext<Dim, Real>& ctx) const {
                     const Real mean = sumW > 0 ? sumV[d] / sumW : v[d][w];
                     vv[d][w] = slip == WallSlip::NoSlip ? 2 * v[d][w] - mean : mean;
                 }
-        }
+        });
     });
 }
 

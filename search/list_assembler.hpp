@@ -10,6 +10,7 @@
 
 #include <omp.h>
 
+#include "core/parallel.hpp"
 #include "search/neighbour_list.hpp"
 
 namespace sph {
@@ -64,8 +65,7 @@ public:
         starts_.resize(n);
         const int threads = std::max(1, omp_get_max_threads());
         if (static_cast<int>(buffers_.size()) < threads) buffers_.resize(static_cast<std::size_t>(threads));
-#pragma omp parallel num_threads(threads)
-        {
+        parallelRegion([&] {
             const int t = omp_get_thread_num();
             const int nt = omp_get_num_threads();
             const std::size_t s0 = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
@@ -99,7 +99,7 @@ public:
                                     len * sizeof(std::uint32_t));
                 }
             }
-        }
+        });
     }
 
     /// @brief Bytes held by the per-thread buffers and the row starts.

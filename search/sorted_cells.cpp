@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <numeric>
 
+#include "core/parallel.hpp"
+
 namespace sph {
 namespace {
 
@@ -82,14 +84,11 @@ void SortedCellSearch<Dim, Real>::build(const PointSet<Dim, Real>& points, const
     for (int d = 0; d < Dim; ++d) {
         xs_[d].resize(n_);
         const Real* x = points.x[d];
-#pragma omp parallel for schedule(static)
-        for (std::size_t k = 0; k < n_; ++k)
-            xs_[d][k] = x[order_[k]];
+        Real* xs = xs_[d].data();
+        parallelFor(0, static_cast<std::int64_t>(n_), [&](std::int64_t k) { xs[k] = x[order_[k]]; });
     }
     rs_.resize(n_);
-#pragma omp parallel for schedule(static)
-    for (std::size_t k = 0; k < n_; ++k)
-        rs_[k] = points.radius[order_[k]];
+    parallelFor(0, static_cast<std::int64_t>(n_), [&](std::int64_t k) { rs_[k] = points.radius[order_[k]]; });
 }
 
 template <int Dim, class Real>
@@ -237,10 +236,10 @@ std::size_t SortedCellSearch<Dim, Real>::visitRows(RowVisitor visit, void* conte
     const ScanQuery<Dim, Real> base = baseQuery(ListKind::Full);
     const auto n = static_cast<std::int64_t>(n_);
     std::size_t pairs = 0;
-#pragma omp parallel reduction(+ : pairs)
-    {
+    parallelRegion([&] {
         RowBuffer buf;
         CellCache cache;
+        std::size_t mine = 0;
 #pragma omp for schedule(dynamic, 256)
         for (std::int64_t ss = 0; ss < n; ++ss) {
             const auto s = static_cast<std::size_t>(ss);
@@ -249,9 +248,11 @@ std::size_t SortedCellSearch<Dim, Real>::visitRows(RowVisitor visit, void* conte
             buf.clear();
             buf.commit(scanRow<Uniform, Isa>(base, s, cache, buf));
             visit(context, i, buf.data(), buf.size());
-            pairs += buf.size();
+            mine += buf.size();
         }
-    }
+#pragma omp atomic
+        pairs += mine;
+    });
     return pairs;
 }
 

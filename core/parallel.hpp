@@ -1,0 +1,59 @@
+#pragma once
+/// @file
+/// @brief Parallel loops that cost nothing when they run on one thread. An OpenMP parallel region costs libgomp a
+/// team and a barrier whose futex system call it makes even on a team of one: 1.2 us per region on this project's
+/// virtual machines, so the 27 regions of a small scene's step were most of its 45 us fixed cost (docs/performance.md,
+/// "Small scenes"). Where a region would run on one thread (OMP_NUM_THREADS=1, a step below
+/// SimulationSetup::serialBelowPairs, or a call from inside a region) these run the loop as plain code on the calling
+/// thread instead, in the order a team of one would: the results do not change.
+#include <omp.h>
+
+#include <cstdint>
+
+namespace sph {
+
+/// Whether a parallel region started here would run on the calling thread alone.
+inline bool oneThreadHere() {
+    return omp_get_max_threads() == 1 || omp_in_parallel();
+}
+
+/// body(i) for i in [begin, end): `#pragma omp parallel for schedule(static)` when `parallel` and more than one
+/// thread is available, else a plain loop.
+template <class Body>
+void parallelFor(std::int64_t begin, std::int64_t end, Body&& body, bool parallel = true) {
+    if (!parallel || oneThreadHere()) {
+        for (std::int64_t i = begin; i < end; ++i)
+            body(i);
+        return;
+    }
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = begin; i < end; ++i)
+        body(i);
+}
+
+/// As parallelFor with `schedule(dynamic, 256)`: for rows of uneven cost (pair loops).
+template <class Body>
+void parallelForDynamic(std::int64_t begin, std::int64_t end, Body&& body, bool parallel = true) {
+    if (!parallel || oneThreadHere()) {
+        for (std::int64_t i = begin; i < end; ++i)
+            body(i);
+        return;
+    }
+#pragma omp parallel for schedule(dynamic, 256)
+    for (std::int64_t i = begin; i < end; ++i)
+        body(i);
+}
+
+/// body() once per thread of a team (`#pragma omp parallel`), or once on the calling thread when the team would have
+/// one: orphaned `omp for`, `single` and `barrier` constructs inside body then run as on a team of one.
+template <class Body>
+void parallelRegion(Body&& body, bool parallel = true) {
+    if (!parallel || oneThreadHere()) {
+        body();
+        return;
+    }
+#pragma omp parallel
+    body();
+}
+
+} // namespace sph
