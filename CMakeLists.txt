@@ -93,6 +93,10 @@ if(SPH_BUILD_APPS)
         add_test(NAME sph_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/apps/sph_restart_test.sh
                  $<TARGET_FILE:sph_app> ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sph_restart_test)
         set_tests_properties(sph_restart PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_WAIT_POLICY=PASSIVE")
+        # The estimate: sph info without building, refusals of what cannot fit (faked limits), --force, phase lines.
+        add_test(NAME sph_resources COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/apps/sph_resources_test.sh
+                 $<TARGET_FILE:sph_app> ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sph_resources_test)
+        set_tests_properties(sph_resources PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_WAIT_POLICY=PASSIVE")
     endif()
 endif()
 

@@ -1,9 +1,9 @@
 /// @file
 /// @brief The `sph` command: run a scene, list the built-in scenes, describe a scene.
 ///
-///   sph run SCENE [--out DIR] [--set key=value ...] [--threads N] [--quiet] [--restart CHECKPOINT]
+///   sph run SCENE [--out DIR] [--set key=value ...] [--threads N] [--quiet] [--restart CHECKPOINT] [--force]
 ///   sph list
-///   sph info SCENE [--set key=value ...]
+///   sph info SCENE [--set key=value ...] [--build]
 ///   sph --version
 ///
 /// Exit codes: 0 success; 1 the run failed (a step threw: the last state is written, flagged `failed = 1`);
@@ -33,12 +33,15 @@
 #include <vector>
 
 #include "apps/progress.hpp"
+#include "apps/resources.hpp"
 #include "core/error.hpp"
+#include "engine/pipeline_plan.hpp"
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
 #include "io/snapshot_writer.hpp"
 #include "physics/exact_riemann.hpp"
 #include "scenes/scene.hpp"
+#include "scenes/scene_estimate.hpp"
 
 #ifndef SPH_VERSION
 #define SPH_VERSION "unknown"
@@ -66,9 +69,11 @@ struct BadInput : std::runtime_error {
 };
 
 std::string fmt(const char* format, auto... args) {
-    char buf[512];
-    std::snprintf(buf, sizeof buf, format, args...);
-    return buf;
+    const int n = std::snprintf(nullptr, 0, format, args...);
+    std::string s(static_cast<std::size_t>(std::max(n, 0)) + 1, '\0');
+    std::snprintf(s.data(), s.size(), format, args...);
+    s.pop_back();
+    return s;
 }
 
 std::string num(double v) {
@@ -145,23 +150,6 @@ const char* hsymName(HSymmetrisation h) {
     return names[static_cast<int>(h)];
 }
 
-// Steps a fixed-dt run takes, output times included (a step is cut short to land on each).
-std::int64_t fixedSteps(const Scene& scene, double dt) {
-    if (!std::isfinite(scene.endTime)) return scene.maxSteps;
-    std::int64_t steps = 0;
-    double t = 0;
-    std::int64_t k = 1;
-    const double interval = scene.output.interval;
-    while (t < scene.endTime * (1 - 1e-12)) {
-        const double next = interval > 0 ? std::min(scene.endTime, static_cast<double>(k++) * interval) : scene.endTime;
-        if (next <= t) continue;
-        steps += static_cast<std::int64_t>(std::ceil((next - t) / dt * (1 - 1e-9)));
-        t = next;
-        if (steps > (std::int64_t{1} << 52)) break;
-    }
-    return scene.maxSteps > 0 ? std::min(steps, scene.maxSteps) : steps;
-}
-
 // ---- the exact Riemann profile -----------------------------------------------------------------------------------
 
 std::vector<std::pair<std::string, std::vector<double>>> exactProfile(const RiemannVerification& r, double xmin,
@@ -191,9 +179,15 @@ struct RunOptions {
     std::vector<std::string> sets;
     bool quiet = false;
     fs::path restart; // a checkpoint to continue from
+    double parseSeconds = 0;
+    double baselineBytes = 0; // resident memory before the build (the estimate's reference)
+    SceneEstimate estimate;
 };
 
 constexpr const char* kCheckpointFile = "checkpoint.h5";
+// A run expected to take longer than this says so after its first kTimedSteps steps.
+constexpr double kLongRunSeconds = 180;
+constexpr int kTimedSteps = 3;
 
 // What a checkpoint must match to be continued: the merged scene without the keys that do not change the physics
 // (where and how often to write, when to stop, the description).
@@ -208,10 +202,17 @@ std::string sceneIdentity(const Scene& scene) {
     return out.str();
 }
 
+// Builds the simulation, reporting its phases (particles, relaxation, first evaluation) when given a reporter.
 template <int Dim>
-std::optional<Simulation<Dim>> makeSimulation(const Scene& scene) {
+std::optional<Simulation<Dim>> makeSimulation(const Scene& scene, app::Phases* phases = nullptr) {
     try {
-        return std::optional<Simulation<Dim>>(std::in_place, buildSetup<Dim>(scene));
+        auto setup = buildSetup<Dim>(scene, [&](std::string_view phase) {
+            if (phases) phases->begin(std::string(phase));
+        });
+        if (phases) phases->begin("first evaluation");
+        std::optional<Simulation<Dim>> sim(std::in_place, std::move(setup));
+        if (phases) phases->done();
+        return sim;
     } catch (const InvalidArgument& e) {
         // A pipeline error names "pass K (...)": place it in the file.
         const std::string_view what = e.what();
@@ -241,7 +242,13 @@ void checkFields(const Scene& scene, const Simulation<Dim>& sim) {
 
 template <int Dim>
 int runScene(const Scene& scene, const RunOptions& opt) {
-    auto sim = makeSimulation<Dim>(scene);
+    const bool tty = isatty(fileno(stderr)) != 0;
+    const Progress::Mode mode = opt.quiet ? Progress::Mode::Quiet : tty ? Progress::Mode::Bar : Progress::Mode::Lines;
+    auto sim = [&] {
+        app::Phases phases(mode);
+        phases.finished("parse", opt.parseSeconds);
+        return makeSimulation<Dim>(scene, &phases);
+    }();
     checkFields(scene, *sim);
     const auto& setup = sim->setup();
     const std::string identity = sceneIdentity(scene);
@@ -284,8 +291,7 @@ int runScene(const Scene& scene, const RunOptions& opt) {
         throw BadInput(std::string("cannot create the output: ") + e.what());
     }
 
-    const bool tty = isatty(fileno(stderr)) != 0;
-    Progress progress(opt.quiet ? Progress::Mode::Quiet : tty ? Progress::Mode::Bar : Progress::Mode::Lines);
+    Progress progress(mode);
     const std::size_t n = sim->particles().size();
     const auto& riemann = scene.verification.riemann;
 
@@ -358,6 +364,8 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     }
     double dt = 0;
     bool interrupted = false;
+    const std::int64_t steps0 = sim->stepCount();
+    bool announced = false;
     while (true) {
         const double t = sim->time();
         if ((std::isfinite(end) && t >= end - tolEnd) || (maxSteps > 0 && sim->stepCount() >= maxSteps)) break;
@@ -431,6 +439,19 @@ int runScene(const Scene& scene, const RunOptions& opt) {
         const double wall = elapsed();
         progress.update(fraction(), sim->stepCount(), sim->time(), dt,
                         wall > 0 ? static_cast<double>(n) * static_cast<double>(sim->stepCount()) / wall : 0);
+        // After the first few steps, a run expected to take minutes says so: the expected steps x their cost.
+        if (!announced && sim->stepCount() - steps0 >= kTimedSteps) {
+            announced = true;
+            const double perStep = (wall - ioSeconds) / static_cast<double>(sim->stepCount() - steps0);
+            const std::int64_t left = opt.estimate.steps - sim->stepCount();
+            if (opt.estimate.steps > 0 && left > 0 && perStep * static_cast<double>(left) > kLongRunSeconds)
+                progress.summary(fmt("sph: %s: expected to take about %s more: ~%lld steps x %s per step (the first "
+                                     "%d)%s",
+                                     scene.name.c_str(),
+                                     app::formatDuration(perStep * static_cast<double>(left)).c_str(),
+                                     static_cast<long long>(left), app::formatDuration(perStep).c_str(), kTimedSteps,
+                                     opt.estimate.dtFixed ? "" : "; the steps estimated from the initial time step"));
+        }
     }
     if (lastSnapshotStep != sim->stepCount()) snapshot(false);
     if (interrupted) writer->writeSnapshotAttribute("interrupted", 1);
@@ -481,6 +502,24 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     if (sim->setup().walls.active(Dim))
         progress.summary(fmt("  walls    %lld crossing(s) stopped by the wall guard (0 = the wall treatment held)",
                              static_cast<long long>(sim->wallCrossings())));
+    // What the run took against the estimate (docs/running.md: the estimate).
+    const double peak = app::peakResidentBytes() - opt.baselineBytes;
+    const double est = static_cast<double>(opt.estimate.memory.peak());
+    progress.summary(fmt("  memory   %s peak resident above the start (estimated %s: measured / estimated %.2f)",
+                         app::formatBytes(peak).c_str(), app::formatBytes(est).c_str(), est > 0 ? peak / est : 0));
+    fs::path xmf = h5, snapshots = h5;
+    xmf.replace_extension(".xmf");
+    snapshots.replace_extension(".snapshots");
+    auto bytes = [](const fs::path& f) {
+        std::error_code ec;
+        const auto size = fs::file_size(f, ec);
+        return ec ? 0.0 : static_cast<double>(size);
+    };
+    const double disk = app::directoryBytes(snapshots) + bytes(h5) + bytes(xmf) + bytes(checkpointFile);
+    progress.summary(fmt("  output   %s on disk (estimated %s for %lld snapshot(s): measured / estimated %.2f)",
+                         app::formatBytes(disk).c_str(), app::formatBytes(double(opt.estimate.outputBytes)).c_str(),
+                         static_cast<long long>(opt.estimate.snapshots),
+                         opt.estimate.outputBytes ? disk / double(opt.estimate.outputBytes) : 0));
     if (interrupted) {
         std::fprintf(stderr,
                      "sph: interrupted at step %lld (t = %.9g); the state reached is the last snapshot of %s "
@@ -492,27 +531,86 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     return 0;
 }
 
+// ---- resources ---------------------------------------------------------------------------------------------------
+
+// A run is refused when its estimated peak memory exceeds this share of the memory available: the rest is room for
+// the estimate's error (measured within 20 %, docs/running.md) and for the program itself.
+constexpr double kMemoryShare = 0.85;
+// ... or its estimated output this share of the output file system's free space.
+constexpr double kDiskShare = 0.95;
+
+std::string mib(double bytes) {
+    return app::formatBytes(bytes);
+}
+
+std::string memoryParts(const SceneEstimate& e) {
+    const MemoryEstimate& m = e.memory;
+    return fmt("store %s, neighbours %s, search %s, integrator %s, largest buffer %s", mib(double(m.store)).c_str(),
+               mib(double(m.neighbours)).c_str(), mib(double(m.search)).c_str(), mib(double(m.integrator)).c_str(),
+               mib(double(m.transient)).c_str());
+}
+
+// The fix for a resolution too fine: the spacing that would fit, as an override of the first block.
+std::string spacingAdvice(const SceneEstimate& e, double need, double budget) {
+    const double fit = spacingToFit(e.finestSpacing, need, budget, e.dimension);
+    return fmt("the largest spacing that fits is about %.3g (the finest now: %.6g; both scale as spacing^-%d): set it "
+               "on every block (e.g. --set particles.0.spacing=%.3g; a container's inside must stay a whole number of "
+               "cells)",
+               fit, e.finestSpacing, e.dimension, fit);
+}
+
+// Refuses (bad input, exit 2) a run that cannot fit, before anything is allocated: the memory estimate against the
+// memory available, the output's estimate against the free space of the output directory's file system.
+void checkResources(const Scene& scene, const SceneEstimate& e, const fs::path& out) {
+    const double need = static_cast<double>(e.memory.peak());
+    const app::Available mem = app::memoryAvailable();
+    if (mem.bytes >= 0 && need > kMemoryShare * mem.bytes)
+        throw BadInput(fmt("scene '%s' needs about %s of memory for %zu particles (%s), more than %.0f %% of the %s "
+                           "available (%s); %s; or --force to run anyway",
+                           scene.name.c_str(), mib(need).c_str(), e.particles, memoryParts(e).c_str(),
+                           100 * kMemoryShare, mib(mem.bytes).c_str(), mem.source.c_str(),
+                           spacingAdvice(e, need, kMemoryShare * mem.bytes).c_str()));
+    const double output = static_cast<double>(e.outputBytes);
+    const app::Available disk = app::diskAvailable(out);
+    if (disk.bytes >= 0 && output > kDiskShare * disk.bytes)
+        throw BadInput(fmt("scene '%s' writes about %s of output (%lld snapshot(s) of %s), more than %.0f %% of the "
+                           "%s free for %s (%s); write fewer snapshots or fields (output.interval, output.every, "
+                           "output.fields), choose another --out, or a coarser resolution: %s; or --force to run "
+                           "anyway",
+                           scene.name.c_str(), mib(output).c_str(), static_cast<long long>(e.snapshots),
+                           mib(double(e.snapshotBytes)).c_str(), 100 * kDiskShare, mib(disk.bytes).c_str(),
+                           out.string().c_str(), disk.source.c_str(),
+                           spacingAdvice(e, output, kDiskShare * disk.bytes).c_str()));
+}
+
 // ---- info --------------------------------------------------------------------------------------------------------
 
+// What `sph info` says from the scene alone (scenes/scene_estimate.hpp); with `build`, the built simulation's figures
+// too.
 template <int Dim>
-int infoScene(const Scene& scene, const fs::path& file) {
-    auto sim = makeSimulation<Dim>(scene);
-    const auto& setup = sim->setup();
+int infoScene(const Scene& scene, const fs::path& file, bool build) {
+    const SceneEstimate e = estimateScene(scene, omp_get_max_threads());
+    const SimulationSetup<Dim> setup = describeSetup<Dim>(scene);
     const auto& box = setup.box;
     std::printf("scene        %s%s%s\n", scene.name.c_str(), scene.description.empty() ? "" : ": ",
                 scene.description.c_str());
     std::printf("file         %s\n", file.string().c_str());
     std::printf("dimension    %d\n", Dim);
-    const std::size_t fixed = sim->setup().boundaryCount;
-    if (fixed)
-        std::printf("particles    %zu (%zu moving, %zu fixed boundary)\n", sim->particles().size(),
-                    sim->particles().size() - fixed, fixed);
+    if (e.fixed)
+        std::printf("particles    %zu (%zu moving, %zu fixed boundary)\n", e.particles, e.moving, e.fixed);
     else
-        std::printf("particles    %zu\n", sim->particles().size());
-    std::printf("fields       %s\n", join(sim->liveFields()).c_str());
+        std::printf("particles    %zu\n", e.particles);
+    for (const BlockEstimate& b : e.blocks)
+        std::printf("  %-14s %-22s %10zu  spacing %-11s h %-11s %s\n", b.path.c_str(), b.role.c_str(), b.particles,
+                    num(b.spacing).c_str(), num(b.h).c_str(),
+                    b.neighbours > 0 ? fmt("~%.0f neighbours", b.neighbours).c_str() : "");
+    if (e.ghosts) std::printf("mirror       ~%zu ghost particles per evaluation\n", e.ghosts);
+    std::printf("fields       %s\n", join(e.fields).c_str());
     for (std::size_t k = 0; k < setup.passes.size(); ++k)
         std::printf("%-13s%zu. %s\n", k == 0 ? "passes" : "", k + 1, describePass(setup.passes[k]).c_str());
-    const auto plan = sim->describePlan();
+    const bool sorted = setup.search == SearchType::SortedCells || setup.search == SearchType::SortedCellsMorton;
+    const auto plan = PipelinePlan::make(setup.passes, setup.kernel, setup.hsym, sorted, setup.fusePasses)
+                          .describe(setup.passes, setup.kernel, setup.hsym);
     for (std::size_t k = 0; k < plan.size(); ++k)
         std::printf("%-13s%s\n", k == 0 ? "plan" : "", plan[k].c_str());
     std::printf("kernel       %s (h symmetrisation %s)\n", std::string(kernelName(setup.kernel)).c_str(),
@@ -527,7 +625,6 @@ int infoScene(const Scene& scene, const fs::path& file) {
         domain +=
             (d ? " x " : "") + ("[" + num(box.lo[d]) + ", " + num(box.hi[d]) + (box.periodic[d] ? ") periodic" : "]"));
     std::printf("domain       %s\n", domain.c_str());
-    if (setup.relaxation) std::printf("relaxation   %s\n", relaxationLine(*setup.relaxation).c_str());
     std::printf("integrator   %s", std::string(integratorName(setup.integrator)).c_str());
     if (setup.integrator == IntegratorType::AdaptiveRK)
         std::printf(" (rtol %s, atol %s)", num(setup.adaptive.rtol).c_str(), num(setup.adaptive.atol).c_str());
@@ -535,35 +632,66 @@ int infoScene(const Scene& scene, const fs::path& file) {
     const std::string until = std::isfinite(scene.endTime) ? "t = " + num(scene.endTime) : "";
     const std::string limit = scene.maxSteps > 0 ? "at most " + std::to_string(scene.maxSteps) + " steps" : "";
     std::printf("end          %s%s%s\n", until.c_str(), !until.empty() && !limit.empty() ? ", " : "", limit.c_str());
-    if (setup.timestep.mode == TimeStepMode::Fixed) {
+    if (setup.timestep.mode == TimeStepMode::Fixed)
         std::printf("time step    fixed dt = %s: %lld steps expected\n", num(setup.timestep.dt).c_str(),
-                    static_cast<long long>(fixedSteps(scene, setup.timestep.dt)));
-    } else {
-        const double dt0 = sim->proposedDt();
-        std::printf("time step    adaptive (cfl %s, force %s, viscous %s): first dt = %s",
+                    static_cast<long long>(e.steps));
+    else
+        std::printf("time step    adaptive (cfl %s, force %s, viscous %s): first dt ~ %s estimated from the initial "
+                    "state (~%lld steps at that rate)\n",
                     num(setup.timestep.cfl).c_str(), num(setup.timestep.force).c_str(),
-                    num(setup.timestep.viscous).c_str(), num(dt0).c_str());
-        if (std::isfinite(scene.endTime) && dt0 > 0)
-            std::printf(" (~%lld steps at that rate)", static_cast<long long>(fixedSteps(scene, dt0)));
-        std::printf("\n");
-    }
+                    num(setup.timestep.viscous).c_str(), num(e.dt).c_str(), static_cast<long long>(e.steps));
     const auto& o = scene.output;
     std::string when = o.every > 0      ? "every " + std::to_string(o.every) + " steps"
                        : o.interval > 0 ? "every t = " + num(o.interval)
                                         : "first and last state only";
     std::printf("output       %s, fields: %s -> <out>/%s\n", when.c_str(),
                 o.fields.empty() ? "all live" : join(o.fields).c_str(), o.file.c_str());
+    std::printf("output size  ~%s per snapshot x %lld snapshot(s)%s: ~%s in all\n",
+                mib(double(e.snapshotBytes)).c_str(), static_cast<long long>(e.snapshots),
+                e.checkpointBytes ? (", checkpoint " + mib(double(e.checkpointBytes))).c_str() : "",
+                mib(double(e.outputBytes)).c_str());
     if (const auto& r = scene.verification.riemann)
         std::printf("verification exact Riemann solution: left (rho %s, u %s, p %s) | right (rho %s, u %s, p %s) at x0 "
                     "= %s, gamma %s\n",
                     num(r->left.rho).c_str(), num(r->left.u).c_str(), num(r->left.p).c_str(), num(r->right.rho).c_str(),
                     num(r->right.u).c_str(), num(r->right.p).c_str(), num(r->x0).c_str(), num(r->gamma).c_str());
-    std::printf("memory       %.2f MiB\n", static_cast<double>(sim->memoryBytes()) / (1024.0 * 1024.0));
-    if (sim->stepThreads() < omp_get_max_threads())
-        std::printf("threads      1 (%zu pairs per evaluation, below the %zu where a second thread pays)\n",
-                    sim->pairCount(), setup.serialBelowPairs);
+    std::printf("neighbours   ~%.1f per particle, ~%.3g pairs per evaluation%s\n", e.neighbours, e.pairs,
+                e.listFree ? " (list-free: no neighbour list stored)" : "");
+    std::printf("memory       ~%s estimated at the peak (%s)\n", mib(double(e.memory.peak())).c_str(),
+                memoryParts(e).c_str());
+    const app::Available mem = app::memoryAvailable();
+    if (mem.bytes >= 0)
+        std::printf("available    %s of memory (%s)%s\n", mib(mem.bytes).c_str(), mem.source.c_str(),
+                    double(e.memory.peak()) > kMemoryShare * mem.bytes ? ": sph run refuses this scene (--force)" : "");
+    if (e.pairs < static_cast<double>(setup.serialBelowPairs))
+        std::printf("threads      1 (~%.0f pairs per evaluation, below the %zu where a second thread pays)\n", e.pairs,
+                    setup.serialBelowPairs);
     else
         std::printf("threads      %d\n", omp_get_max_threads());
+    if (!build) return 0;
+
+    // --build: the simulation itself.
+    const double before = app::residentBytes();
+    const auto t0 = std::chrono::steady_clock::now();
+    auto sim = makeSimulation<Dim>(scene);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("built        %zu particles in %s (%zu fixed boundary), %zu pairs per evaluation\n",
+                sim->particles().size(), app::formatDuration(seconds).c_str(), sim->setup().boundaryCount,
+                sim->pairCount());
+    if (sim->setup().relaxation) std::printf("relaxation   %s\n", relaxationLine(*sim->setup().relaxation).c_str());
+    const auto built = sim->describePlan();
+    for (std::size_t k = 0; k < built.size(); ++k)
+        std::printf("%-13s%s\n", k == 0 ? "built plan" : "", built[k].c_str());
+    if (setup.timestep.mode == TimeStepMode::Adaptive) {
+        const double dt0 = sim->proposedDt();
+        std::printf("built dt     first dt = %s", num(dt0).c_str());
+        if (std::isfinite(scene.endTime) && dt0 > 0)
+            std::printf(" (~%lld steps at that rate)", static_cast<long long>(expectedSteps(scene, dt0)));
+        std::printf("\n");
+    }
+    std::printf("built memory %.2f MiB (store, neighbour list, search); %s resident since before the build\n",
+                static_cast<double>(sim->memoryBytes()) / (1024.0 * 1024.0),
+                mib(app::peakResidentBytes() - before).c_str());
     return 0;
 }
 
@@ -610,10 +738,14 @@ int main(int argc, char** argv) {
     CLI::App cli{"sph: smoothed particle hydrodynamics. Runs scene files (TOML, see scenes/README.md)."};
     cli.set_version_flag("--version", std::string("sph ") + SPH_VERSION);
     cli.require_subcommand(1);
-    cli.footer("Exit codes: 0 success; 1 the run failed part-way (its last state written, flagged failed = 1); 2 bad "
-               "input (command line, scene, output location, checkpoint); 3 the run became unstable (a [health] check "
-               "failed; the snapshots written before stay whole); 130 interrupted by SIGINT or SIGTERM (the step under "
-               "way finished, its state written as the last snapshot and as DIR/checkpoint.h5 for --restart).");
+    cli.footer(
+        "Exit codes: 0 success; 1 the run failed part-way (its last state written, flagged failed = 1); 2 bad "
+        "input (command line, scene, output location, checkpoint); 3 the run became unstable (a [health] check "
+        "failed; the snapshots written before stay whole); 130 interrupted by SIGINT or SIGTERM (the step under "
+        "way finished, its state written as the last snapshot and as DIR/checkpoint.h5 for --restart). sph run refuses "
+        "(exit 2) a scene whose estimated memory exceeds 85 % of the memory available or whose output exceeds "
+        "95 % of the free disk space, unless --force; the environment variables SPH_MEMORY_AVAILABLE and "
+        "SPH_DISK_AVAILABLE (bytes) stand in for the machine's figures.");
 
     std::string sceneArg;
     RunOptions run;
@@ -629,6 +761,9 @@ int main(int argc, char** argv) {
     runCmd->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
         ->check(CLI::Range(1, 4096));
     runCmd->add_flag("--quiet,-q", run.quiet, "Print nothing but errors");
+    bool force = false;
+    runCmd->add_flag("--force", force,
+                     "Run even when the estimated memory or output exceeds what the machine has (sph info shows both)");
     std::string restart;
     runCmd->add_option("--restart", restart,
                        "Continue from a checkpoint (DIR/checkpoint.h5, written every output.checkpoint_every steps and "
@@ -638,12 +773,17 @@ int main(int argc, char** argv) {
 
     std::string infoScene_;
     std::vector<std::string> infoSets;
-    CLI::App* infoCmd = cli.add_subcommand("info", "Describe a scene: particles, fields, passes, memory, steps");
+    CLI::App* infoCmd = cli.add_subcommand(
+        "info", "Describe a scene from the file alone: particles, fields, passes, steps, memory, output size");
     infoCmd->add_option("scene", infoScene_, "Scene file, or the name of a built-in scene")->required();
     infoCmd->add_option("--set", infoSets, "Override a scene value: key.path=value (repeatable)")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
         ->allow_extra_args(false);
+    bool infoBuild = false;
+    infoCmd->add_flag(
+        "--build", infoBuild,
+        "Also build the particles and the simulation and print the built figures (slow for a large scene)");
 
     try {
         cli.parse(argc, argv);
@@ -660,16 +800,27 @@ int main(int argc, char** argv) {
         const auto& sets = isRun ? run.sets : infoSets;
         const fs::path file = resolveScene(arg);
         Scene scene;
+        const auto t0 = std::chrono::steady_clock::now();
         try {
             scene = loadScene(file, sets);
         } catch (const Error& e) {
             throw BadInput(e.what());
         }
         if (!isRun)
-            return dispatch(scene.dimension, [&](auto d) { return infoScene<decltype(d)::value>(scene, file); });
+            return dispatch(scene.dimension,
+                            [&](auto d) { return infoScene<decltype(d)::value>(scene, file, infoBuild); });
         run.sceneFile = file;
         run.out = out.empty() ? fs::path("out") / scene.name : fs::path(out);
         run.restart = restart;
+        // The estimate, from the scene alone: a run that cannot fit is refused before anything is allocated.
+        try {
+            run.estimate = estimateScene(scene, omp_get_max_threads());
+        } catch (const Error& e) {
+            throw BadInput(e.what());
+        }
+        if (!force) checkResources(scene, run.estimate, run.out);
+        run.parseSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        run.baselineBytes = app::residentBytes();
         return dispatch(scene.dimension, [&](auto d) { return runScene<decltype(d)::value>(scene, run); });
     } catch (const BadInput& e) {
         std::fprintf(stderr, "sph: error: %s\n", e.what());

@@ -79,4 +79,42 @@ void Progress::summary(const std::string& text) {
     std::fflush(out_);
 }
 
+void Phases::finished(const std::string& name, double seconds) {
+    if (mode_ == Progress::Mode::Quiet) return;
+    const std::string text = name + " " + formatDuration(seconds);
+    if (mode_ == Progress::Mode::Lines) {
+        std::fprintf(out_, "sph: %s\n", text.c_str());
+    } else {
+        line_ += (line_.empty() ? "" : ", ") + text;
+        std::fprintf(out_, "\rsph: %s\033[K", line_.c_str());
+    }
+    std::fflush(out_);
+}
+
+void Phases::begin(const std::string& name) {
+    end();
+    current_ = name;
+    start_ = std::chrono::steady_clock::now();
+    if (mode_ != Progress::Mode::Bar) return;
+    std::fprintf(out_, "\rsph: %s%s%s ...\033[K", line_.c_str(), line_.empty() ? "" : ", ", name.c_str());
+    std::fflush(out_);
+}
+
+void Phases::end() {
+    if (current_.empty()) return;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const std::string name = current_;
+    current_.clear();
+    finished(name, s);
+}
+
+void Phases::done() {
+    end();
+    if (mode_ == Progress::Mode::Bar && !line_.empty()) {
+        std::fprintf(out_, "\n");
+        std::fflush(out_);
+    }
+    line_.clear();
+}
+
 } // namespace sph::app

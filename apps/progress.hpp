@@ -44,4 +44,30 @@ private:
     std::chrono::steady_clock::time_point start_, lastDraw_;
 };
 
+/// @brief The phases of a run's construction (parse, particles, relaxation, first evaluation), each reported with its
+/// time: off a terminal one line per phase as it ends ("sph: particles 1.2 s"); on a terminal one line redrawn in
+/// place, the phase under way last ("sph: parse 0.01 s, particles 1.2 s, first evaluation ..."), ended when done() is
+/// called.
+class Phases {
+public:
+    explicit Phases(Progress::Mode mode, std::FILE* out = stderr) : mode_(mode), out_(out) {}
+    ~Phases() { done(); }
+    Phases(const Phases&) = delete;
+    Phases& operator=(const Phases&) = delete;
+
+    /// @brief A phase that already took `seconds` (the scene's parsing, before this reporter existed).
+    void finished(const std::string& name, double seconds);
+    /// @brief Ends the phase under way (if any) and starts `name`.
+    void begin(const std::string& name);
+    /// @brief Ends the phase under way and the line.
+    void done();
+
+private:
+    void end();
+    Progress::Mode mode_;
+    std::FILE* out_;
+    std::string current_, line_;
+    std::chrono::steady_clock::time_point start_;
+};
+
 } // namespace sph::app

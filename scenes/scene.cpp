@@ -108,12 +108,14 @@ std::string sceneToml(const Scene& scene) {
     return formatDocument(scene.table);
 }
 
+namespace {
+
+// Everything of the setup but the particles: the passes, kernel, search, integrator, time step, walls and box.
 template <int Dim>
-SimulationSetup<Dim> buildSetup(const Scene& scene) {
+SimulationSetup<Dim> configure(const Scene& scene, const Spec& spec, const char* caller) {
     if (scene.dimension != Dim)
-        throw InvalidArgument("buildSetup<" + std::to_string(Dim) + ">: scene '" + scene.name + "' is " +
+        throw InvalidArgument(std::string(caller) + "<" + std::to_string(Dim) + ">: scene '" + scene.name + "' is " +
                               std::to_string(scene.dimension) + "-D");
-    const Spec spec = parseSpec(scene.table, scene.name);
     SimulationSetup<Dim> setup;
     setup.scene = scene.name;
     setup.kernel = spec.kernel;
@@ -152,6 +154,21 @@ SimulationSetup<Dim> buildSetup(const Scene& scene) {
         }
         setup.box = Box<Dim>::make(lo, hi, periodic);
     }
+    return setup;
+}
+
+} // namespace
+
+template <int Dim>
+SimulationSetup<Dim> describeSetup(const Scene& scene) {
+    return configure<Dim>(scene, parseSpec(scene.table, scene.name), "describeSetup");
+}
+
+template <int Dim>
+SimulationSetup<Dim> buildSetup(const Scene& scene, const std::function<void(std::string_view)>& onPhase) {
+    const Spec spec = parseSpec(scene.table, scene.name);
+    SimulationSetup<Dim> setup = configure<Dim>(scene, spec, "buildSetup");
+    if (onPhase) onPhase("particles");
 
     // Repulsive wall points are geometry of the repulsive_wall passes, not particles.
     auto points = std::make_shared<std::vector<std::array<double, 3>>>();
@@ -221,6 +238,7 @@ SimulationSetup<Dim> buildSetup(const Scene& scene) {
         first += static_cast<std::size_t>(spec.blocks[k].total);
     }
     if (std::ranges::find(movable, char(1)) != movable.end()) {
+        if (onPhase) onPhase("relaxation");
         setup.relaxation = relaxParticles<Dim>(p, movable, setup.box, spec.kernel, spec.hsym, spec.relaxation);
         first = 0;
         for (const std::size_t k : blockOrder) {
@@ -233,8 +251,11 @@ SimulationSetup<Dim> buildSetup(const Scene& scene) {
     return setup;
 }
 
-template SimulationSetup<1> buildSetup<1>(const Scene&);
-template SimulationSetup<2> buildSetup<2>(const Scene&);
-template SimulationSetup<3> buildSetup<3>(const Scene&);
+template SimulationSetup<1> describeSetup<1>(const Scene&);
+template SimulationSetup<2> describeSetup<2>(const Scene&);
+template SimulationSetup<3> describeSetup<3>(const Scene&);
+template SimulationSetup<1> buildSetup<1>(const Scene&, const std::function<void(std::string_view)>&);
+template SimulationSetup<2> buildSetup<2>(const Scene&, const std::function<void(std::string_view)>&);
+template SimulationSetup<3> buildSetup<3>(const Scene&, const std::function<void(std::string_view)>&);
 
 } // namespace sph

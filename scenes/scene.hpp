@@ -7,6 +7,7 @@
 /// is allowed. The library never prints and never exits.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -71,10 +72,18 @@ Scene loadScene(const std::filesystem::path& path, std::span<const std::string> 
 Scene parseScene(std::string_view tomlText, std::string_view defaultName, std::span<const std::string> overrides = {});
 
 /// @brief Builds the simulation setup: generates the particles of every [[particles]] block and the passes.
+/// `onPhase`, when given, is called as each phase begins ("particles", then "relaxation" when a block is relaxed), so
+/// that a caller can time and report them (the library prints nothing).
 /// @throws InvalidArgument if Dim is not scene.dimension, or for a value that is only checkable here (a particle
 /// outside the [domain]).
 template <int Dim>
-SimulationSetup<Dim> buildSetup(const Scene& scene);
+SimulationSetup<Dim> buildSetup(const Scene& scene, const std::function<void(std::string_view phase)>& onPhase = {});
+
+/// @brief The setup of buildSetup without its particles (no particle is created: it costs what parsing costs): the
+/// passes, kernel, search, box, integrator, time step, health checks and walls, for describing a scene of any size.
+/// @throws InvalidArgument if Dim is not scene.dimension
+template <int Dim>
+SimulationSetup<Dim> describeSetup(const Scene& scene);
 
 /// @brief "file:LINE: " of the scene's passes[k] block ("" when it did not come from a file), to place the
 /// simulation's pipeline errors ("pass k ('momentum') reads 'pressure', ...") in the file.

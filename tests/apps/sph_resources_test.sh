@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# The scene estimate at the command line: sph info answers from the scene alone (fast at any size) and --build adds
+# the built figures; sph run refuses, with exit 2 and before it writes anything, a scene whose estimated memory or
+# output exceeds what the machine has (faked here with SPH_MEMORY_AVAILABLE / SPH_DISK_AVAILABLE, bytes), names the
+# numbers and the fix, and --force goes on; off a terminal the construction reports one line per phase; a finished
+# run compares its peak memory and its output on disk with the estimate.
+# Usage: sph_resources_test.sh SPH_EXECUTABLE SOURCE_DIR WORK_DIR
+set -u
+sph=$1 src=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+fail() { echo "FAIL: $*"; exit 1; }
+
+# One refusal (or its --force) per row: name, expected exit code, environment, extra arguments, texts of stderr.
+row() {
+  local name=$1 rc=$2 env=$3 args=$4 texts=$5
+  # shellcheck disable=SC2086
+  env $env "$sph" run shock_tube_liu --out "$work/$name" $args >"$work/$name.out" 2>"$work/$name.err"
+  local got=$?
+  [ $got -eq "$rc" ] || fail "$name: exit $got, expected $rc: $(cat "$work/$name.err")"
+  IFS=';' read -ra parts <<<"$texts"
+  for t in "${parts[@]}"; do
+    grep -qF -- "$t" "$work/$name.err" || fail "$name: '$t' not in: $(cat "$work/$name.err")"
+  done
+  if [ "$rc" -eq 2 ]; then [ ! -e "$work/$name" ] || fail "$name: a refused run created its output directory"; fi
+}
+row memory_refused 2 "SPH_MEMORY_AVAILABLE=10000" "--quiet" \
+  "needs about;of memory for 422 particles;more than 85 % of the 9.77 kiB available (SPH_MEMORY_AVAILABLE);largest spacing that fits is about;spacing^-1;--force"
+row memory_forced 0 "SPH_MEMORY_AVAILABLE=10000" "--force" "sph: shock_tube_liu: 40 steps"
+row disk_refused 2 "SPH_DISK_AVAILABLE=10000" "--quiet" \
+  "writes about;of output (5 snapshot(s) of;more than 95 % of the 9.77 kiB free for;(SPH_DISK_AVAILABLE);output.interval;--force"
+row disk_forced 0 "SPH_DISK_AVAILABLE=10000" "--force --quiet" ""
+row enough 0 "SPH_MEMORY_AVAILABLE=1e12 SPH_DISK_AVAILABLE=1e12" "" "sph: parse;sph: particles;sph: first evaluation"
+
+# Off a terminal: one line per construction phase, then the run; the summary holds the measured memory and output.
+grep -Eq '^sph: first evaluation [0-9.]+ (s|ms)' "$work/enough.err" || fail "no phase line: $(cat "$work/enough.err")"
+grep -qF "peak resident above the start (estimated" "$work/enough.err" || fail "no memory line: $(cat "$work/enough.err")"
+grep -qF "on disk (estimated" "$work/enough.err" || fail "no output line: $(cat "$work/enough.err")"
+
+# sph info at about 24 million particles (the 3-D dam break at a / 200) answers from the scene alone in well under a
+# second; --build adds the built figures on a small scene.
+start=$(date +%s%N)
+"$sph" info dam_break_3d --set particles.0.spacing=0.00028575 --set particles.1.spacing=0.00028575 \
+  >"$work/info_big.txt" 2>&1 || fail "sph info at a/200 exited $?: $(cat "$work/info_big.txt")"
+ms=$((($(date +%s%N) - start) / 1000000))
+[ $ms -lt 1000 ] || fail "sph info at a/200 took $ms ms"
+grep -Eq '^particles +2[0-9]{7} ' "$work/info_big.txt" || fail "no 2x million particles: $(cat "$work/info_big.txt")"
+grep -q '^memory .*estimated at the peak' "$work/info_big.txt" || fail "no memory estimate: $(cat "$work/info_big.txt")"
+"$sph" info shock_tube_liu --build >"$work/info_build.txt" 2>&1 || fail "sph info --build exited $?"
+grep -q '^built  *422 particles' "$work/info_build.txt" || fail "no built line: $(cat "$work/info_build.txt")"
+
+echo "sph resources: all checks passed ($ms ms for sph info at 24 million particles)"
