@@ -545,18 +545,20 @@ std::string mib(double bytes) {
 
 std::string memoryParts(const SceneEstimate& e) {
     const MemoryEstimate& m = e.memory;
-    return fmt("store %s, neighbours %s, search %s, integrator %s, largest buffer %s", mib(double(m.store)).c_str(),
-               mib(double(m.neighbours)).c_str(), mib(double(m.search)).c_str(), mib(double(m.integrator)).c_str(),
-               mib(double(m.transient)).c_str());
+    return fmt("store %s, neighbours %s, search %s, integrator %s, passes %s, largest buffer %s, runtime %s",
+               mib(double(m.store)).c_str(), mib(double(m.neighbours)).c_str(), mib(double(m.search)).c_str(),
+               mib(double(m.integrator)).c_str(), mib(double(m.passes)).c_str(), mib(double(m.transient)).c_str(),
+               mib(double(m.runtime)).c_str());
 }
 
-// The fix for a resolution too fine: the spacing that would fit, as an override of the first block.
-std::string spacingAdvice(const SceneEstimate& e, double need, double budget) {
-    const double fit = spacingToFit(e.finestSpacing, need, budget, e.dimension);
-    return fmt("the largest spacing that fits is about %.3g (the finest now: %.6g; both scale as spacing^-%d): set it "
-               "on every block (e.g. --set particles.0.spacing=%.3g; a container's inside must stay a whole number of "
-               "cells)",
-               fit, e.finestSpacing, e.dimension, fit);
+// The fix for a resolution too fine: the largest spacing whose estimate fits (scenes/scene_estimate.hpp).
+std::string spacingAdvice(const Scene& scene, const SceneEstimate& e, double budget, bool output) {
+    const double fit = largestSpacingThatFits(scene, e.threads, budget, output);
+    if (!(fit > 0)) return "no resolution fits (what a run needs at any size exceeds it)";
+    return fmt("the largest spacing that fits is about %.3g (the finest now: %.6g; the %s grows about as "
+               "spacing^-%d): set it on every block, e.g. --set particles.0.spacing=%.3g (a container's inside must "
+               "stay a whole number of cells: take the next such spacing below)",
+               fit, e.finestSpacing, output ? "output" : "memory", e.dimension, fit);
 }
 
 // Refuses (bad input, exit 2) a run that cannot fit, before anything is allocated: the memory estimate against the
@@ -569,7 +571,7 @@ void checkResources(const Scene& scene, const SceneEstimate& e, const fs::path& 
                            "available (%s); %s; or --force to run anyway",
                            scene.name.c_str(), mib(need).c_str(), e.particles, memoryParts(e).c_str(),
                            100 * kMemoryShare, mib(mem.bytes).c_str(), mem.source.c_str(),
-                           spacingAdvice(e, need, kMemoryShare * mem.bytes).c_str()));
+                           spacingAdvice(scene, e, kMemoryShare * mem.bytes, false).c_str()));
     const double output = static_cast<double>(e.outputBytes);
     const app::Available disk = app::diskAvailable(out);
     if (disk.bytes >= 0 && output > kDiskShare * disk.bytes)
@@ -580,7 +582,7 @@ void checkResources(const Scene& scene, const SceneEstimate& e, const fs::path& 
                            scene.name.c_str(), mib(output).c_str(), static_cast<long long>(e.snapshots),
                            mib(double(e.snapshotBytes)).c_str(), 100 * kDiskShare, mib(disk.bytes).c_str(),
                            out.string().c_str(), disk.source.c_str(),
-                           spacingAdvice(e, output, kDiskShare * disk.bytes).c_str()));
+                           spacingAdvice(scene, e, kDiskShare * disk.bytes, true).c_str()));
 }
 
 // ---- info --------------------------------------------------------------------------------------------------------

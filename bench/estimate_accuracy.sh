@@ -9,7 +9,7 @@ sph=${1:-build/sph} work=${2:-/tmp/sph_estimate_accuracy}
 steps=${STEPS:-5}
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-2}
 mkdir -p "$work"
-printf '%-28s %-44s %10s %12s %8s %10s %12s %8s\n' scene size particles memory estimate ratio disk estimate ratio
+printf '%-22s %-8s %10s %10s %10s %6s %10s %10s %6s\n' scene size particles memory estimate ratio disk estimate ratio
 run() {
   local scene=$1 label=$2
   shift 2
@@ -25,7 +25,7 @@ run() {
   disk=$(grep -E '^  output ' "$work/$scene.log" | sed -E 's/^  output +(.*) on disk \(estimated (.*) for .*: measured \/ estimated (.*)\)$/\1|\2|\3/')
   IFS='|' read -r m me mr <<<"$mem"
   IFS='|' read -r d de dr <<<"$disk"
-  printf '%-28s %-44s %10s %12s %8s %10s %12s %8s\n' "$scene" "$label" "$n" "$m" "$me" "$mr" "$d" "$de" "$dr"
+  printf '%-22s %-8s %10s %10s %10s %6s %10s %10s %6s\n' "$scene" "$label" "$n" "$m" "$me" "$mr" "$d" "$de" "$dr"
   rm -rf "$out"
 }
 a20=0.0028575 a40=0.00142875 a60=0.0009525
@@ -34,7 +34,9 @@ run dam_break_3d "a/40" --set particles.0.spacing=$a40 --set particles.1.spacing
 run dam_break_3d "a/60" --set particles.0.spacing=$a60 --set particles.1.spacing=$a60
 run hydrostatic_tank_3d "default"
 run sedov_3d "default"
+run sedov_3d "48^3" --set particles.0.spacing=0.0208333333333 --set particles.0.energy_deposit.radius=0.04
 run gas_lattice_3d "default"
-run taylor_green "spacing 1/200" --set particles.0.spacing=0.005
+run taylor_green_tvf "default"
+run sod_shock_tube "default"
 run dam_break_2d "default"
 run cavity_re100 "default"

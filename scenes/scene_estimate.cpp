@@ -5,11 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 #include "engine/live_fields.hpp"
 #include "engine/pipeline_plan.hpp"
 #include "kernels/cubic_spline.hpp"
+#include "physics/continuity_momentum.hpp"
 #include "scenes/lattice_pairs.hpp"
 #include "scenes/scene_spec.hpp"
 
@@ -24,7 +26,28 @@ constexpr double kOffset = sizeof(std::size_t);
 // HDF5 overhead, measured on this writer's files (contiguous datasets, no compression): a file's superblock, root
 // group and attributes, and each dataset's object header.
 constexpr double kHdf5File = 2500;
-constexpr double kHdf5Dataset = 600;
+constexpr double kHdf5Dataset = 350;
+// What a run adds to its resident memory whatever its size: the peak resident memory of shock_tube_liu (422 particles,
+// 2 threads; bench/estimate_accuracy.sh) above the start less its estimated arrays, 5.7 - 0.2 MiB.
+constexpr double kRuntime = 5.5 * 1024 * 1024;
+
+// The fast continuity + momentum walk packs 8 values per particle for its AVX-512 kernel, kept between evaluations
+// (physics/continuity_momentum.cpp: the CPU test it makes, and SPH_PAIR_ISA = portable).
+bool packsForAvx512() {
+    const char* v = std::getenv("SPH_PAIR_ISA");
+    if (v && std::string(v) == "portable") return false;
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+           __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw");
+}
+
+// Arrays per particle that a pass allocates for one evaluation (physics/): a copy of the density (normalised,
+// reconstructed), the gas force's per-particle factors, Godunov's gradients.
+double passScratch(const Pass& pass, int dim) {
+    if (std::holds_alternative<NormalisedDensity>(pass) || std::holds_alternative<ReconstructedDensity>(pass)) return 1;
+    if (std::holds_alternative<GasForce>(pass)) return 3;
+    if (std::holds_alternative<GodunovForce>(pass)) return 1 + 2 * dim + dim * dim;
+    return 0;
+}
 
 double meanSpacing(const Block& b, int dim) {
     if (!b.random) return b.spacing;
@@ -193,13 +216,81 @@ std::int64_t expectedSteps(const Scene& scene, double dt) {
     return scene.maxSteps > 0 ? std::min(steps, scene.maxSteps) : steps;
 }
 
-double spacingToFit(double spacing, double bytes, double budget, int dimension) {
-    if (!(budget > 0) || !(bytes > 0)) return spacing;
-    return spacing * std::pow(bytes / budget, 1.0 / dimension);
+namespace {
+
+// The scene with every block's spacing (and smoothing length) times f: the lattices keep their extents (the cell
+// counts rounded), a container its inside and its layers, a random block its density of points per volume.
+Spec scaled(Spec s, double f) {
+    const auto D = static_cast<std::size_t>(s.header.dimension);
+    for (Block& b : s.blocks) {
+        if (b.h) *b.h *= f;
+        if (b.wall == BoundaryKind::Mirror) continue;
+        if (b.random) {
+            b.count = b.total = std::max<std::int64_t>(
+                1, std::llround(static_cast<double>(b.count) / std::pow(f, static_cast<double>(D))));
+            continue;
+        }
+        const double old = b.spacing;
+        b.spacing *= f;
+        if (b.container)
+            for (std::size_t d = 0; d < D; ++d) {
+                const auto layers = static_cast<double>(b.container->layers);
+                if (b.container->walled[2 * d]) b.lo[d] += layers * (old - b.spacing);
+                if (b.container->walled[2 * d + 1]) b.hi[d] -= layers * (old - b.spacing);
+            }
+        b.total = 1;
+        for (std::size_t d = 0; d < D; ++d) {
+            b.cells[d] = std::max<std::int64_t>(1, std::llround((b.hi[d] - b.lo[d]) / b.spacing));
+            b.total *= b.cells[d];
+        }
+        if (b.container) {
+            std::int64_t inside = 1;
+            for (std::size_t d = 0; d < D; ++d)
+                inside *= std::llround((b.container->hi[d] - b.container->lo[d]) / b.spacing);
+            b.total -= inside;
+        } else if (!b.boxes.empty()) {
+            b.total = 0;
+            for (const auto& [lo, hi] : b.boxes) {
+                std::int64_t n = 1;
+                for (std::size_t d = 0; d < D; ++d)
+                    n *= std::max<std::int64_t>(0, std::llround((hi[d] - lo[d]) / b.spacing));
+                b.total += n;
+            }
+        }
+    }
+    return s;
 }
 
+SceneEstimate estimateSpec(const Spec& s, const Scene& scene, int threads);
+
+} // namespace
+
 SceneEstimate estimateScene(const Scene& scene, int threads) {
+    return estimateSpec(parseSpec(scene.table, scene.name), scene, threads);
+}
+
+double largestSpacingThatFits(const Scene& scene, int threads, double budget, bool output) {
     const Spec s = parseSpec(scene.table, scene.name);
+    auto cost = [&](double f) {
+        const SceneEstimate e = estimateSpec(f == 1 ? s : scaled(s, f), scene, threads);
+        return static_cast<double>(output ? e.outputBytes : e.memory.peak());
+    };
+    const SceneEstimate now = estimateSpec(s, scene, threads);
+    double lo = 1, hi = 2; // cost(lo) > budget; find hi with cost(hi) <= budget, then bisect
+    while (cost(hi) > budget) {
+        lo = hi, hi *= 2;
+        if (hi > 1e6) return 0; // no spacing fits (e.g. the runtime alone exceeds the budget)
+    }
+    for (int k = 0; k < 30; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (cost(mid) > budget ? lo : hi) = mid;
+    }
+    return now.finestSpacing * hi;
+}
+
+namespace {
+
+SceneEstimate estimateSpec(const Spec& s, const Scene& scene, int threads) {
     const int dim = s.header.dimension;
     const auto D = static_cast<std::size_t>(dim);
     SceneEstimate e;
@@ -371,6 +462,20 @@ SceneEstimate estimateScene(const Scene& scene, int threads) {
                        : s.integrator == IntegratorType::PredictorCorrector                                       ? 3
                                                                                                                   : 5;
     m.integrator = static_cast<std::size_t>(copies * arrays * moving * kReal);
+    // The passes' own arrays: the fast walk's pressure factors (each evaluation) and AVX-512 records (kept).
+    double scratch = 0, kept = 0;
+    const PipelinePlan plan = PipelinePlan::make(s.passes, s.kernel, s.hsym, sorted, true);
+    for (const PlanStep& step : plan.steps) {
+        if (step.kind == PlanStep::Kind::ContinuityMomentum &&
+            fastContinuityMomentum(std::get<ContinuityDensity>(s.passes[step.first]),
+                                   std::get<Momentum>(s.passes[step.second]), s.kernel, s.hsym)) {
+            scratch = std::max(scratch, 1.0);
+            if (packsForAvx512()) kept = 8;
+        }
+        if (step.kind == PlanStep::Kind::Single) scratch = std::max(scratch, passScratch(s.passes[step.first], dim));
+    }
+    m.passes = static_cast<std::size_t>(n * (scratch + kept) * kReal);
+    m.runtime = static_cast<std::size_t>(kRuntime);
     // Short-lived: a snapshot's interleaved array (a vector or tensor field, or the 3-D XDMF geometry), the rates a
     // leap-frog-like scheme saves to synchronise, a spatial re-sort of a store without walls.
     int widest = dim < 3 ? 3 : dim;
@@ -401,13 +506,23 @@ SceneEstimate estimateScene(const Scene& scene, int threads) {
     if (scene.verification.riemann) snapshot += 5 * (2000 * kReal + kHdf5Dataset);
     e.snapshotBytes = static_cast<std::size_t>(snapshot);
     if (e.steps >= 0) {
+        // The time reached: the end, or where max_steps stops the run first (at about steps x dt).
+        double reached = scene.endTime;
+        if (scene.maxSteps > 0 && e.steps >= scene.maxSteps) {
+            Scene unbounded = scene;
+            unbounded.maxSteps = 0;
+            if (!std::isfinite(scene.endTime) || expectedSteps(unbounded, e.dt) > scene.maxSteps)
+                reached = static_cast<double>(scene.maxSteps) * e.dt;
+        }
         std::int64_t count = 2; // the first and the last state
-        if (o.every > 0)
+        if (o.every > 0) {
             count = 1 + e.steps / o.every + (e.steps % o.every ? 1 : 0);
-        else if (o.interval > 0 && std::isfinite(scene.endTime))
-            count = 1 + static_cast<std::int64_t>(std::ceil(scene.endTime / o.interval - 1e-9));
-        if (o.interval > 0 && e.steps > 0) count = std::min(count, e.steps + 1);
-        e.snapshots = count;
+        } else if (o.interval > 0 && std::isfinite(reached)) {
+            const double outputs = std::floor(reached / o.interval + 1e-9); // output times passed
+            const bool onOne = std::abs(reached - outputs * o.interval) <= 1e-9 * std::max(reached, o.interval);
+            count = 1 + static_cast<std::int64_t>(outputs) + (onOne ? 0 : 1);
+        }
+        e.snapshots = std::min(count, e.steps + 1);
     }
     if (o.checkpointEvery > 0)
         e.checkpointBytes = static_cast<std::size_t>(kHdf5File + (e.fields.size() + 1) * kHdf5Dataset +
@@ -419,5 +534,7 @@ SceneEstimate estimateScene(const Scene& scene, int threads) {
                                              kHdf5File + np * sizeof(std::int64_t) + 2.0 * e.checkpointBytes);
     return e;
 }
+
+} // namespace
 
 } // namespace sph

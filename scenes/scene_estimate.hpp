@@ -10,8 +10,8 @@
 /// - neighbours: the pairs of the initial arrangement (lattice points exactly, random clouds and blocks of
 ///   different spacings as uniform densities); jitter, relaxation and the motion of the run change them;
 /// - mirror walls: the ghosts as the mirror images of each box's particles within reach of the planes;
-/// - memory: the arrays the engine allocates by size (see memory below), not the allocator's own overhead, the
-///   program, the libraries or the thread stacks (the baseline a process has before it builds a scene);
+/// - memory: the arrays the engine allocates by size (MemoryEstimate), and a constant measured for what a run adds
+///   whatever its size (the HDF5 library's first use, the OpenMP threads); not what the process held before the build;
 /// - steps: exact for a fixed step; for an adaptive one, the end time over the step of the initial state
 ///   (CFL with the sound speed of the equation of state, the body force, the viscosity), so a run whose step falls
 ///   (a blast, a splash) takes more.
@@ -39,9 +39,11 @@ struct MemoryEstimate {
     std::size_t store = 0;      ///< the particle store: every live field and the ids (mirror ghosts included)
     std::size_t neighbours = 0; ///< the neighbour list (offsets and indices) and the per-thread row buffers
     std::size_t search = 0;     ///< the search's own arrays (sorted copies, cells, order; the Verlet candidates)
-    std::size_t integrator = 0; ///< the integrator's copies of the integrated arrays (and the support radii)
-    std::size_t transient = 0;  ///< the largest short-lived buffer: a snapshot's, a re-sort's or a relaxation's
-    std::size_t peak() const { return store + neighbours + search + integrator + transient; }
+    std::size_t integrator = 0; ///< the integrator's copies of the integrated arrays
+    std::size_t passes = 0;     ///< the passes' own arrays: the fast walk's packed records, per-evaluation scratch
+    std::size_t transient = 0;  ///< the largest short-lived buffer: a snapshot's or a re-sort's
+    std::size_t runtime = 0;    ///< what a run adds whatever its size (the HDF5 library, the threads), measured
+    std::size_t peak() const { return store + neighbours + search + integrator + passes + transient + runtime; }
 };
 
 struct SceneEstimate {
@@ -77,8 +79,10 @@ SceneEstimate estimateScene(const Scene& scene, int threads);
 /// caps it; -1 when neither end_time nor max_steps bounds the run.
 std::int64_t expectedSteps(const Scene& scene, double dt);
 
-/// @brief The spacing that scales `bytes` down to `budget`, memory going as spacing^-dimension: spacing *
-/// (bytes / budget)^(1 / dimension).
-double spacingToFit(double spacing, double bytes, double budget, int dimension);
+/// @brief The largest spacing (of the finest block; every block's spacing and smoothing length scaled alike, the
+/// lattices keeping their extents) whose estimated peak memory (`output` false) or output (`output` true) fits
+/// `budget` bytes, found by re-estimating (milliseconds). 0 when none does (what a run needs whatever its size).
+/// A container asks for a whole number of cells across its inside: the spacing to give is the next such one below.
+double largestSpacingThatFits(const Scene& scene, int threads, double budget, bool output);
 
 } // namespace sph

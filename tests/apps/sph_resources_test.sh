@@ -23,8 +23,9 @@ row() {
   done
   if [ "$rc" -eq 2 ]; then [ ! -e "$work/$name" ] || fail "$name: a refused run created its output directory"; fi
 }
-row memory_refused 2 "SPH_MEMORY_AVAILABLE=10000" "--quiet" \
-  "needs about;of memory for 422 particles;more than 85 % of the 9.77 kiB available (SPH_MEMORY_AVAILABLE);largest spacing that fits is about;spacing^-1;--force"
+row memory_refused 2 "SPH_MEMORY_AVAILABLE=6800000" "--quiet" \
+  "needs about;of memory for 422 particles;more than 85 % of the 6.48 MiB available (SPH_MEMORY_AVAILABLE);the largest spacing that fits is about;--set particles.0.spacing=;--force"
+row memory_none_fits 2 "SPH_MEMORY_AVAILABLE=10000" "--quiet" "of the 9.77 kiB available;no resolution fits;--force"
 row memory_forced 0 "SPH_MEMORY_AVAILABLE=10000" "--force" "sph: shock_tube_liu: 40 steps"
 row disk_refused 2 "SPH_DISK_AVAILABLE=10000" "--quiet" \
   "writes about;of output (5 snapshot(s) of;more than 95 % of the 9.77 kiB free for;(SPH_DISK_AVAILABLE);output.interval;--force"
@@ -47,5 +48,22 @@ grep -Eq '^particles +2[0-9]{7} ' "$work/info_big.txt" || fail "no 2x million pa
 grep -q '^memory .*estimated at the peak' "$work/info_big.txt" || fail "no memory estimate: $(cat "$work/info_big.txt")"
 "$sph" info shock_tube_liu --build >"$work/info_build.txt" 2>&1 || fail "sph info --build exited $?"
 grep -q '^built  *422 particles' "$work/info_build.txt" || fail "no built line: $(cat "$work/info_build.txt")"
+
+# The estimate against what runs use (bench/estimate_accuracy.sh has more rows): the peak resident memory above the
+# start and the bytes on disk within 20 % (the issue's bar), on a 3-D water scene with walls and a 3-D gas scene.
+accuracy() {
+  local scene=$1
+  shift
+  "$sph" run "$scene" --out "$work/acc_$scene" --set scene.max_steps=3 "$@" >"$work/acc_$scene.log" 2>&1 \
+    || fail "$scene: exit $?: $(cat "$work/acc_$scene.log")"
+  for what in memory output; do
+    ratio=$(grep -E "^  $what " "$work/acc_$scene.log" | grep -oE 'measured / estimated [0-9.]+' | grep -oE '[0-9.]+$')
+    [ -n "$ratio" ] || fail "$scene: no $what ratio: $(cat "$work/acc_$scene.log")"
+    awk -v r="$ratio" 'BEGIN { exit !(r >= 0.8 && r <= 1.2) }' || fail "$scene: $what measured / estimated = $ratio"
+    echo "$scene: $what measured / estimated = $ratio"
+  done
+}
+accuracy dam_break_3d
+accuracy sedov_3d
 
 echo "sph resources: all checks passed ($ms ms for sph info at 24 million particles)"

@@ -80,5 +80,56 @@ TEST(SceneEstimate, ParticlesFieldsAndPairsOfEveryShippedScene) {
         const double ratio = e.pairs / static_cast<double>(b.pairs);
         std::printf("%-28s particles %8zu  pairs estimated %10.0f built %10zu  ratio %.4f\n",
                     file.stem().string().c_str(), b.particles, e.pairs, b.pairs, ratio);
+        // gradh_density sets h in the first evaluation (the estimate takes the scene's h): 1.16 measured.
+        if (file.stem() == "sedov_3d_gradh") continue;
+        // Lattice points exactly at the support radius count half in the estimate; round-off decides them in the run
+        // (a shell of up to 30 of ~100 neighbours). Measured: 0.95 (dam_break_3d) to 1.06 (taylor_green_tvf_kgc,
+        // whose relaxation moves the points).
+        EXPECT_NEAR(ratio, 1.0, 0.08);
     }
+}
+
+TEST(SceneEstimate, SnapshotSizeOnDisk) {
+    // One snapshot of the 3-D dam break (72 694 particles) and of a 2-D tank (622, with its 3-D XDMF geometry): the
+    // fields times the particles, plus HDF5's overhead, within 2 %.
+    for (const char* name : {"dam_break_3d", "hydrostatic_tank_2d"}) {
+        SCOPED_TRACE(name);
+        const Scene scene = loadScene(kScenes / (std::string(name) + ".toml"));
+        const fs::path dir = fs::temp_directory_path() / ("sph_estimate_" + std::to_string(::getpid()) + name);
+        const Built b = build(scene, dir);
+        fs::remove_all(dir);
+        const SceneEstimate e = estimateScene(scene, 2);
+        EXPECT_NEAR(static_cast<double>(e.snapshotBytes) / static_cast<double>(b.snapshotBytes), 1.0, 0.02)
+            << e.snapshotBytes << " estimated, " << b.snapshotBytes << " written";
+    }
+}
+
+TEST(SceneEstimate, StepsAndSnapshots) {
+    // Fixed dt: the steps land on every output time; max_steps stops the run (and its snapshots) early.
+    const Scene liu = loadScene(kScenes / "shock_tube_liu.toml"); // dt 0.005 to t = 0.2, output every 0.05
+    const SceneEstimate e = estimateScene(liu, 1);
+    EXPECT_TRUE(e.dtFixed);
+    EXPECT_EQ(e.steps, 40);
+    EXPECT_EQ(e.snapshots, 5);
+    const std::string sets[] = {"scene.max_steps=12"};
+    const SceneEstimate cut = estimateScene(loadScene(kScenes / "shock_tube_liu.toml", sets), 1);
+    EXPECT_EQ(cut.steps, 12);
+    EXPECT_EQ(cut.snapshots, 3); // t = 0, 0.05, and the last state at t = 0.06
+}
+
+TEST(SceneEstimate, LargestSpacingThatFits) {
+    // The a/40 dam break's estimated memory as the budget of the a/60 one: the spacing found is a/40, within the
+    // cell counts' rounding (1 %), and its estimate fits.
+    const std::string coarse[] = {"particles.0.spacing=0.00142875", "particles.1.spacing=0.00142875"};
+    const std::string fine[] = {"particles.0.spacing=0.0009525", "particles.1.spacing=0.0009525"};
+    const Scene a = loadScene(kScenes / "dam_break_3d.toml", coarse),
+                b = loadScene(kScenes / "dam_break_3d.toml", fine);
+    const double budget = static_cast<double>(estimateScene(a, 2).memory.peak());
+    const double fit = largestSpacingThatFits(b, 2, budget, false);
+    EXPECT_NEAR(fit / 0.00142875, 1.0, 0.01);
+    // Output: the same with the output's estimate.
+    const double disk = static_cast<double>(estimateScene(a, 2).outputBytes);
+    EXPECT_NEAR(largestSpacingThatFits(b, 2, disk, true) / 0.00142875, 1.0, 0.01);
+    // A budget below what any run needs: none fits.
+    EXPECT_EQ(largestSpacingThatFits(b, 2, 1000, false), 0.0);
 }
