@@ -15,6 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
+#include <vector>
 
 #include "core/error.hpp"
 #include "kernels/cubic_spline.hpp"
@@ -92,6 +93,93 @@ struct Hydrostatic {
     }
 };
 
+// Blocks from this many particles are generated on every thread (below, a team costs more than the loop).
+constexpr std::int64_t kParallelFrom = 32768;
+
+// Calls emit(k) for the kept points of lattice row r (the points along axis 0 at the row's coordinates q[1..] of the
+// other axes), in order: a whole row, or a container's row through its inside (the points before its lo face and after
+// its hi face, found by bisection), or keepPoint on every point (a union of boxes). The positions are forLattice's
+// expression, so the same bits.
+template <int Dim, class F>
+void keptInRow(const Block& b, const double* q, F&& emit) {
+    const std::int64_t n = b.cells[0];
+    auto x0 = [&](std::int64_t k) { return b.lo[0] + (static_cast<double>(k) + b.offset) * b.spacing; };
+    if (b.container) {
+        const Container& c = *b.container;
+        bool inside = true; // the row crosses the inside
+        for (std::size_t d = 1; d < static_cast<std::size_t>(Dim); ++d)
+            inside = inside && !(q[d] < c.lo[d] || q[d] > c.hi[d]);
+        if (inside) {
+            auto firstWhere = [&](auto pred) { // the smallest k with pred(x0(k)), n if none (pred is monotone in k)
+                std::int64_t lo = 0, hi = n;
+                while (lo < hi) {
+                    const std::int64_t mid = lo + (hi - lo) / 2;
+                    if (pred(x0(mid)))
+                        hi = mid;
+                    else
+                        lo = mid + 1;
+                }
+                return lo;
+            };
+            const std::int64_t a = firstWhere([&](double x) { return !(x < c.lo[0]); });
+            const std::int64_t e = firstWhere([&](double x) { return x > c.hi[0]; });
+            for (std::int64_t k = 0; k < a; ++k)
+                emit(k, x0(k));
+            for (std::int64_t k = std::max(a, e); k < n; ++k)
+                emit(k, x0(k));
+            return;
+        }
+    } else if (!b.boxes.empty()) {
+        double p[3] = {0, q[1], q[2]};
+        for (std::int64_t k = 0; k < n; ++k) {
+            p[0] = x0(k);
+            if (keepPoint(b, p, Dim)) emit(k, p[0]);
+        }
+        return;
+    }
+    for (std::int64_t k = 0; k < n; ++k)
+        emit(k, x0(k));
+}
+
+// The kept lattice points of block b into x[.][first ...] in forLattice's order (axis 0 fastest), in parallel and in
+// time linear in the particles: the rows are counted, their starts summed, then filled.
+template <int Dim>
+void fillLattice(const Block& b, const std::array<double*, Dim>& x, std::size_t first) {
+    std::int64_t rows = 1;
+    for (std::size_t d = 1; d < static_cast<std::size_t>(Dim); ++d)
+        rows *= b.cells[d];
+    auto coords = [&](std::int64_t r, double* q) { // the row's coordinates on axes 1.. (axis 1 fastest)
+        for (std::size_t d = 1; d < static_cast<std::size_t>(Dim); ++d) {
+            q[d] = b.lo[d] + (static_cast<double>(r % b.cells[d]) + b.offset) * b.spacing;
+            r /= b.cells[d];
+        }
+    };
+    std::vector<std::int64_t> start(static_cast<std::size_t>(rows) + 1, 0);
+    const bool parallel = b.total >= kParallelFrom;
+#pragma omp parallel for schedule(static) if (parallel)
+    for (std::int64_t r = 0; r < rows; ++r) {
+        double q[3] = {0, 0, 0};
+        coords(r, q);
+        std::int64_t count = 0;
+        keptInRow<Dim>(b, q, [&](std::int64_t, double) { ++count; });
+        start[static_cast<std::size_t>(r) + 1] = count;
+    }
+    for (std::size_t r = 0; r < static_cast<std::size_t>(rows); ++r)
+        start[r + 1] += start[r];
+#pragma omp parallel for schedule(static) if (parallel)
+    for (std::int64_t r = 0; r < rows; ++r) {
+        double q[3] = {0, 0, 0};
+        coords(r, q);
+        std::size_t i = first + static_cast<std::size_t>(start[static_cast<std::size_t>(r)]);
+        keptInRow<Dim>(b, q, [&](std::int64_t, double x0) {
+            x[0][i] = x0;
+            for (std::size_t d = 1; d < static_cast<std::size_t>(Dim); ++d)
+                x[d][i] = q[d];
+            ++i;
+        });
+    }
+}
+
 } // namespace
 
 template <int Dim>
@@ -116,14 +204,10 @@ void generate(const Block& b, std::size_t blockIndex, Particles<Dim>& p, std::si
             hs.top = std::min(hs.top, gc);
         }
     }
-    if (!b.random && place) { // the kept lattice points, in order, straight into the store
-        std::size_t i = first;
-        forLattice(b, Dim, [&](const double* q) {
-            for (int d = 0; d < Dim; ++d)
-                x[d][i] = q[d];
-            ++i;
-        });
-    }
+    if (!b.random && place) fillLattice<Dim>(b, x, first); // the kept lattice points, in order, into the store
+    // The fields, on every thread unless random numbers are drawn (one stream per block, in order).
+    const bool draws = place && (b.random || b.jitter > 0);
+#pragma omp parallel for schedule(static) if (!draws && b.total >= kParallelFrom)
     for (std::int64_t q = 0; q < b.total; ++q) {
         const std::size_t i = first + static_cast<std::size_t>(q);
         for (int d = 0; d < Dim; ++d) {
