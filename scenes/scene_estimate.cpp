@@ -130,16 +130,6 @@ LatticeBox mirrored(LatticeBox q, const Plane& p, double reach) {
     return q;
 }
 
-// A RowBuffer's capacity after `size` entries (search/list_assembler.hpp): room for a row's candidates plus 1024 at
-// first, then doubling.
-double bufferCapacity(double size, double candidates) {
-    if (size <= 0) return 0;
-    double cap = candidates + 1024;
-    while (cap < size + candidates)
-        cap *= 2;
-    return cap;
-}
-
 // The sorted-cell search's arrays over n points of `cells` cells (search/sorted_cells.hpp): the coordinate and radius
 // copies, the order and cell keys, the cell starts and ranks.
 double sortedCellBytes(double n, double cells, int dim) {
@@ -405,9 +395,9 @@ SceneEstimate estimateSpec(const Spec& s, const Scene& scene, int threads) {
     const double candidates =
         e.neighbours * std::pow(3.0, dim) * std::pow(rmax, dim) / std::max(1e-300, sphereVolume(dim, rmax));
     const double T = e.threads;
-    auto assembled = [&](double pairs) { // a list of `pairs` and the buffers it was assembled in
-        return pairs * kIndex + T * bufferCapacity(pairs / T, candidates) * kIndex + n * kOffset;
-    };
+    // A list of `pairs` and the per-thread buffers it was assembled in (search/list_assembler.hpp): the buffers hold
+    // every row too, and are touched (resident) as far as they are written, a row's candidates beyond the last one.
+    auto assembled = [&](double pairs) { return 2 * pairs * kIndex + T * candidates * kIndex + n * kOffset; };
     double cells = 1;
     {
         std::array<double, 3> lo{kInf, kInf, kInf}, hi{-kInf, -kInf, -kInf};

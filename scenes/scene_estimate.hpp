@@ -8,7 +8,8 @@
 /// What is approximated (each figure is compared with real runs in tests/scenes/scene_estimate_test.cpp and
 /// bench/estimate_accuracy.sh, docs/running.md):
 /// - neighbours: the pairs of the initial arrangement (lattice points exactly, random clouds and blocks of
-///   different spacings as uniform densities); jitter, relaxation and the motion of the run change them;
+///   different spacings as uniform densities); jitter, relaxation and the motion of the run change them (the list
+///   keeps room to grow by an eighth in place; beyond that it moves, the old and the new list side by side);
 /// - mirror walls: the ghosts as the mirror images of each box's particles within reach of the planes;
 /// - memory: the arrays the engine allocates by size (MemoryEstimate), and a constant measured for what a run adds
 ///   whatever its size (the HDF5 library's first use, the OpenMP threads); not what the process held before the build;

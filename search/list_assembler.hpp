@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <new>
+#include <utility>
 #include <vector>
 
 #include <omp.h>
@@ -13,6 +15,28 @@
 #include "search/neighbour_list.hpp"
 
 namespace sph {
+
+/// @brief AlignedAllocator whose resize leaves new entries uninitialised (default-initialised): a buffer that is
+/// always written before it is read then costs no zero-fill, and its pages are touched only as they are written (the
+/// first search of a large scene spent most of its time zeroing and faulting in the row buffers' growth).
+template <class T>
+struct UninitialisedAllocator : AlignedAllocator<T> {
+    template <class U>
+    struct rebind {
+        using other = UninitialisedAllocator<U>;
+    };
+    UninitialisedAllocator() noexcept = default;
+    template <class U>
+    UninitialisedAllocator(const UninitialisedAllocator<U>&) noexcept {}
+    template <class U>
+    void construct(U* p) noexcept {
+        ::new (static_cast<void*>(p)) U; // default-initialised: no zero-fill
+    }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+};
 
 /// @brief A growable array of indices without zero-fill, so a search can reserve room for a candidate range and
 /// write it branch-free (write, then advance by the test's 0/1 result).
@@ -35,7 +59,7 @@ public:
     void commit(const std::uint32_t* end) { size_ = static_cast<std::size_t>(end - data_.data()); }
 
 private:
-    AlignedVector<std::uint32_t> data_;
+    std::vector<std::uint32_t, UninitialisedAllocator<std::uint32_t>> data_;
     std::size_t size_ = 0;
 };
 
@@ -85,7 +109,11 @@ public:
             {
                 for (std::size_t i = 0; i < n; ++i)
                     out.offsets[i + 1] += out.offsets[i];
-                out.indices.resize(out.offsets[n]);
+                // Room for the rows to grow by an eighth without moving the list: a move holds the old and the new
+                // list side by side (the run's peak memory). The room is not written, so it is not resident.
+                const std::size_t total = out.offsets[n];
+                if (total > out.indices.capacity()) out.indices.reserve(total + total / 8);
+                out.indices.resize(total);
             }
             if (!row_of) { // rows s0..s1 are contiguous in the list as in the buffer: one copy
                 if (buf.size())
