@@ -27,15 +27,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kScenes = fs::path(SPH_SOURCE_DIR) / "scenes";
-
 std::vector<fs::path> shippedScenes() {
-    std::vector<fs::path> files;
-    const fs::path dirs[] = {kScenes};
-    for (const auto& s : sph::findScenes(dirs))
-        files.push_back(s.file);
-    if (files.size() < 30) throw std::runtime_error("the shipped scenes were not found under " + kScenes.string());
-    return files;
+    return shippedSceneFiles();
 }
 
 struct Built {

@@ -23,11 +23,7 @@ namespace {
 const fs::path kScenes = fs::path(SPH_SOURCE_DIR) / "scenes";
 
 std::vector<fs::path> builtinScenes() {
-    std::vector<fs::path> files;
-    const fs::path dirs[] = {kScenes};
-    for (const auto& s : sph::findScenes(dirs))
-        files.push_back(s.file);
-    return files;
+    return shippedSceneFiles();
 }
 
 std::size_t particleCount(const Scene& s) {
