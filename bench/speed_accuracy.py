@@ -45,7 +45,6 @@ python3-h5py.
 """
 import argparse
 import csv
-import glob
 import json
 import math
 import os
@@ -60,12 +59,8 @@ import tomllib
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-def scene_path(name):
-    """The shipped scene file of a name, in whichever group folder of scenes/ holds it."""
-    found = glob.glob(os.path.join(ROOT, "scenes", "*", name + ".toml"))
-    if len(found) != 1:
-        sys.exit("no single shipped scene named %r under %s" % (name, os.path.join(ROOT, "scenes")))
-    return found[0]
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+from shipped_scenes import scene_path  # noqa: E402
 
 try:
     import h5py

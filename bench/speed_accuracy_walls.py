@@ -18,7 +18,6 @@ Writes OUT/speed_accuracy_walls.csv and OUT/speed_accuracy_walls.png, copied to 
 """
 import argparse
 import csv
-import glob
 import json
 import math
 import os
@@ -36,12 +35,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-def scene_path(name):
-    """The shipped scene file of a name, in whichever group folder of scenes/ holds it."""
-    found = glob.glob(os.path.join(ROOT, "scenes", "*", name + ".toml"))
-    if len(found) != 1:
-        sys.exit("no single shipped scene named %r under %s" % (name, os.path.join(ROOT, "scenes")))
-    return found[0]
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+from shipped_scenes import scene_path  # noqa: E402
 
 A = 0.05715  # the dam-break column width
 

@@ -9,7 +9,6 @@ prints the mean |q - q_exact| over -0.4 < x < 0.4 and the smallest density and p
 Debian's python3-numpy, python3-matplotlib and python3-h5py (tools/setup.sh installs them).
 """
 import argparse
-import glob
 import os
 import subprocess
 import sys
@@ -25,12 +24,7 @@ except ImportError as e:  # the pyenv python3 first on PATH has no numpy
     sys.exit(f"plot_toro: {e}; run with /usr/bin/python3 after tools/setup.sh")
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-def scene_path(name):
-    """The shipped scene file of a name, in whichever group folder of scenes/ holds it."""
-    found = glob.glob(os.path.join(ROOT, "scenes", "*", name + ".toml"))
-    if len(found) != 1:
-        sys.exit("no single shipped scene named %r under %s" % (name, os.path.join(ROOT, "scenes")))
-    return found[0]
+from shipped_scenes import scene_path  # noqa: E402 (this directory)
 
 SCENES = [("toro_123", "test 2: 123 problem"), ("toro_blast_left", "test 3: left blast wave"),
           ("toro_blast_right", "test 4: right blast wave"), ("toro_colliding", "test 5: colliding shocks")]
