@@ -21,7 +21,7 @@ find_package(tomlplusplus REQUIRED)
 
 # ---- the static library ------------------------------------------------------------------------------
 file(GLOB SPH_SOURCES CONFIGURE_DEPENDS
-    core/*.cpp kernels/*.cpp search/*.cpp physics/*.cpp integrators/*.cpp engine/*.cpp io/*.cpp scenes/*.cpp)
+    core/*.cpp kernels/*.cpp search/*.cpp physics/*.cpp physics/*/*.cpp verification/*.cpp integrators/*.cpp engine/*.cpp io/*.cpp scenes/*.cpp)
 add_library(sph STATIC ${SPH_SOURCES})
 add_library(sph::sph ALIAS sph)
 target_compile_features(sph PUBLIC cxx_std_20)
@@ -38,7 +38,7 @@ target_compile_options(sph PRIVATE -fno-math-errno -fno-trapping-math)
 file(GLOB SPH_SEARCH_SOURCES CONFIGURE_DEPENDS search/*.cpp)
 set_source_files_properties(${SPH_SEARCH_SOURCES} PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # The fused continuity + momentum rows give the same bits on every instruction set they are compiled for: no FMA.
-set_source_files_properties(physics/continuity_momentum.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(physics/water/continuity_momentum.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 if(SPH_NATIVE)
     target_compile_options(sph PUBLIC -march=native)
 endif()

@@ -39,10 +39,10 @@
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
 #include "io/snapshot_writer.hpp"
-#include "physics/exact_riemann.hpp"
 #include "scenes/scene.hpp"
 #include "scenes/scene_catalogue.hpp"
 #include "scenes/scene_estimate.hpp"
+#include "verification/exact_riemann.hpp"
 
 #ifndef SPH_VERSION
 #define SPH_VERSION "unknown"

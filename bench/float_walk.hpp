@@ -1,13 +1,13 @@
 #pragma once
 // The float version of the fused continuity + momentum walk of the 3-D dam break (the issue's "report float beside
-// it"): the double state converted once, the row kernel of physics/continuity_momentum.hpp chosen for float, and the
-// OpenMP loop over the first `rows` particles' neighbour-list rows. Shared by BM_DamBreak3D_ContinuityMomentumFloat
+// it"): the double state converted once, the row kernel of physics/water/continuity_momentum.hpp chosen for float, and
+// the OpenMP loop over the first `rows` particles' neighbour-list rows. Shared by BM_DamBreak3D_ContinuityMomentumFloat
 // (pass_bench.cpp, every row) and BM_DamBreak3D_ContinuityMomentumFluidFloat (step_bench.cpp, the fluid rows).
 #include <array>
 #include <cstdint>
 
-#include "physics/continuity_momentum.hpp"
-#include "physics/momentum.hpp"
+#include "physics/common/momentum.hpp"
+#include "physics/water/continuity_momentum.hpp"
 #include "search/neighbour_list.hpp"
 
 namespace sph::bench {

@@ -165,7 +165,7 @@ BENCHMARK(BM_Pass_StressMomentumCorrected)->Apply(passSizes);
 // once per run of the timed part (for the fused loop: once for both passes, as the target counts them).
 #include "bench/dam_break_3d.hpp"
 #include "bench/float_walk.hpp"
-#include "physics/continuity_momentum.hpp"
+#include "physics/water/continuity_momentum.hpp"
 
 namespace {
 

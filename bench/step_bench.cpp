@@ -15,7 +15,7 @@
 #include "bench/dam_break_3d.hpp"
 #include "bench/float_walk.hpp"
 #include "engine/simulation.hpp"
-#include "physics/continuity_momentum.hpp"
+#include "physics/water/continuity_momentum.hpp"
 #include "scenes/scene.hpp"
 #include "tests/support/scene_files.hpp"
 

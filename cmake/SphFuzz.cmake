@@ -27,5 +27,5 @@ endforeach()
 # clang wants the instruction set enabled for a whole file where GCC accepts intrinsics in per-function targets
 # (the AVX2/AVX-512 kernels of these files): the fuzz build enables them for the files. The fuzzers never run those
 # loops, but the build is then for x86-64 CPUs with AVX-512 (like this project's machine).
-file(GLOB SPH_ISA_SOURCES physics/continuity_momentum.cpp search/candidate_scan*.cpp)
+file(GLOB SPH_ISA_SOURCES physics/water/continuity_momentum.cpp search/candidate_scan*.cpp)
 set_property(SOURCE ${SPH_ISA_SOURCES} APPEND PROPERTY COMPILE_OPTIONS -mavx512f -mavx512bw -mavx512vl -mavx2 -mfma)

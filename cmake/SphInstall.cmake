@@ -2,7 +2,7 @@
 # CMake package (sphConfig.cmake, sphConfigVersion.cmake, sphTargets.cmake) under <prefix>/lib/cmake/sph.
 #
 #   <prefix>/lib/libsph.a
-#   <prefix>/include/sph/{core,kernels,search,physics,integrators,engine,io,scenes}/*.hpp
+#   <prefix>/include/sph/{core,kernels,search,physics,verification,integrators,engine,io,scenes}/*.hpp
 #       the same relative layout as the source tree: a consumer includes "engine/simulation.hpp" whether it uses the
 #       installed package (the include directory is <prefix>/include/sph) or add_subdirectory.
 #   <prefix>/bin/sph, <prefix>/share/sph/scenes/<group>/*.toml (found by the installed `sph` as <exe dir>/../share/sph/scenes)
@@ -16,7 +16,7 @@ set(SPH_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/sph")
 
 target_include_directories(sph PUBLIC $<INSTALL_INTERFACE:${SPH_INSTALL_INCLUDEDIR}>)
 install(TARGETS sph EXPORT sphTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY core kernels search physics integrators engine io scenes
+install(DIRECTORY core kernels search physics verification integrators engine io scenes
         DESTINATION ${SPH_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 install(DIRECTORY scenes/ DESTINATION ${SPH_INSTALL_SCENESDIR} FILES_MATCHING PATTERN "*.toml")
 if(TARGET sph_app)

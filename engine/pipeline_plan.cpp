@@ -1,7 +1,7 @@
 #include "engine/pipeline_plan.hpp"
 
-#include "physics/continuity_momentum.hpp"
-#include "physics/force_bodies.hpp"
+#include "physics/common/force_bodies.hpp"
+#include "physics/water/continuity_momentum.hpp"
 
 namespace sph {
 

@@ -5,7 +5,7 @@
 /// the sorted-cell search with no stored list. evaluate() executes the plan and no longer inspects the pass list.
 ///
 /// Walks shared today (each bit-identical to the passes run in turn on the generic path; the fast row kernel of
-/// physics/continuity_momentum.hpp agrees with them to round-off):
+/// physics/water/continuity_momentum.hpp agrees with them to round-off):
 /// - momentum directly followed by energy of the same pressure form (force_bodies.hpp, runMomentumAndEnergy);
 /// - continuity_density, [equation_of_state,] momentum (not followed by energy), with a density_diffusion right
 ///   after it in the same walk (the water pipelines);

@@ -13,8 +13,8 @@
 #include "core/text.hpp"
 #include "engine/pipeline_plan.hpp"
 #include "engine/simulation_impl.hpp"
-#include "physics/continuity_momentum.hpp"
-#include "physics/force_bodies.hpp"
+#include "physics/common/force_bodies.hpp"
+#include "physics/water/continuity_momentum.hpp"
 
 namespace sph {
 
@@ -412,7 +412,7 @@ std::span<const std::uint32_t> Simulation<Dim, Real>::searchOrder() const {
     return impl_->search.order();
 }
 
-// SimulationSetup::mirror: chooses the ghosts of the next evaluations (physics/mirror_walls.hpp) and reserves the
+// SimulationSetup::mirror: chooses the ghosts of the next evaluations (physics/walls/mirror_walls.hpp) and reserves the
 // store's capacity for them now, while nobody holds pointers to its fields: appending them in the step's evaluations
 // then never moves a field (a std::vector keeps its capacity when it shrinks).
 template <int Dim, class Real>

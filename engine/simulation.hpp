@@ -18,8 +18,8 @@
 #include "integrators/integrator.hpp"
 #include "integrators/time_step.hpp"
 #include "kernels/kernel.hpp"
-#include "physics/mirror_walls.hpp"
 #include "physics/pass.hpp"
+#include "physics/walls/mirror_walls.hpp"
 #include "search/neighbour_search.hpp"
 
 namespace sph {
@@ -108,8 +108,8 @@ struct SimulationSetup {
     std::size_t boundaryCount = 0;
     /// Run a momentum pass and the energy pass right after it (same pressure form) in one loop over the pairs
     /// (bit-identical to separate loops), and continuity_density, equation_of_state, momentum as the EOS then one loop
-    /// over the pairs (physics/continuity_momentum.hpp: equal to separate loops to round-off; when these three are
-    /// the whole pipeline on the sorted-cell search, without storing a neighbour list). Off only to measure the
+    /// over the pairs (physics/water/continuity_momentum.hpp: equal to separate loops to round-off; when these three
+    /// are the whole pipeline on the sorted-cell search, without storing a neighbour list). Off only to measure the
     /// difference.
     bool fusePasses = true;
     /// A step whose last evaluation had fewer pair interactions than this (Simulation::pairCount) runs on one thread:
@@ -121,8 +121,8 @@ struct SimulationSetup {
     TimeStepPolicy timestep;
     HealthChecks health;
     WallGuard walls; ///< the container's inner faces (none by default)
-    /// Plane walls with Liu & Liu's type II ghost particles (physics/mirror_walls.hpp), none by default. The ghosts
-    /// exist only inside a rate evaluation: the store, the output and boundaryCount never hold them.
+    /// Plane walls with Liu & Liu's type II ghost particles (physics/walls/mirror_walls.hpp), none by default. The
+    /// ghosts exist only inside a rate evaluation: the store, the output and boundaryCount never hold them.
     MirrorWalls mirror;
     /// What the scene's particle packing did before the run (engine/particle_relaxation.hpp); empty when none ran.
     std::optional<RelaxationReport> relaxation;

@@ -46,7 +46,7 @@ struct IntegratedArray {
     /// Added to the rate when set: the XSPH drift correction of a position component (value' = rate + extra).
     const Real* extra = nullptr;
     /// An acceleration whose half-step kick is added to the rate too (value' = rate + extra + dt/2 kick, dt the whole
-    /// step): the background-pressure term of the transport velocity (physics/transport_velocity.hpp).
+    /// step): the background-pressure term of the transport velocity (physics/water/transport_velocity.hpp).
     const Real* kick = nullptr;
 };
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "core/text.hpp"
-#include "physics/artificial_viscosity.hpp"
+#include "physics/common/artificial_viscosity.hpp"
 
 namespace sph {
 

@@ -24,8 +24,8 @@ namespace sph {
 
 /// @brief How a pair with different smoothing lengths is given one kernel (Liu & Liu 2003, sec. 4.4.4). None is the
 /// unsymmetrised gather form, row i using W(r, h_i): then W_ij != W_ji, the pair forces are no longer equal and
-/// opposite and total momentum is not conserved (tests/physics/stability_test.cpp shows it); it exists to show why the
-/// others do.
+/// opposite and total momentum is not conserved (tests/verification/stability_test.cpp shows it); it exists to show why
+/// the others do.
 enum class HSymmetrisation { ArithmeticMean, HarmonicMean, Min, Max, AveragedKernel, None };
 /// The scene names of HSymmetrisation, in its order ([kernel].h_symmetrisation).
 inline constexpr std::string_view kHSymmetrisationNames[] = {"arithmetic_mean", "harmonic_mean", "min", "max",

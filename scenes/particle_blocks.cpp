@@ -50,8 +50,8 @@ std::vector<bool> containerWalls(const Reader& r, const Spec& s) {
 }
 
 // generator = "container" with boundary = "mirror": the walled faces as planes of Liu & Liu's type II ghost particles
-// (physics/mirror_walls.hpp). No particle is laid (the ghosts take every value from the fluid): only lo, hi, walls and
-// slip are read.
+// (physics/walls/mirror_walls.hpp). No particle is laid (the ghosts take every value from the fluid): only lo, hi,
+// walls and slip are read.
 Block parseMirrorContainer(const Reader& r, Block b, const Spec& s) {
     const std::size_t dim = static_cast<std::size_t>(s.header.dimension);
     for (std::string_view key : {"spacing", "layers", "face_velocity", "seed", "density", "mass", "velocity",

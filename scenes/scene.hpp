@@ -17,7 +17,7 @@
 #include <toml++/toml.h>
 
 #include "engine/simulation.hpp"
-#include "physics/exact_riemann.hpp"
+#include "verification/exact_riemann.hpp"
 
 namespace sph {
 

@@ -11,7 +11,7 @@
 #include "engine/live_fields.hpp"
 #include "engine/pipeline_plan.hpp"
 #include "kernels/cubic_spline.hpp"
-#include "physics/continuity_momentum.hpp"
+#include "physics/water/continuity_momentum.hpp"
 #include "scenes/lattice_pairs.hpp"
 #include "scenes/scene_spec.hpp"
 
@@ -32,7 +32,7 @@ constexpr double kHdf5Dataset = 350;
 constexpr double kRuntime = 5.5 * 1024 * 1024;
 
 // The fast continuity + momentum walk packs 8 values per particle for its AVX-512 kernel, kept between evaluations
-// (physics/continuity_momentum.cpp: the CPU test it makes, and SPH_PAIR_ISA = portable).
+// (physics/water/continuity_momentum.cpp: the CPU test it makes, and SPH_PAIR_ISA = portable).
 bool packsForAvx512() {
     const char* v = std::getenv("SPH_PAIR_ISA");
     if (v && std::string(v) == "portable") return false;

@@ -65,7 +65,8 @@ struct Block {
     bool random = false;
     bool boundary = false; // fixed boundary particles in the store (SimulationSetup::boundaryCount)
     BoundaryKind wall = BoundaryKind::None;
-    WallSlip mirrorSlip = WallSlip::NoSlip; // boundary = "mirror": the ghosts' velocity (physics/mirror_walls.hpp)
+    WallSlip mirrorSlip =
+        WallSlip::NoSlip; // boundary = "mirror": the ghosts' velocity (physics/walls/mirror_walls.hpp)
     std::optional<Container> container;
     std::vector<std::pair<std::vector<double>, std::vector<double>>> boxes; // lattice: a union of boxes (lo, hi)
     bool hydrostatic = false; // lattice: the density of a fluid at rest under the momentum pass's gravity

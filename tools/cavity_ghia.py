@@ -132,7 +132,7 @@ def main():
     ap.add_argument("--time", type=float, default=None, help="snapshot time (default: the last snapshot)")
     ap.add_argument("--average-from", type=float, default=None,
                     help="average the profiles over the snapshots from this time to --time (the steady state's "
-                         "pressure noise; tests/physics/cavity_test.cpp averages t = 6 ... 10)")
+                         "pressure noise; tests/verification/cavity_test.cpp averages t = 6 ... 10)")
     ap.add_argument("--label", nargs="*", default=None, help="legend labels, one per run")
     ap.add_argument("--png", default=None, help="write the chart to this file (e.g. docs/cavity_ghia.png)")
     ap.add_argument("--data", default=DATA, help="Ghia table CSV (default docs/cavity_ghia_1982.csv)")

@@ -13,7 +13,7 @@ shells of width dr = R_exact / 40 about the centre (minimum image on periodic ax
     r_shock             the shock radius from the swept mass: (3 M_fast / (4 pi rho0 (1 - f)))^(1/3), M_fast the mass
                         moving out faster than half the post-shock velocity v2 = 2/(gamma+1) dR/dt (dR/dt = 0.4 r/t,
                         iterated to a fixed point), f the similarity solution's own slow mass fraction (0.015);
-                        shock_radius_error = r_shock / r_exact - 1 (tests/physics/sedov_test.cpp gives the reasons)
+                        shock_radius_error = r_shock / r_exact - 1 (tests/verification/sedov_test.cpp gives the reasons)
     r_peak              the radius of the densest shell (parabola through it and its two neighbours): inside R
     r_half              where the profile falls, outside the peak, to (peak_density + rho0) / 2: outside R
     r_exact, half_radius_error = r_half / r_exact - 1, peak_radius_error = r_peak / r_exact - 1
@@ -108,7 +108,7 @@ def main():
     energy = float(dep["energy"])
     r_exact = xi0 * (energy * t * t / rho0) ** 0.2
 
-    # The swept-mass radius (the primary measure; tests/physics/sedov_test.cpp explains it).
+    # The swept-mass radius (the primary measure; tests/verification/sedov_test.cpp explains it).
     slow = (phis[1:] < 0.5 * phis[0]) & (phis[:-1] < 0.5 * phis[0])
     f_slow = float(np.sum((1.5 * (psis[1:] * xis[1:] ** 2 + psis[:-1] * xis[:-1] ** 2) * (xis[:-1] - xis[1:]))[slow]))
     vr = np.sum(d * v, axis=1) / np.maximum(r, 1e-300)

@@ -1,12 +1,12 @@
 #pragma once
 // 1-D Riemann problems (Sod, Toro's tests) as equal-mass particle set-ups for the gas-dynamics schemes
-// (physics/gradh_density, gas_force, viscosity_switch), shared by tests/physics/gas_dynamics_test.cpp and
+// (physics/gradh_density, gas_force, viscosity_switch), shared by tests/verification/gas_dynamics_test.cpp and
 // bench/gas_bench.cpp.
 #include <cmath>
 #include <optional>
 
 #include "engine/simulation.hpp"
-#include "physics/exact_riemann.hpp"
+#include "verification/exact_riemann.hpp"
 
 namespace sph::test {
 

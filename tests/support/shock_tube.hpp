@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "engine/simulation.hpp"
-#include "physics/exact_riemann.hpp"
+#include "verification/exact_riemann.hpp"
 
 namespace sph::test {
 

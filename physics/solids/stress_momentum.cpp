@@ -1,0 +1,188 @@
+#include "physics/solids/stress_momentum.hpp"
+
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "core/aligned_allocator.hpp"
+#include "physics/corrections/gradient_correction.hpp"
+#include "physics/describe.hpp"
+
+namespace sph {
+
+std::string StressMomentum::describe() const {
+    std::string s = "deviatoric=" + describeFlag(deviatoric); // set when an elastic_stress pass exists
+    s += describeViscosity(artificialViscosity);
+    if (artificialStress)
+        s += ", artificial stress epsilon=" + formatNumber(artificialStress->epsilon) +
+             " exponent=" + formatNumber(artificialStress->exponent) +
+             " spacing=" + formatNumber(artificialStress->spacing);
+    if (bodyForce != std::array<double, 3>{0, 0, 0}) s += ", body force " + describeVector(bodyForce);
+    if (correctedGradient) s += ", corrected_gradient=true";
+    return s;
+}
+
+std::vector<FieldUse> StressMomentum::fields() const {
+    std::vector<FieldUse> f = {{field::mass, FieldKind::Scalar, false},
+                               {field::smoothing_length, FieldKind::Scalar, false},
+                               {field::density, FieldKind::Scalar, false},
+                               {field::pressure, FieldKind::Scalar, false},
+                               {field::acceleration, FieldKind::Vector, true}};
+    if (deviatoric) f.push_back({field::deviatoric_stress, FieldKind::Tensor, false});
+    if (artificialViscosity) {
+        f.push_back({field::velocity, FieldKind::Vector, false});
+        f.push_back({field::sound_speed, FieldKind::Scalar, false});
+    }
+    if (correctedGradient) f.push_back({field::gradient_correction, FieldKind::Tensor, false});
+    return f;
+}
+
+namespace {
+
+/// Per particle: sigma / rho^2 and the artificial stress R, each Dim x Dim, row-major, in one array per component.
+template <int Dim, class Real>
+struct StressFactors {
+    static constexpr int T = Dim * Dim;
+    std::array<AlignedVector<Real>, T> s, r;
+
+    StressFactors(const Particles<Dim, Real>& p, bool deviatoric, const std::optional<ArtificialStress>& as) {
+        const std::size_t n = p.size();
+        for (int k = 0; k < T; ++k) {
+            s[k].resize(n);
+            r[k].assign(n, Real(0));
+        }
+        const Real* rho = p.data(field::density);
+        const Real* pr = p.data(field::pressure);
+        std::array<const Real*, T> S{};
+        if (deviatoric)
+            for (int k = 0; k < T; ++k)
+                S[k] = p.data(field::deviatoric_stress, k);
+        const double eps = as ? as->epsilon : 0;
+#pragma omp parallel for schedule(static)
+        for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(n); ++ii) {
+            const auto i = static_cast<std::size_t>(ii);
+            Eigen::Matrix<double, Dim, Dim> sigma;
+            for (int a = 0; a < Dim; ++a)
+                for (int b = 0; b < Dim; ++b)
+                    sigma(a, b) = (deviatoric ? double(S[a * Dim + b][i]) : 0.0) - (a == b ? double(pr[i]) : 0.0);
+            const double inv2 = 1.0 / (double(rho[i]) * double(rho[i]));
+            for (int a = 0; a < Dim; ++a)
+                for (int b = 0; b < Dim; ++b)
+                    s[a * Dim + b][i] = Real(sigma(a, b) * inv2);
+            if (!as) continue;
+            // Principal stresses; only the tensile ones (> 0) get a repulsive counter-stress.
+            const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, Dim, Dim>> es(sigma);
+            Eigen::Matrix<double, Dim, 1> rp;
+            for (int d = 0; d < Dim; ++d)
+                rp(d) = es.eigenvalues()(d) > 0 ? -eps * es.eigenvalues()(d) * inv2 : 0.0;
+            const Eigen::Matrix<double, Dim, Dim> R =
+                es.eigenvectors() * rp.asDiagonal() * es.eigenvectors().transpose();
+            for (int a = 0; a < Dim; ++a)
+                for (int b = 0; b < Dim; ++b)
+                    r[a * Dim + b][i] = Real(R(a, b));
+        }
+    }
+};
+
+} // namespace
+
+template <int Dim, class Real>
+void StressMomentum::run(const PassContext<Dim, Real>& ctx) const {
+    auto& p = ctx.particles;
+    const auto& cp = std::as_const(p);
+    constexpr int T = Dim * Dim;
+    const StressFactors<Dim, Real> factors(cp, deviatoric, artificialStress);
+    visitKernel<Dim>(ctx.kernel, [&](auto kernel) {
+        using K = decltype(kernel);
+        struct Acc {
+            Real a[Dim];
+        };
+        struct Body {
+            const Real* m;
+            const Real* rho;
+            const Real* c;
+            std::array<const Real*, Dim> v;
+            std::array<const Real*, T> s, r, L;
+            std::array<Real*, Dim> acc;
+            ArtificialViscosity pi;
+            Real g[Dim];
+            Real n;
+            int intN; // n when it is a whole number in 1..8, else 0
+            Real dp;
+            bool av, as, corrected;
+            Acc begin(std::size_t) const { return Acc{}; }
+            void pair(std::size_t i, std::size_t j, const PairGeometry<Dim, Real>& geo, Acc& out) const {
+                Real grad[Dim];
+                if (corrected) {
+                    pairCorrectedGradient<Dim>(L, i, j, geo.gradW, grad);
+                } else {
+                    for (int a = 0; a < Dim; ++a)
+                        grad[a] = geo.gradW[a];
+                }
+                Real Pi = 0;
+                if (av) {
+                    Real vdotx = 0;
+                    for (int d = 0; d < Dim; ++d)
+                        vdotx += (v[d][i] - v[d][j]) * geo.dx[d];
+                    Pi = pi(vdotx, geo.r2, geo.h, c[i], c[j], rho[i], rho[j]);
+                }
+                Real fn = 0;
+                if (as) {
+                    const Real f = geo.w / K::W(dp, geo.h);
+                    if (intN > 0) { // f^n by multiplication for a whole n (n = 4: two squarings, no pow)
+                        fn = f;
+                        for (int k = 1; k < intN; ++k)
+                            fn *= f;
+                    } else {
+                        fn = std::pow(f, n);
+                    }
+                }
+                for (int a = 0; a < Dim; ++a) {
+                    Real sum = -Pi * grad[a];
+                    for (int b = 0; b < Dim; ++b) {
+                        const int k = a * Dim + b;
+                        Real t = s[k][i] + s[k][j];
+                        if (as) t += fn * (r[k][i] + r[k][j]);
+                        sum += t * grad[b];
+                    }
+                    out.a[a] += m[j] * sum;
+                }
+            }
+            void end(std::size_t i, const Acc& out) const {
+                for (int d = 0; d < Dim; ++d)
+                    acc[d][i] = out.a[d] + g[d];
+            }
+        } body{};
+        body.m = cp.data(field::mass);
+        body.rho = cp.data(field::density);
+        body.av = artificialViscosity.has_value();
+        if (body.av) {
+            body.c = cp.data(field::sound_speed);
+            body.v = cp.vector(field::velocity);
+            body.pi = *artificialViscosity;
+        }
+        body.as = artificialStress.has_value();
+        if (body.as) {
+            body.n = Real(artificialStress->exponent);
+            const double e = artificialStress->exponent;
+            body.intN = (e == std::floor(e) && e >= 1 && e <= 8) ? int(e) : 0;
+            body.dp = Real(artificialStress->spacing);
+        }
+        body.corrected = correctedGradient;
+        for (int k = 0; k < T; ++k) {
+            body.s[k] = factors.s[k].data();
+            body.r[k] = factors.r[k].data();
+            if (correctedGradient) body.L[k] = cp.data(field::gradient_correction, k);
+        }
+        body.acc = p.vector(field::acceleration);
+        for (int d = 0; d < Dim; ++d)
+            body.g[d] = Real(bodyForce[static_cast<std::size_t>(d)]);
+        runPairLoop<K>(ctx.hsym, ctx.pairInput(), body);
+    });
+}
+
+template void StressMomentum::run<1, double>(const PassContext<1, double>&) const;
+template void StressMomentum::run<2, double>(const PassContext<2, double>&) const;
+template void StressMomentum::run<3, double>(const PassContext<3, double>&) const;
+
+} // namespace sph

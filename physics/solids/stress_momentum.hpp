@@ -1,0 +1,48 @@
+#pragma once
+/// @file
+/// @brief The momentum equation in stress form (Liu & Liu 2003 eq. 4.42; Gray, Monaghan & Swift 2001 eq. 7):
+///   dv_i^a/dt = sum_j m_j (sigma_i^{ab}/rho_i^2 + sigma_j^{ab}/rho_j^2 - Pi_ij delta^{ab}
+///                          + f_ij^n (R_i^{ab} + R_j^{ab})) dW_ij/dx_i^b  + g^a,
+/// sigma = -p I + S (S, the deviatoric stress, when the elastic_stress pass is in the pipeline; without it the
+/// pass is the fluid momentum equation in its symmetric form), Pi_ij the Monaghan viscosity.
+///
+/// Artificial stress (Monaghan 2000; Gray et al. 2001) against the tensile instability: where a principal stress
+/// is tensile (sigma'^{aa} > 0) particles feel an extra short-range repulsion,
+///   R'^{aa}_i = -epsilon sigma'^{aa}_i / rho_i^2  (0 where compressive), rotated back from the principal axes,
+///   f_ij = W(r_ij) / W(dp),  n = 4, epsilon = 0.3, dp the initial particle spacing,
+/// which grows as two particles approach closer than dp and so stops them clumping.
+///
+/// With `corrected_gradient` each pair uses (L_i + L_j)/2 grad_i W_ij (the kernel-gradient correction, averaged so
+/// that the pair force stays antisymmetric and total momentum is conserved).
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "physics/common/artificial_viscosity.hpp"
+#include "physics/pass_context.hpp"
+
+namespace sph {
+
+struct ArtificialStress {
+    double epsilon = 0.3; ///< strength, > 0 (Monaghan 2000: 0.2-0.3)
+    double exponent = 4;  ///< n in f^n, > 0
+    double spacing = 0;   ///< dp, the initial particle spacing, > 0
+};
+
+struct StressMomentum {
+    static constexpr std::string_view name = "stress_momentum";
+    bool deviatoric = false; ///< include S (set when an elastic_stress pass exists)
+    std::optional<ArtificialViscosity> artificialViscosity;
+    std::optional<ArtificialStress> artificialStress;
+    bool correctedGradient = false;
+    std::array<double, 3> bodyForce{0, 0, 0};
+
+    /// The parameters as one line of text, for `sph info` ("" when there are none).
+    std::string describe() const;
+    std::vector<FieldUse> fields() const;
+    template <int Dim, class Real>
+    void run(const PassContext<Dim, Real>& ctx) const;
+};
+
+} // namespace sph
