@@ -1,0 +1,29 @@
+#pragma once
+/// @file
+/// @brief `sph run`: a scene run to its end on runUntil (engine/run.hpp), its snapshots, checkpoints, progress and
+/// summary; failures reported with the last good state kept, SIGINT / SIGTERM finishing the step under way.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "scenes/scene.hpp"
+#include "scenes/scene_estimate.hpp"
+
+namespace sph::app {
+
+struct RunOptions {
+    std::filesystem::path sceneFile;
+    std::filesystem::path out;
+    std::vector<std::string> sets;
+    bool quiet = false;
+    std::filesystem::path restart; // a checkpoint to continue from
+    double parseSeconds = 0;
+    double baselineBytes = 0; // resident memory before the build (the estimate's reference)
+    SceneEstimate estimate;
+};
+
+/// @return the exit code: 0, kExitFailed, kExitUnstable or kExitInterrupted (apps/command.hpp)
+/// @throws BadInput for a scene that cannot be built, a refused restart or an output that cannot be created
+int runCommand(const Scene& scene, const RunOptions& opt);
+
+} // namespace sph::app
