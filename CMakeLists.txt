@@ -97,6 +97,12 @@ if(SPH_BUILD_APPS)
         add_test(NAME sph_resources COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/apps/sph_resources_test.sh
                  $<TARGET_FILE:sph_app> ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sph_resources_test)
         set_tests_properties(sph_resources PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_WAIT_POLICY=PASSIVE")
+        # Every command a shipped scene's header gives: its --set groups accepted (and built when small), its analysis
+        # commands naming a script, the scene's default output directory and options the script has.
+        add_test(NAME scene_header_commands COMMAND /usr/bin/python3
+                 ${CMAKE_CURRENT_SOURCE_DIR}/tests/apps/scene_header_commands_test.py $<TARGET_FILE:sph_app>
+                 ${CMAKE_CURRENT_SOURCE_DIR})
+        set_tests_properties(scene_header_commands PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_WAIT_POLICY=PASSIVE")
     endif()
 endif()
 

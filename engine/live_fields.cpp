@@ -13,11 +13,6 @@ std::vector<LiveField> liveFieldsOf(const std::vector<LiveField>& initial, const
             live.push_back({std::string(name), kind});
     };
     add(field::velocity, FieldKind::Vector);
-    for (const auto& pass : passes)
-        if (std::holds_alternative<ElasticStress>(pass)) add(field::deviatoric_stress, FieldKind::Tensor);
-    for (const auto& pass : passes)
-        if (const auto* s = std::get_if<ViscositySwitch>(&pass); s && s->form == SwitchForm::CullenDehnen)
-            add(field::acceleration, FieldKind::Vector);
     // Dummy walls write the ghost velocity whenever a momentum pass has Morris's viscous term (as the constructor).
     const bool morris = std::ranges::any_of(passes, [](const Pass& q) {
         const auto* m = std::get_if<Momentum>(&q);

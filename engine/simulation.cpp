@@ -36,14 +36,6 @@ private:
     int saved_;
 };
 
-// The neighbour search covers this multiple of the kernel support: room for a pass that changes h (gradh_density).
-double searchScale(const std::vector<Pass>& passes) {
-    double s = 1;
-    for (const auto& pass : passes)
-        if (std::holds_alternative<GradhDensity>(pass)) s = std::max(s, GradhDensity::kSearchScale);
-    return s;
-}
-
 // How far from a mirror wall a fluid particle gets a ghost: the largest search radius of the fluid, and 10 % for the
 // motion within a step (a fraction of h; the ghosts are chosen once per step).
 template <int Dim, class Real>
@@ -53,6 +45,20 @@ Real mirrorReach(const Particles<Dim, Real>& p, std::size_t fluid, double kappa)
     for (std::size_t i = 0; i < fluid; ++i)
         hmax = std::max(hmax, h[i]);
     return Real(1.1 * kappa) * hmax;
+}
+
+// What to add for a field read before anything sets it: the first pass type that writes it, and the others.
+std::string missingFieldHint(std::string_view field) {
+    if (field == field::density) return "; add a density pass before it or set an initial density";
+    const auto writers = passesWriting(field);
+    if (writers.empty()) return "";
+    const bool vowel = std::string_view("aeiou").find(writers[0][0]) != std::string_view::npos;
+    std::string hint = std::string("; add ") + (vowel ? "an " : "a ") + std::string(writers[0]) + " pass before it";
+    if (writers.size() > 1)
+        hint +=
+            " (or another that writes it: " + join(std::vector<std::string_view>(writers.begin() + 1, writers.end())) +
+            ")";
+    return hint;
 }
 
 template <class P>
@@ -73,14 +79,6 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
         if (!particles_.hasField(f))
             throw InvalidArgument(std::string("simulation: the initial particles must set '") + f + "'");
     particles_.addField(field::velocity, FieldKind::Vector);
-    // An elastic body starts unstressed unless the particles say otherwise.
-    for (const auto& pass : setup_.passes)
-        if (std::holds_alternative<ElasticStress>(pass))
-            particles_.addField(field::deviatoric_stress, FieldKind::Tensor);
-    // The Cullen & Dehnen switch reads the previous evaluation's acceleration: zero before the first.
-    for (const auto& pass : setup_.passes)
-        if (const auto* s = std::get_if<ViscositySwitch>(&pass); s && s->form == SwitchForm::CullenDehnen)
-            particles_.addField(field::acceleration, FieldKind::Vector);
     // Dummy walls hand the Morris viscous term their ghost velocity whenever a momentum pass has one.
     const bool morris = std::ranges::any_of(setup_.passes, [](const Pass& q) {
         const auto* m = std::get_if<Momentum>(&q);
@@ -104,6 +102,11 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
                 if constexpr (requires { pass.validate(); }) pass.validate(); // every pass with parameters to check
                 mu = std::max(mu, passViscosity(pass));
                 const auto uses = pass.fields();
+                for (const auto& u : uses)
+                    if (u.startsAtZero && !particles_.hasField(u.name)) {
+                        particles_.addField(u.name, u.kind);
+                        available.insert(std::string(u.name));
+                    }
                 for (const auto& u : uses) {
                     const std::string name(u.name);
                     const bool writtenHere = u.written;
@@ -113,21 +116,11 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
                         if (v.name == u.name && !v.written) readToo = true;
                     if (name == kSmoothingLengthReference) readToo = false; // created by the pass itself
                     if (readToo && !available.count(name))
-                        throw InvalidArgument(
-                            "pass " + std::to_string(k) + " ('" + std::string(P::name) + "') reads '" + name +
-                            "', which the initial particles do not set and no earlier pass "
-                            "writes (available: " +
-                            join(available) + ")" +
-                            (name == "pressure" || name == "sound_speed" ? "; add an equation_of_state pass before it"
-                             : name == "density"     ? "; add a density pass before it or set an initial density"
-                             : name == "strain_rate" ? "; add a strain_rate pass before it"
-                             : name == "gradient_correction" ? "; add a gradient_correction pass before it"
-                             : name == kGradhOmega || name == kVelocityDivergence
-                                 ? "; add a gradh_density pass before it"
-                             : name == kViscosityAlpha ? "; add a viscosity_switch pass before it"
-                             : name == "density_rate"
-                                 ? "; smoothing_length mode 'rate' needs a continuity_density pass before it"
-                                 : ""));
+                        throw InvalidArgument("pass " + std::to_string(k) + " ('" + std::string(P::name) +
+                                              "') reads '" + name +
+                                              "', which the initial particles do not set and no earlier pass "
+                                              "writes (available: " +
+                                              join(available) + ")" + missingFieldHint(name));
                 }
                 for (const auto& u : uses) {
                     particles_.addField(u.name, u.kind);
@@ -136,16 +129,6 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
             },
             setup_.passes[k]);
     }
-    if (available.count(std::string(field::xsph_correction)) && available.count(std::string(field::shifting_velocity)))
-        throw InvalidArgument("the passes 'xsph' and 'particle_shifting' both correct the drift velocity; use one");
-    if (available.count(std::string(kMassRate)))
-        for (const std::string_view moving : {field::xsph_correction, field::shifting_velocity, kTransportAcceleration})
-            if (available.count(std::string(moving)))
-                throw InvalidArgument("the eulerian pass keeps the particles fixed, and the field '" +
-                                      std::string(moving) +
-                                      "' (xsph, particle_shifting or transport_velocity) would "
-                                      "move them; drop that pass (the fixed arrangement needs no regularising)");
-
     const double kappa = visitKernel<Dim>(setup_.kernel, [](auto k) { return decltype(k)::kappa; });
     double skin = setup_.verletSkin;
     if (setup_.search == SearchType::VerletList && !(skin > 0)) {
@@ -157,7 +140,8 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
     }
     impl_ = std::unique_ptr<Impl>(new Impl{NeighbourSearch<Dim, Real>(setup_.search, Real(skin)), NeighbourList{},
                                            AlignedVector<Real>{}, Integrator<Real>(setup_.integrator, setup_.adaptive),
-                                           kappa * searchScale(setup_.passes), mu});
+                                           kappa * searchScaleOf(setup_.passes), mu});
+    impl_->integrated = integratedFields(setup_.passes); // refuses two drifts, or a drift of fixed particles
     impl_->plan = PipelinePlan::make(setup_.passes, setup_.kernel, setup_.hsym, impl_->search.sortedCells() != nullptr,
                                      setup_.fusePasses);
     if (!setup_.mirror.empty()) {
@@ -306,38 +290,14 @@ Integrand<Real> Simulation<Dim, Real>::integrand() {
     Integrand<Real> y;
     y.n = particles_.size() - setup_.boundaryCount; // boundary particles sit at the end and are never advanced
     auto& p = particles_;
-    // The drift correction: XSPH's or particle shifting's (the constructor allows one of the two).
-    const std::string_view drift = p.hasField(field::xsph_correction)     ? field::xsph_correction
-                                   : p.hasField(field::shifting_velocity) ? field::shifting_velocity
-                                                                          : std::string_view{};
-    const bool transport = p.hasField(kTransportAcceleration);
-    const bool eulerian = p.hasField(kMassRate); // fixed nodes: the positions are not integrated, the masses are
-    for (int d = 0; d < Dim && !eulerian; ++d)
+    const IntegratedFields& f = impl_->integrated;
+    for (int d = 0; d < Dim && f.positions; ++d)
         y.positions.push_back({p.data(field::position, d), p.data(field::velocity, d),
-                               drift.empty() ? nullptr : p.data(drift, d),
-                               transport ? p.data(kTransportAcceleration, d) : nullptr});
-    if (p.hasField(field::acceleration))
-        for (int d = 0; d < Dim; ++d)
-            y.others.push_back({p.data(field::velocity, d), p.data(field::acceleration, d)});
-    bool densityWritten = false;
-    for (const auto& pass : setup_.passes)
-        densityWritten = densityWritten || std::holds_alternative<SummationDensity>(pass) ||
-                         std::holds_alternative<NormalisedDensity>(pass) ||
-                         std::holds_alternative<ReconstructedDensity>(pass);
-    if (p.hasField(field::internal_energy_rate))
-        y.others.push_back({p.data(field::internal_energy), p.data(field::internal_energy_rate)});
-    if (p.hasField(field::density_rate) && !densityWritten)
-        y.others.push_back({p.data(field::density), p.data(field::density_rate)});
-    if (p.hasField(field::smoothing_length_rate))
-        y.others.push_back({p.data(field::smoothing_length), p.data(field::smoothing_length_rate)});
-    if (eulerian) y.others.push_back({p.data(field::mass), p.data(kMassRate)});
-    if (p.hasField(kPressureRate)) // EDAC's pressure
-        y.others.push_back({p.data(field::pressure), p.data(kPressureRate)});
-    if (p.hasField(kViscosityAlphaRate)) // the viscosity switch's alpha_i
-        y.others.push_back({p.data(kViscosityAlpha), p.data(kViscosityAlphaRate)});
-    if (p.hasField(field::deviatoric_stress_rate))
-        for (int k = 0; k < Dim * Dim; ++k)
-            y.others.push_back({p.data(field::deviatoric_stress, k), p.data(field::deviatoric_stress_rate, k)});
+                               f.drift.empty() ? nullptr : p.data(f.drift, d),
+                               f.kick.empty() ? nullptr : p.data(f.kick, d)});
+    for (const IntegratedField& a : f.others)
+        for (int c = 0; c < componentCount(a.kind, Dim); ++c)
+            y.others.push_back({p.data(a.value, c), p.data(a.rate, c)});
     return y;
 }
 

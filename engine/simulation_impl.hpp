@@ -8,6 +8,7 @@
 
 #include "engine/pipeline_plan.hpp"
 #include "engine/simulation.hpp"
+#include "physics/integrated_fields.hpp"
 
 namespace sph {
 
@@ -23,6 +24,7 @@ struct Simulation<Dim, Real>::Impl {
     MirrorGhosts<Dim, Real> ghosts{};       // the mirror walls' ghosts of the step under way (SimulationSetup::mirror)
     std::vector<std::uint32_t> realOrder{}; // mirror walls: the search's cell order without the ghosts
     PipelinePlan plan{};                    // how evaluate() runs the passes, decided at construction
+    IntegratedFields integrated{};          // what a step advances, from the passes' declarations
 };
 
 } // namespace sph

@@ -1,12 +1,14 @@
 #pragma once
 /// @file
 /// @brief The closed set of passes a scene composes (a std::variant, chosen once per run: no virtual calls).
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <string_view>
 #include <type_traits>
 #include <utility>
 #include <variant>
+#include <vector>
 
 #include "physics/common/density.hpp"
 #include "physics/common/energy.hpp"
@@ -68,6 +70,40 @@ bool visitPassType(std::string_view name, F&& f) {
                 ...);
     }
     (std::make_index_sequence<std::variant_size_v<Pass>>{});
+}
+
+/// The pass types whose default configuration writes `field` (not as a boundary value), in the variant's order: what
+/// an error about a field read before anything sets it suggests adding.
+inline std::vector<std::string_view> passesWriting(std::string_view field) {
+    std::vector<std::string_view> names;
+    [&]<std::size_t... I>(std::index_sequence<I...>) {
+        (
+            [&] {
+                using P = std::variant_alternative_t<I, Pass>;
+                for (const auto& u : P{}.fields())
+                    if (u.written && !u.boundaryOnly && u.name == field) {
+                        names.push_back(P::name);
+                        break;
+                    }
+            }(),
+            ...);
+    }
+    (std::make_index_sequence<std::variant_size_v<Pass>>{});
+    return names;
+}
+
+/// The multiple of the kernel support the neighbour search must cover: the largest a pass declares
+/// (`static constexpr double searchScale`, the room gradh_density's h has to grow within an evaluation), else 1.
+inline double searchScaleOf(const std::vector<Pass>& passes) {
+    double s = 1;
+    for (const auto& pass : passes)
+        std::visit(
+            [&](const auto& p) {
+                if constexpr (requires { std::decay_t<decltype(p)>::searchScale; })
+                    s = std::max(s, std::decay_t<decltype(p)>::searchScale);
+            },
+            pass);
+    return s;
 }
 
 } // namespace sph

@@ -16,12 +16,44 @@
 
 namespace sph {
 
-/// @brief One field a pass touches. The simulation allocates the union of every pass's fields.
+/// @brief How the integrator uses a rate a pass writes (FieldUse::rateOf).
+enum class RateRole {
+    Rate,  ///< value' = rate (density_rate of density, acceleration of velocity)
+    Drift, ///< position' = velocity + this (XSPH's correction, particle shifting): at most one pass declares one
+    Kick,  ///< position' = velocity + dt/2 this (the transport velocity's background-pressure acceleration)
+};
+
+/// @brief One field a pass touches. The simulation allocates the union of every pass's fields, and the integrator
+/// advances exactly the values whose rates the passes declare (Simulation::integrand), so a pass that brings a new
+/// evolved quantity says so here and nowhere else.
 struct FieldUse {
     std::string_view name;
     FieldKind kind;
     bool written;
+    /// For a written rate: the field it advances ("" for none).
+    std::string_view rateOf = {};
+    RateRole role = RateRole::Rate;
+    /// For a written field: only the fixed boundary particles' values are set (a wall pass), so a value the integrator
+    /// advances for the moving particles stays advanced.
+    bool boundaryOnly = false;
+    /// For a read field: when the initial particles do not set it, it starts at zero (an elastic body unstressed, the
+    /// previous evaluation's acceleration before the first).
+    bool startsAtZero = false;
 };
+
+/// @brief A written rate of `value` (value' = rate).
+constexpr FieldUse rateOf(std::string_view rate, FieldKind kind, std::string_view value,
+                          RateRole role = RateRole::Rate) {
+    return {rate, kind, true, value, role, false, false};
+}
+/// @brief A field written only for the fixed boundary particles.
+constexpr FieldUse boundaryValue(std::string_view name, FieldKind kind) {
+    return {name, kind, true, {}, RateRole::Rate, true, false};
+}
+/// @brief A field read, zero where the initial particles do not set it.
+constexpr FieldUse readOrZero(std::string_view name, FieldKind kind) {
+    return {name, kind, false, {}, RateRole::Rate, false, true};
+}
 
 /// @brief The state a pass runs on.
 template <int Dim, class Real>

@@ -11,6 +11,7 @@
 #include "engine/live_fields.hpp"
 #include "engine/pipeline_plan.hpp"
 #include "kernels/cubic_spline.hpp"
+#include "physics/integrated_fields.hpp"
 #include "physics/water/continuity_momentum.hpp"
 #include "scenes/lattice_pairs.hpp"
 #include "scenes/scene_spec.hpp"
@@ -287,9 +288,7 @@ SceneEstimate estimateSpec(const Spec& s, const Scene& scene, int threads) {
     e.dimension = dim;
     e.threads = std::max(1, threads);
     const double kappa = visitKernel<1>(s.kernel, [](auto k) { return double(decltype(k)::kappa); });
-    double searchScale = 1; // as the simulation: room for gradh_density to grow h
-    for (const auto& pass : s.passes)
-        if (std::holds_alternative<GradhDensity>(pass)) searchScale = GradhDensity::kSearchScale;
+    const double searchScale = searchScaleOf(s.passes); // as the simulation: room for gradh_density to grow h
 
     // ---- particles by block, and their lattice boxes
     std::array<double, 3> period{0, 0, 0};
@@ -435,19 +434,10 @@ SceneEstimate estimateSpec(const Spec& s, const Scene& scene, int threads) {
     }
     m.search += static_cast<std::size_t>(n * kReal + 24.0 * static_cast<double>(e.wallPoints)); // radii, wall points
     // The integrator's copies of the integrated arrays (engine/simulation.cpp, integrand; integrators/integrator.cpp).
-    const bool eulerian = has(kMassRate);
-    bool densityWritten = false;
-    for (const auto& pass : s.passes)
-        densityWritten = densityWritten || std::holds_alternative<SummationDensity>(pass) ||
-                         std::holds_alternative<NormalisedDensity>(pass) ||
-                         std::holds_alternative<ReconstructedDensity>(pass);
-    int arrays = eulerian ? 0 : dim;
-    if (has(field::acceleration)) arrays += dim;
-    for (std::string_view f :
-         {field::internal_energy_rate, field::smoothing_length_rate, kMassRate, kPressureRate, kViscosityAlphaRate})
-        arrays += has(f) ? 1 : 0;
-    if (has(field::density_rate) && !densityWritten) arrays += 1;
-    if (has(field::deviatoric_stress_rate)) arrays += dim * dim;
+    const IntegratedFields integrated = integratedFields(s.passes);
+    int arrays = integrated.positions ? dim : 0;
+    for (const IntegratedField& f : integrated.others)
+        arrays += componentCount(f.kind, dim);
     const int copies = s.integrator == IntegratorType::LeapFrog || s.integrator == IntegratorType::VelocityVerlet ? 1
                        : s.integrator == IntegratorType::PredictorCorrector                                       ? 3
                                                                                                                   : 5;

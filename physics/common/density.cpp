@@ -91,7 +91,7 @@ std::vector<FieldUse> ContinuityDensity::fields() const {
             {field::smoothing_length, FieldKind::Scalar, false},
             {field::velocity, FieldKind::Vector, false},
             {field::density, FieldKind::Scalar, false},
-            {field::density_rate, FieldKind::Scalar, true}};
+            rateOf(field::density_rate, FieldKind::Scalar, field::density)};
 }
 
 template <int Dim, class Real>

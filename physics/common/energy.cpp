@@ -26,7 +26,7 @@ std::vector<FieldUse> Energy::fields() const {
                                {field::density, FieldKind::Scalar, false},
                                {field::pressure, FieldKind::Scalar, false},
                                {field::internal_energy, FieldKind::Scalar, false},
-                               {field::internal_energy_rate, FieldKind::Scalar, true}};
+                               rateOf(field::internal_energy_rate, FieldKind::Scalar, field::internal_energy)};
     if (artificialViscosity || artificialHeat) f.push_back({field::sound_speed, FieldKind::Scalar, false});
     if (viscosity != 0 && viscousForm == ViscousForm::StrainRate)
         f.push_back({field::strain_rate, FieldKind::Tensor, false});

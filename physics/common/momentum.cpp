@@ -21,7 +21,7 @@ std::vector<FieldUse> Momentum::fields() const {
                                {field::smoothing_length, FieldKind::Scalar, false},
                                {field::density, FieldKind::Scalar, false},
                                {field::pressure, FieldKind::Scalar, false},
-                               {field::acceleration, FieldKind::Vector, true}};
+                               rateOf(field::acceleration, FieldKind::Vector, field::velocity)};
     if (artificialViscosity) {
         f.push_back({field::velocity, FieldKind::Vector, false});
         f.push_back({field::sound_speed, FieldKind::Scalar, false});

@@ -16,7 +16,7 @@ std::vector<FieldUse> SmoothingLengthUpdate::fields() const {
         return {{field::smoothing_length, FieldKind::Scalar, false},
                 {field::density, FieldKind::Scalar, false},
                 {field::density_rate, FieldKind::Scalar, false},
-                {field::smoothing_length_rate, FieldKind::Scalar, true}};
+                rateOf(field::smoothing_length_rate, FieldKind::Scalar, field::smoothing_length)};
     return {{field::smoothing_length, FieldKind::Scalar, true},
             {field::density, FieldKind::Scalar, false},
             {kSmoothingLengthReference, FieldKind::Scalar, true}};

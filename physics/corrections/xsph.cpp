@@ -13,7 +13,7 @@ std::vector<FieldUse> Xsph::fields() const {
             {field::smoothing_length, FieldKind::Scalar, false},
             {field::density, FieldKind::Scalar, false},
             {field::velocity, FieldKind::Vector, false},
-            {field::xsph_correction, FieldKind::Vector, true}};
+            rateOf(field::xsph_correction, FieldKind::Vector, field::position, RateRole::Drift)};
 }
 
 template <int Dim, class Real>

@@ -37,8 +37,8 @@ std::vector<FieldUse> GasForce::fields() const {
                                {field::sound_speed, FieldKind::Scalar, false},
                                {field::internal_energy, FieldKind::Scalar, false},
                                {kGradhOmega, FieldKind::Scalar, false},
-                               {field::acceleration, FieldKind::Vector, true},
-                               {field::internal_energy_rate, FieldKind::Scalar, true}};
+                               rateOf(field::acceleration, FieldKind::Vector, field::velocity),
+                               rateOf(field::internal_energy_rate, FieldKind::Scalar, field::internal_energy)};
     if (alphaFromSwitch) f.push_back({kViscosityAlpha, FieldKind::Scalar, false});
     return f;
 }

@@ -29,8 +29,8 @@ std::vector<FieldUse> GodunovForce::fields() const {
             {field::density, FieldKind::Scalar, false},
             {field::pressure, FieldKind::Scalar, false},
             {kGradhOmega, FieldKind::Scalar, false},
-            {field::acceleration, FieldKind::Vector, true},
-            {field::internal_energy_rate, FieldKind::Scalar, true}};
+            rateOf(field::acceleration, FieldKind::Vector, field::velocity),
+            rateOf(field::internal_energy_rate, FieldKind::Scalar, field::internal_energy)};
 }
 
 namespace {

@@ -72,7 +72,7 @@ void GradhDensity::run(const PassContext<Dim, Real>& ctx) const {
     const std::int64_t n = static_cast<std::int64_t>(p.size());
     const Real etaD = Real(std::pow(eta, Dim));
     const Real tol = Real(tolerance);
-    const Real grow = Real(kSearchScale);
+    const Real grow = Real(searchScale);
     std::int64_t failed = -1;
     visitKernel<Dim>(ctx.kernel, [&](auto kernel) {
         using K = decltype(kernel);

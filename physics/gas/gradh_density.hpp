@@ -10,7 +10,7 @@
 /// - velocity_divergence  (div v)_i = -1/(Omega_i rho_i) sum_j m_j v_ij . grad_i W_ij(h_i)   (Price 2012),
 ///   and in 2-D and 3-D velocity_curl |curl v|_i, the inputs of the viscosity switch (viscosity_switch.hpp).
 ///
-/// The neighbour list is built over kSearchScale x the support of the h it starts from, so h may grow by that
+/// The neighbour list is built over searchScale x the support of the h it starts from, so h may grow by that
 /// factor within one evaluation; a particle whose solution lies beyond stops there and goes on growing in the next
 /// evaluation (with the CFL step h changes by much less than that per step).
 #include <cstdint>
@@ -32,7 +32,7 @@ inline constexpr std::string_view kVelocityCurl = "velocity_curl";
 struct GradhDensity {
     static constexpr std::string_view name = "gradh_density";
     /// The neighbour search covers this multiple of kappa h (Simulation reads it): the room h has to grow.
-    static constexpr double kSearchScale = 1.25;
+    static constexpr double searchScale = 1.25;
     double eta = 1.2;        ///< h = eta (m / rho)^(1/d), > 0
     double tolerance = 1e-6; ///< converged when |h_new - h| < tolerance h, in (0, 0.1)
     int maxIterations = 30;  ///< Newton-Raphson iterations before giving up (throws InvalidState), >= 1

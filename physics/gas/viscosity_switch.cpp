@@ -31,15 +31,15 @@ std::vector<FieldUse> ViscositySwitch::fields() const {
                                {field::sound_speed, FieldKind::Scalar, false},
                                {kVelocityDivergence, FieldKind::Scalar, false},
                                {kViscosityAlpha, FieldKind::Scalar, true},
-                               {kViscosityAlphaRate, FieldKind::Scalar, true}};
+                               rateOf(kViscosityAlphaRate, FieldKind::Scalar, kViscosityAlpha)};
     if (form == SwitchForm::MorrisMonaghan) {
         f.push_back({kVelocityCurl, FieldKind::Scalar, false});
     } else {
-        // The acceleration is the previous evaluation's (Simulation starts it at zero when this form is used).
+        // The acceleration is the previous evaluation's: zero before the first.
         for (const auto& name : {field::mass, field::density, kGradhOmega})
             f.push_back({name, FieldKind::Scalar, false});
         f.push_back({field::velocity, FieldKind::Vector, false});
-        f.push_back({field::acceleration, FieldKind::Vector, false});
+        f.push_back(readOrZero(field::acceleration, FieldKind::Vector));
         f.push_back({kViscosityAlphaLocal, FieldKind::Scalar, true});
     }
     return f;

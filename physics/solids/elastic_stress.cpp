@@ -14,8 +14,8 @@ std::vector<FieldUse> ElasticStress::fields() const {
                                {field::smoothing_length, FieldKind::Scalar, false},
                                {field::density, FieldKind::Scalar, false},
                                {field::velocity, FieldKind::Vector, false},
-                               {field::deviatoric_stress, FieldKind::Tensor, false},
-                               {field::deviatoric_stress_rate, FieldKind::Tensor, true}};
+                               readOrZero(field::deviatoric_stress, FieldKind::Tensor), // unstressed unless set
+                               rateOf(field::deviatoric_stress_rate, FieldKind::Tensor, field::deviatoric_stress)};
     if (correctedGradient) f.push_back({field::gradient_correction, FieldKind::Tensor, false});
     return f;
 }

@@ -27,7 +27,7 @@ std::vector<FieldUse> StressMomentum::fields() const {
                                {field::smoothing_length, FieldKind::Scalar, false},
                                {field::density, FieldKind::Scalar, false},
                                {field::pressure, FieldKind::Scalar, false},
-                               {field::acceleration, FieldKind::Vector, true}};
+                               rateOf(field::acceleration, FieldKind::Vector, field::velocity)};
     if (deviatoric) f.push_back({field::deviatoric_stress, FieldKind::Tensor, false});
     if (artificialViscosity) {
         f.push_back({field::velocity, FieldKind::Vector, false});

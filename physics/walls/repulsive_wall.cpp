@@ -36,7 +36,8 @@ std::string RepulsiveWall::describe() const {
 }
 
 std::vector<FieldUse> RepulsiveWall::fields() const {
-    return {{field::acceleration, FieldKind::Vector, false}, {field::acceleration, FieldKind::Vector, true}};
+    return {{field::acceleration, FieldKind::Vector, false},
+            rateOf(field::acceleration, FieldKind::Vector, field::velocity)};
 }
 
 void RepulsiveWall::validate() const {

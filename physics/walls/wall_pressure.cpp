@@ -22,9 +22,9 @@ std::vector<FieldUse> WallPressure::fields() const {
     std::vector<FieldUse> f = {
         {field::smoothing_length, FieldKind::Scalar, false}, {field::density, FieldKind::Scalar, false},
         {field::pressure, FieldKind::Scalar, false},         {field::velocity, FieldKind::Vector, false},
-        {field::density, FieldKind::Scalar, true},           {field::pressure, FieldKind::Scalar, true},
-        {field::sound_speed, FieldKind::Scalar, true}};
-    if (viscous) f.push_back({field::viscous_velocity, FieldKind::Vector, true});
+        boundaryValue(field::density, FieldKind::Scalar),    boundaryValue(field::pressure, FieldKind::Scalar),
+        boundaryValue(field::sound_speed, FieldKind::Scalar)};
+    if (viscous) f.push_back(boundaryValue(field::viscous_velocity, FieldKind::Vector));
     return f;
 }
 

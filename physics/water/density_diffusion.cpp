@@ -21,7 +21,7 @@ std::vector<FieldUse> DensityDiffusion::fields() const {
             {field::smoothing_length, FieldKind::Scalar, false},
             {field::density, FieldKind::Scalar, false},
             {field::density_rate, FieldKind::Scalar, false},
-            {field::density_rate, FieldKind::Scalar, true}};
+            rateOf(field::density_rate, FieldKind::Scalar, field::density)};
 }
 
 void DensityDiffusion::validate() const {

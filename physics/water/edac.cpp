@@ -17,7 +17,7 @@ std::vector<FieldUse> Edac::fields() const {
     // integrator advances it with pressure_rate.
     return {{field::mass, FieldKind::Scalar, false},      {field::smoothing_length, FieldKind::Scalar, false},
             {field::density, FieldKind::Scalar, false},   {field::velocity, FieldKind::Vector, false},
-            {field::pressure, FieldKind::Scalar, true},   {kPressureRate, FieldKind::Scalar, true},
+            {field::pressure, FieldKind::Scalar, true},   rateOf(kPressureRate, FieldKind::Scalar, field::pressure),
             {field::sound_speed, FieldKind::Scalar, true}};
 }
 

@@ -18,10 +18,10 @@ std::vector<FieldUse> EulerianAdvection::fields() const {
                             {field::density, FieldKind::Scalar, false},
                             {field::velocity, FieldKind::Vector, false},
                             {field::acceleration, FieldKind::Vector, false}, // added to: the momentum pass comes first
-                            {field::acceleration, FieldKind::Vector, true},
+                            rateOf(field::acceleration, FieldKind::Vector, field::velocity),
                             {field::density_rate, FieldKind::Scalar, false}, // the continuity pass comes first
-                            {field::density_rate, FieldKind::Scalar, true},
-                            {kMassRate, FieldKind::Scalar, true}};
+                            rateOf(field::density_rate, FieldKind::Scalar, field::density),
+                            rateOf(kMassRate, FieldKind::Scalar, field::mass)};
     if (correctedGradient) f.push_back({field::gradient_correction, FieldKind::Tensor, false});
     return f;
 }

@@ -37,6 +37,8 @@ inline constexpr std::string_view kMassRate = "mass_rate";
 
 struct EulerianAdvection {
     static constexpr std::string_view name = "eulerian";
+    /// The nodes stay where they are: the integrator advances their masses (mass_rate), not their positions.
+    static constexpr bool keepsParticlesFixed = true;
     bool correctedGradient = false; ///< grad f with L_i of the gradient_correction pass
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;

@@ -22,8 +22,8 @@ std::vector<FieldUse> ParticleShifting::fields() const {
             {field::density, FieldKind::Scalar, false},
             {field::velocity, FieldKind::Vector, false},
             {field::acceleration, FieldKind::Vector, false},
-            {field::acceleration, FieldKind::Vector, true},
-            {field::shifting_velocity, FieldKind::Vector, true}};
+            rateOf(field::acceleration, FieldKind::Vector, field::velocity),
+            rateOf(field::shifting_velocity, FieldKind::Vector, field::position, RateRole::Drift)};
 }
 
 void ParticleShifting::validate() const {

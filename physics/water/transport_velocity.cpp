@@ -17,11 +17,11 @@ std::vector<FieldUse> TransportVelocity::fields() const {
     std::vector<FieldUse> f{{field::mass, FieldKind::Scalar, false},
                             {field::smoothing_length, FieldKind::Scalar, false},
                             {field::density, FieldKind::Scalar, false},
-                            {kTransportAcceleration, FieldKind::Vector, true}};
+                            rateOf(kTransportAcceleration, FieldKind::Vector, field::position, RateRole::Kick)};
     if (extraStress) {
         f.push_back({field::velocity, FieldKind::Vector, false});
         f.push_back({field::acceleration, FieldKind::Vector, false}); // added to: the momentum pass comes first
-        f.push_back({field::acceleration, FieldKind::Vector, true});
+        f.push_back(rateOf(field::acceleration, FieldKind::Vector, field::velocity));
     }
     return f;
 }

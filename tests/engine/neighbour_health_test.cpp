@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "../support/lattice.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/lattice.hpp"
 
 using namespace sph;
 

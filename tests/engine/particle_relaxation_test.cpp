@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "../support/lattice.hpp"
 #include "engine/particle_relaxation.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/lattice.hpp"
 #include "tests/support/scene_files.hpp"
 
 using namespace sph;

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "../support/acoustic_wave.hpp"
+#include "tests/support/acoustic_wave.hpp"
 
 using namespace sph;
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "../support/shock_tube.hpp"
+#include "tests/support/shock_tube.hpp"
 
 using namespace sph;
 

@@ -2,6 +2,8 @@
 // own alternative, an unknown name is refused with the allowed ones, and every pass describes its parameters.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
 #include <map>
 #include <set>
 #include <string>
@@ -12,6 +14,7 @@
 #include "core/error.hpp"
 #include "physics/pass.hpp"
 #include "scenes/scene.hpp"
+#include "scenes/scene_reader.hpp"
 
 using namespace sph;
 
@@ -139,4 +142,47 @@ TEST(PassRegistry, EveryPassDescribesItsParameters) {
         else
             EXPECT_NE(text.find('='), std::string::npos) << P::name << ": \"" << text << "\"";
     });
+}
+
+// The format reference (scenes/README.md) is checked against the schemas: every pass type has a row in the pass
+// table, and every key its schema allows (for the equation of state, per eos) a row in the key table naming the pass.
+TEST(PassRegistry, FormatReferenceListsEveryPassAndKey) {
+    std::ifstream in(std::string(SPH_SOURCE_DIR) + "/scenes/README.md");
+    ASSERT_TRUE(in) << "scenes/README.md";
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);)
+        lines.push_back(line);
+    auto cell = [](const std::string& row, int k) { // the k-th cell of a table row
+        std::size_t b = 0;
+        for (int c = 0; c <= k; ++c) {
+            b = row.find('|', b);
+            if (b == std::string::npos) return std::string();
+            ++b;
+        }
+        const std::size_t e = row.find('|', b);
+        return row.substr(b, e == std::string::npos ? std::string::npos : e - b);
+    };
+    for (const std::string_view name : kPassNames) {
+        const std::string quoted = "`" + std::string(name) + "`";
+        EXPECT_TRUE(
+            std::ranges::any_of(lines, [&](const std::string& l) { return l.starts_with("| " + quoted + " |"); }))
+            << name << ": no row in the pass table of scenes/README.md";
+        std::vector<std::string> eos{""};
+        if (name == EquationOfState::name) eos = {"ideal_gas", "tait", "isothermal"};
+        for (const std::string& e : eos) {
+            toml::table t{{"type", std::string(name)}};
+            if (!e.empty()) t.insert("eos", e);
+            for (const std::string_view key : scene_detail::passKeys(t)) {
+                if (key == "type") continue;
+                // A row whose first cell lists the key (alone or with others: "`alpha_min`, `alpha_max`").
+                const std::string code = "`" + std::string(key) + "`";
+                const bool listed = std::ranges::any_of(lines, [&](const std::string& l) {
+                    return l.starts_with("| `") && cell(l, 0).find(code) != std::string::npos &&
+                           cell(l, 1).find(quoted) != std::string::npos;
+                });
+                EXPECT_TRUE(listed) << name << (e.empty() ? "" : " (eos " + e + ")") << ": key '" << key
+                                    << "' has no row naming the pass in the key table of scenes/README.md";
+            }
+        }
+    }
 }

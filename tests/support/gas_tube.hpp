@@ -67,7 +67,7 @@ inline SimulationSetup<1> gasTube(const GasState& L, const GasState& R, double x
     s.scene = "gas_tube";
     const double dxl = -xl / nLeft, dxr = xr / nRight;
     const double mass = L.rho * dxl;
-    const int wall = walls ? static_cast<int>(std::ceil(2 * 2 * scheme.eta * GradhDensity::kSearchScale)) + 1 : 0;
+    const int wall = walls ? static_cast<int>(std::ceil(2 * 2 * scheme.eta * GradhDensity::searchScale)) + 1 : 0;
     const int n = nLeft + nRight;
     s.particles = Particles<1>(static_cast<std::size_t>(n + 2 * wall));
     s.boundaryCount = static_cast<std::size_t>(2 * wall);

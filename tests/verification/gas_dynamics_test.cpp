@@ -18,12 +18,12 @@
 #include <string>
 #include <vector>
 
-#include "../support/gas_tube.hpp"
-#include "../support/profile.hpp"
-#include "../support/sedov.hpp"
 #include "core/error.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/gas_tube.hpp"
+#include "tests/support/profile.hpp"
 #include "tests/support/scene_files.hpp"
+#include "tests/support/sedov.hpp"
 
 using namespace sph;
 

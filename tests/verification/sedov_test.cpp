@@ -28,10 +28,10 @@
 #include <string>
 #include <vector>
 
-#include "../support/sedov.hpp"
 #include "core/error.hpp"
 #include "scenes/scene.hpp"
 #include "tests/support/scene_files.hpp"
+#include "tests/support/sedov.hpp"
 
 using namespace sph;
 

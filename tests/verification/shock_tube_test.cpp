@@ -8,8 +8,8 @@
 // Wave positions: within 2h of the exact ones (the kernel support smears a discontinuity over about 2h).
 #include <gtest/gtest.h>
 
-#include "../support/profile.hpp"
-#include "../support/shock_tube.hpp"
+#include "tests/support/profile.hpp"
+#include "tests/support/shock_tube.hpp"
 
 using namespace sph;
 

@@ -11,8 +11,8 @@
 #include <limits>
 #include <string>
 
-#include "../support/shock_tube.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/shock_tube.hpp"
 
 using namespace sph;
 

@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "../support/shock_tube.hpp"
 #include "engine/simulation.hpp"
 #include "kernels/kernel.hpp"
+#include "tests/support/shock_tube.hpp"
 
 using namespace sph;
 
