@@ -81,7 +81,8 @@ if(SPH_BUILD_APPS)
     add_executable(sph_app ${SPH_APP_SOURCES})
     set_target_properties(sph_app PROPERTIES OUTPUT_NAME sph)
     target_link_libraries(sph_app PRIVATE sph::sph CLI11::CLI11)
-    target_compile_options(sph_app PRIVATE -Wall -Wextra -Wpedantic)
+    # -Wno-restrict: GCC 12 false positive on std::string concatenation (GCC bug 105329), as for the tests.
+    target_compile_options(sph_app PRIVATE -Wall -Wextra -Wpedantic -Wno-restrict)
     # Built-in scenes: this source tree's scenes/, with <exe dir>/../scenes as the fallback (an installed tree).
     target_compile_definitions(sph_app PRIVATE SPH_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenes")
     if(SPH_BUILD_TESTS)

@@ -120,8 +120,7 @@ int describeScene(const Scene& scene, const fs::path& file, bool build) {
     auto sim = makeSimulation<Dim>(scene);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("built        %zu particles in %s (%zu fixed boundary), %zu pairs per evaluation\n",
-                sim->particles().size(), formatDuration(seconds).c_str(), sim->setup().boundaryCount,
-                sim->pairCount());
+                sim->particles().size(), formatDuration(seconds).c_str(), sim->setup().boundaryCount, sim->pairCount());
     if (sim->setup().relaxation) std::printf("relaxation   %s\n", relaxationLine(*sim->setup().relaxation).c_str());
     const auto built = sim->describePlan();
     for (std::size_t k = 0; k < built.size(); ++k)
@@ -134,8 +133,7 @@ int describeScene(const Scene& scene, const fs::path& file, bool build) {
         std::printf("\n");
     }
     std::printf("built memory %.2f MiB (store, neighbour list, search); %s resident since before the build\n",
-                static_cast<double>(sim->memoryBytes()) / (1024.0 * 1024.0),
-                mib(peakResidentBytes() - before).c_str());
+                static_cast<double>(sim->memoryBytes()) / (1024.0 * 1024.0), mib(peakResidentBytes() - before).c_str());
     return 0;
 }
 

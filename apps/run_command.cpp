@@ -227,8 +227,8 @@ int runScene(const Scene& scene, const RunOptions& opt) {
                     RunInfo{scene.name, std::string(kernelName(setup.kernel)), {{"failure", e.what()}}, {}});
                 d.write(sim->particles(), sim->time(), sim->stepCount());
                 d.writeSnapshotAttribute("failed", 1);
-                reached = "; the state reached holds non-finite values: it is in the diagnostic file " +
-                          diagnostic.string();
+                reached =
+                    "; the state reached holds non-finite values: it is in the diagnostic file " + diagnostic.string();
             } catch (const std::exception& w) {
                 reached += std::string(" (nor could the diagnostic file be: ") + w.what() + ")";
             }
@@ -243,16 +243,16 @@ int runScene(const Scene& scene, const RunOptions& opt) {
             }
         }
         std::fprintf(stderr, "sph: error: %s became unstable: %s\n", scene.name.c_str(), e.what());
-        std::fprintf(stderr, "sph: the last good state is snapshot %zu (step %lld, t = %.9g) of %s%s\n", good,
-                     goodStep, goodTime, h5.string().c_str(), reached.c_str());
+        std::fprintf(stderr, "sph: the last good state is snapshot %zu (step %lld, t = %.9g) of %s%s\n", good, goodStep,
+                     goodTime, h5.string().c_str(), reached.c_str());
         return kExitUnstable;
     };
     auto reportFailed = [&](const std::exception& e) {
         std::string saved;
         try {
             snapshot(true);
-            saved = fmt("; the last state is snapshot %zu of %s (attribute failed = 1)",
-                        writer->snapshotCount() - 1, h5.string().c_str());
+            saved = fmt("; the last state is snapshot %zu of %s (attribute failed = 1)", writer->snapshotCount() - 1,
+                        h5.string().c_str());
         } catch (const std::exception& w) {
             saved = std::string("; the last state could not be written: ") + w.what();
         }

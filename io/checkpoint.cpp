@@ -25,31 +25,13 @@ namespace fs = std::filesystem;
 constexpr const char* kFormat = "sph checkpoint";
 constexpr std::int64_t kFormatVersion = 1;
 
-using io_detail::hdf5Detail;
+using namespace io_detail;
 
 [[noreturn]] void fail(const fs::path& file, const std::string& what) {
     std::string msg = "checkpoint '" + file.string() + "': " + what;
     if (const std::string detail = hdf5Detail(); !detail.empty()) msg += " (HDF5: " + detail + ")";
     throw Error(msg);
 }
-
-/// Owns one HDF5 identifier.
-class Id {
-public:
-    Id(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-    Id(const Id&) = delete;
-    Id& operator=(const Id&) = delete;
-    ~Id() {
-        if (id_ >= 0) close_(id_);
-    }
-    hid_t get() const { return id_; }
-    /// Closes now and reports failure (a file's close writes its last metadata).
-    herr_t close() { return id_ >= 0 ? close_(std::exchange(id_, H5I_INVALID_HID)) : 0; }
-
-private:
-    hid_t id_;
-    herr_t (*close_)(hid_t);
-};
 
 hid_t check(hid_t id, const fs::path& file, const std::string& what) {
     if (id < 0) fail(file, what);
@@ -61,38 +43,20 @@ void check(herr_t status, const fs::path& file, const std::string& what, int) {
 }
 
 template <class T>
-hid_t nativeType() {
-    if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
-    if constexpr (std::is_same_v<T, float>) return H5T_NATIVE_FLOAT;
-    if constexpr (std::is_same_v<T, std::int64_t>) return H5T_NATIVE_INT64;
-    if constexpr (std::is_same_v<T, std::int32_t>) return H5T_NATIVE_INT32;
-    if constexpr (std::is_same_v<T, std::uint32_t>) return H5T_NATIVE_UINT32;
-}
-
-template <class T>
-hid_t fileType() {
-    if constexpr (std::is_same_v<T, double>) return H5T_IEEE_F64LE;
-    if constexpr (std::is_same_v<T, float>) return H5T_IEEE_F32LE;
-    if constexpr (std::is_same_v<T, std::int64_t>) return H5T_STD_I64LE;
-    if constexpr (std::is_same_v<T, std::int32_t>) return H5T_STD_I32LE;
-    if constexpr (std::is_same_v<T, std::uint32_t>) return H5T_STD_U32LE;
-}
-
-template <class T>
 void writeAttribute(hid_t obj, const char* name, T value, const fs::path& file) {
     const std::string what = std::string("cannot write attribute '") + name + "'";
-    Id space(check(H5Screate(H5S_SCALAR), file, what), H5Sclose);
-    Id attr(check(H5Acreate2(obj, name, fileType<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT), file, what), H5Aclose);
+    SpaceHandle space(check(H5Screate(H5S_SCALAR), file, what));
+    AttrHandle attr(check(H5Acreate2(obj, name, fileType<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT), file, what));
     check(H5Awrite(attr.get(), nativeType<T>(), &value), file, what, 0);
 }
 
 void writeString(hid_t obj, const char* name, const std::string& value, const fs::path& file) {
     const std::string what = std::string("cannot write attribute '") + name + "'";
-    Id type(check(H5Tcopy(H5T_C_S1), file, what), H5Tclose);
+    TypeHandle type(check(H5Tcopy(H5T_C_S1), file, what));
     check(H5Tset_size(type.get(), H5T_VARIABLE), file, what, 0);
     check(H5Tset_cset(type.get(), H5T_CSET_UTF8), file, what, 0);
-    Id space(check(H5Screate(H5S_SCALAR), file, what), H5Sclose);
-    Id attr(check(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), file, what), H5Aclose);
+    SpaceHandle space(check(H5Screate(H5S_SCALAR), file, what));
+    AttrHandle attr(check(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), file, what));
     const char* text = value.c_str();
     check(H5Awrite(attr.get(), type.get(), &text), file, what, 0);
 }
@@ -104,7 +68,7 @@ bool hasAttribute(hid_t obj, const char* name) {
 template <class T>
 T readAttribute(hid_t obj, const char* name, const fs::path& file) {
     const std::string what = std::string("has no readable attribute '") + name + "' (written by another sph version?)";
-    Id attr(check(H5Aopen(obj, name, H5P_DEFAULT), file, what), H5Aclose);
+    AttrHandle attr(check(H5Aopen(obj, name, H5P_DEFAULT), file, what));
     T value{};
     check(H5Aread(attr.get(), nativeType<T>(), &value), file, what, 0);
     return value;
@@ -112,11 +76,11 @@ T readAttribute(hid_t obj, const char* name, const fs::path& file) {
 
 std::string readString(hid_t obj, const char* name, const fs::path& file) {
     const std::string what = std::string("has no readable string attribute '") + name + "'";
-    Id attr(check(H5Aopen(obj, name, H5P_DEFAULT), file, what), H5Aclose);
-    Id stored(check(H5Aget_type(attr.get()), file, what), H5Tclose);
+    AttrHandle attr(check(H5Aopen(obj, name, H5P_DEFAULT), file, what));
+    TypeHandle stored(check(H5Aget_type(attr.get()), file, what));
     if (H5Tget_class(stored.get()) != H5T_STRING || H5Tis_variable_str(stored.get()) <= 0)
         fail(file, std::string("attribute '") + name + "' is not a variable-length string");
-    Id type(check(H5Tcopy(H5T_C_S1), file, what), H5Tclose);
+    TypeHandle type(check(H5Tcopy(H5T_C_S1), file, what));
     check(H5Tset_size(type.get(), H5T_VARIABLE), file, what, 0);
     check(H5Tset_cset(type.get(), H5Tget_cset(stored.get())), file, what, 0);
     char* text = nullptr;
@@ -130,10 +94,10 @@ template <class T>
 void writeDataset(hid_t group, const std::string& name, const std::vector<hsize_t>& dims, const T* data,
                   const fs::path& file) {
     const std::string what = "cannot write dataset '" + name + "'";
-    Id space(check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), file, what), H5Sclose);
-    Id set(check(H5Dcreate2(group, name.c_str(), fileType<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                 file, what),
-           H5Dclose);
+    SpaceHandle space(check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), file, what));
+    DatasetHandle set(
+        check(H5Dcreate2(group, name.c_str(), fileType<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), file,
+              what));
     hsize_t count = 1;
     for (hsize_t d : dims)
         count *= d;
@@ -144,8 +108,8 @@ void writeDataset(hid_t group, const std::string& name, const std::vector<hsize_
 template <class T>
 std::vector<T> readDataset(hid_t group, const std::string& name, std::vector<hsize_t>& dims, const fs::path& file) {
     const std::string what = "cannot read dataset '" + name + "'";
-    Id set(check(H5Dopen2(group, name.c_str(), H5P_DEFAULT), file, what), H5Dclose);
-    Id space(check(H5Dget_space(set.get()), file, what), H5Sclose);
+    DatasetHandle set(check(H5Dopen2(group, name.c_str(), H5P_DEFAULT), file, what));
+    SpaceHandle space(check(H5Dget_space(set.get()), file, what));
     const int rank = H5Sget_simple_extent_ndims(space.get());
     if (rank < 0 || rank > 3) fail(file, what + ": rank " + std::to_string(rank));
     dims.assign(static_cast<std::size_t>(rank), 0);
@@ -184,11 +148,11 @@ void writeCheckpoint(const fs::path& target, const Simulation<Dim, Real>& sim, c
     const CarriedState s = sim.carriedState();
     const auto& p = sim.particles();
     writeAtomically(target, [&](const fs::path& file) {
-        Id fcpl(check(H5Pcreate(H5P_FILE_CREATE), file, "cannot create the file"), H5Pclose);
+        PlistHandle fcpl(check(H5Pcreate(H5P_FILE_CREATE), file, "cannot create the file"));
         check(H5Pset_link_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), file,
               "cannot create the file", 0);
-        Id f(check(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), file, "cannot create the file"),
-             H5Fclose);
+        FileHandle f(
+            check(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), file, "cannot create the file"));
         const hid_t root = f.get();
         writeString(root, "format", kFormat, file);
         writeAttribute<std::int64_t>(root, "format_version", kFormatVersion, file);
@@ -209,12 +173,11 @@ void writeCheckpoint(const fs::path& target, const Simulation<Dim, Real>& sim, c
         writeAttribute(root, "last_dt", s.lastDt, file);
         writeAttribute(root, "initial_neighbours", s.initialNeighbours, file);
 
-        Id gcpl(check(H5Pcreate(H5P_GROUP_CREATE), file, "cannot create '/particles'"), H5Pclose);
+        PlistHandle gcpl(check(H5Pcreate(H5P_GROUP_CREATE), file, "cannot create '/particles'"));
         check(H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), file,
               "cannot create '/particles'", 0);
-        Id group(check(H5Gcreate2(root, "particles", H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), file,
-                       "cannot create '/particles'"),
-                 H5Gclose);
+        GroupHandle group(check(H5Gcreate2(root, "particles", H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), file,
+                                "cannot create '/particles'"));
         const std::size_t n = p.size();
         std::vector<Real> buffer;
         for (const auto& name : p.fieldNames()) {
@@ -246,7 +209,7 @@ Checkpoint<Dim, Real> readCheckpoint(const fs::path& file) {
     if (H5Fis_hdf5(file.c_str()) <= 0)
         throw InvalidArgument("checkpoint '" + file.string() +
                               "' is not an HDF5 file (an sph checkpoint is the checkpoint.h5 that `sph run` writes)");
-    Id f(check(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), file, "cannot open for reading"), H5Fclose);
+    FileHandle f(check(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), file, "cannot open for reading"));
     const hid_t root = f.get();
     if (!hasAttribute(root, "format") || readString(root, "format", file) != kFormat)
         throw InvalidArgument("'" + file.string() + "' is an HDF5 file but not an sph checkpoint (no root attribute " +
@@ -276,7 +239,7 @@ Checkpoint<Dim, Real> readCheckpoint(const fs::path& file) {
     s.lastDt = readAttribute<double>(root, "last_dt", file);
     s.initialNeighbours = readAttribute<double>(root, "initial_neighbours", file);
 
-    Id group(check(H5Gopen2(root, "particles", H5P_DEFAULT), file, "has no '/particles' group"), H5Gclose);
+    GroupHandle group(check(H5Gopen2(root, "particles", H5P_DEFAULT), file, "has no '/particles' group"));
     std::vector<hsize_t> dims;
     const auto ids = readDataset<std::int64_t>(group.get(), "id", dims, file);
     if (dims.size() != 1) fail(file, "'/particles/id' is not 1-D");

@@ -39,9 +39,10 @@ IntegratedFields integratedFields(const std::vector<Pass>& passes) {
     for (const Declared& r : rates) {
         if (r.use.role != RateRole::Rate) {
             if (!fixedBy.empty())
-                throw InvalidArgument("the " + fixedBy + " pass keeps the particles fixed, and the field '" +
-                                      std::string(r.use.name) + "' (pass " + name(r.pass) +
-                                      ") would move them; drop that pass (the fixed arrangement needs no regularising)");
+                throw InvalidArgument(
+                    "the " + fixedBy + " pass keeps the particles fixed, and the field '" + std::string(r.use.name) +
+                    "' (pass " + name(r.pass) +
+                    ") would move them; drop that pass (the fixed arrangement needs no regularising)");
             std::string_view& slot = r.use.role == RateRole::Drift ? out.drift : out.kick;
             if (!slot.empty() && slot != r.use.name)
                 throw InvalidArgument("the passes " + name(driftPass) + " and " + name(r.pass) + " both correct the " +
@@ -51,7 +52,8 @@ IntegratedFields integratedFields(const std::vector<Pass>& passes) {
             driftPass = r.pass;
             continue;
         }
-        const bool known = std::ranges::any_of(out.others, [&](const IntegratedField& f) { return f.rate == r.use.name; });
+        const bool known =
+            std::ranges::any_of(out.others, [&](const IntegratedField& f) { return f.rate == r.use.name; });
         const bool setElsewhere = std::ranges::any_of(
             setters, [&](const Declared& s) { return s.use.name == r.use.rateOf && s.pass != r.pass; });
         if (!known && !setElsewhere) out.others.push_back({r.use.rateOf, r.use.name, r.use.kind});

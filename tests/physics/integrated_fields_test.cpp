@@ -30,8 +30,8 @@ std::string errorOf(const std::vector<Pass>& passes) {
 } // namespace
 
 TEST(IntegratedFields, WaterPipelineAdvancesPositionVelocityAndDensity) {
-    const auto f = integratedFields({ContinuityDensity{}, EquationOfState{}, WallPressure{}, Momentum{},
-                                     DensityDiffusion{}});
+    const auto f =
+        integratedFields({ContinuityDensity{}, EquationOfState{}, WallPressure{}, Momentum{}, DensityDiffusion{}});
     EXPECT_TRUE(f.positions);
     EXPECT_TRUE(f.drift.empty());
     EXPECT_TRUE(f.kick.empty());
@@ -97,8 +97,8 @@ TEST(IntegratedFields, ElasticStressAdvancesTheTensor) {
 // Every rate a pass type declares names a field that some pass reads or writes, or one the store always has: a typo in
 // a declaration would advance a field nothing else knows.
 TEST(IntegratedFields, EveryDeclaredRateAdvancesAKnownField) {
-    std::vector<std::string_view> known{field::position, field::velocity, field::mass, field::density,
-                                        field::smoothing_length, field::internal_energy};
+    std::vector<std::string_view> known{field::position, field::velocity,         field::mass,
+                                        field::density,  field::smoothing_length, field::internal_energy};
     std::vector<FieldUse> rates;
     [&]<std::size_t... I>(std::index_sequence<I...>) {
         (
