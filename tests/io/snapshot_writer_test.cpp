@@ -1,3 +1,7 @@
+// The run files as their readers see them: the layout h5py and ParaView open (one HDF5 file per snapshot linked from
+// run.h5, the XDMF beside it), the fields and attributes written, what a failed write leaves (the run as it was), and
+// the reader's checks. (One file of ~800 lines on purpose: the cases share the fixtures above the first test that
+// build a store, write a run and read its XDMF and datasets back.)
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <unistd.h>

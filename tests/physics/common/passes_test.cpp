@@ -11,6 +11,8 @@
 //   - momentum + energy: sum_i m_i (v_i . a_i + de_i/dt) = 0 (semi-discrete energy conservation);
 //   - strain rate (eq. 4.51) of a linear shear; zero for a uniform flow, free edges included;
 //   - smoothing length (eq. 4.79-4.80): h rho^(1/d) invariant, dh/dt = -(h / (d rho)) drho/dt.
+// (One file of ~1,150 lines on purpose: every section runs on the lattice and random-state fixtures below and is held
+// to the one round-off budget derived next; split, each part would repeat both.)
 //
 // Round-off budget used throughout (eps = 2.2e-16, the double machine epsilon): coordinates up to L = n dx are rounded
 // to eps L, so a pair displacement x_i - x_j, and hence W_ij and grad W_ij, carries a relative error of ~3 eps L/h; a
