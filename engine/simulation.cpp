@@ -219,30 +219,37 @@ void Simulation<Dim, Real>::evaluate() {
                 std::get<EquationOfState>(passes[s.first]).run(ctx);
                 continue;
             }
-            if (s.eos != PlanStep::none) std::get<EquationOfState>(passes[s.eos]).run(ctx);
+            for (std::size_t j : s.before)
+                std::get<EquationOfState>(passes[j]).run(ctx);
             impl_->visitedPairs = runContinuityAndMomentumOverCells(
                 std::get<ContinuityDensity>(passes[s.first]), std::get<Momentum>(passes[s.second]), ctx,
                 *impl_->search.sortedCells(), &impl_->list.offsets, diffusion(s));
+            for (std::size_t j : s.after)
+                std::get<EquationOfState>(passes[j]).run(ctx);
         }
         ++evaluations_;
         return;
     }
     impl_->visitedPairs = 0;
     impl_->search.neighbours(impl_->list, ListKind::Full);
+    auto runPass = [&](std::size_t j) { std::visit([&](const auto& p) { p.run(ctx); }, passes[j]); };
     for (const PlanStep& s : plan.steps) {
+        for (std::size_t j : s.before)
+            runPass(j);
         switch (s.kind) {
         case PlanStep::Kind::MomentumEnergy:
             runMomentumAndEnergy(std::get<Momentum>(passes[s.first]), std::get<Energy>(passes[s.second]), ctx);
             break;
         case PlanStep::Kind::ContinuityMomentum:
-            if (s.eos != PlanStep::none) std::get<EquationOfState>(passes[s.eos]).run(ctx);
             runContinuityAndMomentum(std::get<ContinuityDensity>(passes[s.first]), std::get<Momentum>(passes[s.second]),
                                      ctx, true, diffusion(s));
             break;
         case PlanStep::Kind::Single:
-            std::visit([&](const auto& p) { p.run(ctx); }, passes[s.first]);
+            runPass(s.first);
             break;
         }
+        for (std::size_t j : s.after)
+            runPass(j);
     }
     ++evaluations_;
 }

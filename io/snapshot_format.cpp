@@ -25,7 +25,6 @@ void checkOk(herr_t status, const fs::path& file, const std::string& what) {
     if (status < 0) fail(file, what);
 }
 
-
 // ---- attributes ------------------------------------------------------------------------------------------------
 
 TypeHandle utf8StringType(const fs::path& file) {
@@ -44,7 +43,6 @@ void writeStringAttribute(hid_t obj, const std::string& name, const std::string&
     const char* text = value.c_str();
     checkOk(H5Awrite(attr.get(), type.get(), &text), file, what);
 }
-
 
 std::string readStringAttribute(hid_t attr, const std::string& name, const fs::path& file) {
     const std::string what = "cannot read string attribute '" + name + "'";
@@ -73,7 +71,6 @@ std::string readStringAttribute(hid_t attr, const std::string& name, const fs::p
     }
     return value;
 }
-
 
 // ---- datasets ----------------------------------------------------------------------------------------------------
 

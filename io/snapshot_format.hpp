@@ -27,7 +27,8 @@ inline constexpr const char* kSnapshotsGroup = "/snapshots";
 inline constexpr const char* kXdmfGroup = "/xdmf";
 inline constexpr const char* kXyzDataset = "xdmf_xyz";
 inline constexpr const char* kIdDataset = "id";
-inline constexpr std::array<std::string_view, 4> kReservedRootAttributes = {"scene", "kernel", "dimension", "sph_version"};
+inline constexpr std::array<std::string_view, 4> kReservedRootAttributes = {"scene", "kernel", "dimension",
+                                                                            "sph_version"};
 
 /// @throws Error "snapshot file 'FILE': WHAT (HDF5: ...)"
 [[noreturn]] void fail(const std::filesystem::path& file, const std::string& what);

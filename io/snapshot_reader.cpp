@@ -1,5 +1,6 @@
 /// @file
-/// @brief Reading sph's run files (io/snapshot_writer.hpp: readSnapshot, readProfile, readRunInfo, snapshotCountInFile).
+/// @brief Reading sph's run files (io/snapshot_writer.hpp: readSnapshot, readProfile, readRunInfo,
+/// snapshotCountInFile).
 #include <hdf5.h>
 
 #include <algorithm>

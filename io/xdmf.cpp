@@ -43,8 +43,6 @@ std::string xmlEscape(std::string_view text) {
     return out;
 }
 
-
-
 } // namespace
 
 std::string xdmfText(const std::string& dir, int dim, int realBytes, const std::vector<SnapshotRecord>& snaps) {

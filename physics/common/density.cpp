@@ -87,11 +87,14 @@ std::string ContinuityDensity::describe() const {
 }
 
 std::vector<FieldUse> ContinuityDensity::fields() const {
-    return {{field::mass, FieldKind::Scalar, false},
-            {field::smoothing_length, FieldKind::Scalar, false},
-            {field::velocity, FieldKind::Vector, false},
-            {field::density, FieldKind::Scalar, false},
-            rateOf(field::density_rate, FieldKind::Scalar, field::density)};
+    std::vector<FieldUse> f = {{field::mass, FieldKind::Scalar, false},
+                               {field::smoothing_length, FieldKind::Scalar, false},
+                               {field::velocity, FieldKind::Vector, false},
+                               rateOf(field::density_rate, FieldKind::Scalar, field::density)};
+    // The mass form, sum_j m_j v_ij . grad W_ij, reads no density (so a wall pass that sets the walls' density commutes
+    // with it); the rho-weighted one does.
+    if (form == ContinuityForm::RhoWeighted) f.push_back({field::density, FieldKind::Scalar, false});
+    return f;
 }
 
 template <int Dim, class Real>
