@@ -13,20 +13,15 @@ std::vector<LiveField> liveFieldsOf(const std::vector<LiveField>& initial, const
             live.push_back({std::string(name), kind});
     };
     add(field::velocity, FieldKind::Vector);
-    // Dummy walls write the ghost velocity whenever a momentum pass has Morris's viscous term (as the constructor).
-    const bool morris = std::ranges::any_of(passes, [](const Pass& q) {
-        const auto* m = std::get_if<Momentum>(&q);
-        return m && m->viscosity > 0 && m->viscousForm == ViscousForm::Morris;
-    });
-    for (Pass pass : passes) {
-        if (auto* w = std::get_if<WallPressure>(&pass)) w->viscous = w->viscous || morris;
+    std::vector<Pass> configured = passes; // as the constructor: what a pass takes from the others
+    configurePasses(configured);
+    for (const Pass& pass : configured)
         std::visit(
             [&](const auto& p) {
                 for (const auto& u : p.fields())
                     add(u.name, u.kind);
             },
             pass);
-    }
     return live;
 }
 

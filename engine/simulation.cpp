@@ -79,13 +79,7 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
         if (!particles_.hasField(f))
             throw InvalidArgument(std::string("simulation: the initial particles must set '") + f + "'");
     particles_.addField(field::velocity, FieldKind::Vector);
-    // Dummy walls hand the Morris viscous term their ghost velocity whenever a momentum pass has one.
-    const bool morris = std::ranges::any_of(setup_.passes, [](const Pass& q) {
-        const auto* m = std::get_if<Momentum>(&q);
-        return m && m->viscosity > 0 && m->viscousForm == ViscousForm::Morris;
-    });
-    for (auto& pass : setup_.passes)
-        if (auto* w = std::get_if<WallPressure>(&pass)) w->viscous = w->viscous || morris;
+    configurePasses(setup_.passes); // what a pass takes from the others (the walls' viscous velocity)
     if (setup_.boundaryCount > particles_.size())
         throw InvalidArgument("simulation: boundaryCount = " + std::to_string(setup_.boundaryCount) + " exceeds the " +
                               std::to_string(particles_.size()) + " particles");
@@ -145,10 +139,15 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
     impl_->plan = PipelinePlan::make(setup_.passes, setup_.kernel, setup_.hsym, impl_->search.sortedCells() != nullptr,
                                      setup_.fusePasses);
     if (!setup_.mirror.empty()) {
-        if (std::ranges::any_of(setup_.passes, [](const Pass& q) { return std::holds_alternative<WallPressure>(q); }))
-            throw InvalidArgument("mirror walls cannot be mixed with dummy walls: the wall_pressure pass sets every "
-                                  "particle past the fluid, where the mirror ghosts sit; make every container "
-                                  "boundary = \"mirror\" (and drop the wall_pressure pass) or every one \"dummy\"");
+        // A pass that sets the fixed particles' values (a wall pass) would set the ghosts, which sit past the fluid.
+        for (const Pass& q : setup_.passes) {
+            const auto uses = std::visit([](const auto& p) { return p.fields(); }, q);
+            if (std::ranges::any_of(uses, [](const FieldUse& u) { return u.boundaryOnly; }))
+                throw InvalidArgument("mirror walls cannot be mixed with dummy walls: the " + std::string(passName(q)) +
+                                      " pass sets every particle past the fluid, where the mirror ghosts sit; make "
+                                      "every container boundary = \"mirror\" (and drop the " +
+                                      std::string(passName(q)) + " pass) or every one \"dummy\"");
+        }
         const std::size_t fluid = particles_.size() - setup_.boundaryCount;
         MirrorGhosts<Dim, Real>::validate(setup_.mirror, setup_.box, particles_, fluid,
                                           double(mirrorReach(particles_, fluid, impl_->kappa)));

@@ -72,6 +72,17 @@ bool visitPassType(std::string_view name, F&& f) {
     (std::make_index_sequence<std::variant_size_v<Pass>>{});
 }
 
+/// Lets every pass that takes something from the rest of the pipeline (`configure(passes)`, e.g. the dummy walls'
+/// viscous velocity when a momentum pass has Morris's term) see it; the simulation and the live-field count call it.
+inline void configurePasses(std::vector<Pass>& passes) {
+    for (auto& pass : passes)
+        std::visit(
+            [&](auto& p) {
+                if constexpr (requires { p.configure(passes); }) p.configure(passes);
+            },
+            pass);
+}
+
 /// The pass types whose default configuration writes `field` (not as a boundary value), in the variant's order: what
 /// an error about a field read before anything sets it suggests adding.
 inline std::vector<std::string_view> passesWriting(std::string_view field) {

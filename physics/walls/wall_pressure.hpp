@@ -23,9 +23,11 @@
 /// density and velocity are untouched, so the pass cannot change a flow far from walls.
 #include <array>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "physics/common/equation_of_state.hpp"
+#include "physics/common/momentum.hpp"
 #include "physics/pass_context.hpp"
 
 namespace sph {
@@ -36,8 +38,7 @@ struct WallPressure {
     static constexpr std::string_view name = "wall_pressure";
     WallSlip slip = WallSlip::NoSlip;
     bool tension = false; ///< allow p_w < 0 (else clamped to 0)
-    bool viscous =
-        false; ///< write `viscous_velocity` (the simulation sets it when a momentum pass has a Morris viscosity)
+    bool viscous = false; ///< write `viscous_velocity` (configure sets it when a momentum pass has a Morris viscosity)
     std::array<double, 3> gravity{0, 0, 0}; ///< the body force g of the momentum pass (first Dim components used)
     EquationOfState eos{EosType::Tait, 7.0, 1000.0, 10.0}; ///< inverted for the wall density (tait)
 
@@ -46,6 +47,15 @@ struct WallPressure {
     std::vector<FieldUse> fields() const;
     /// @throws InvalidArgument for an ideal-gas or invalid equation of state
     void validate() const;
+    /// Called by the simulation with the whole pipeline before the first evaluation: the walls hand Morris's viscous
+    /// term their ghost velocity whenever a momentum pass has one.
+    template <class Pipeline>
+    void configure(const Pipeline& passes) {
+        for (const auto& q : passes)
+            if (const auto* m = std::get_if<Momentum>(&q);
+                m && m->viscosity > 0 && m->viscousForm == ViscousForm::Morris)
+                viscous = true;
+    }
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

@@ -31,12 +31,12 @@ EquationOfState tait() {
 } // namespace
 
 TEST(PipelinePlan, CommuteFollowsTheDeclaredFields) {
-    EXPECT_TRUE(commute(tait(), ContinuityDensity{}));       // pressure, sound speed vs density rate
+    EXPECT_TRUE(commute(tait(), ContinuityDensity{}));         // pressure, sound speed vs density rate
     EXPECT_TRUE(commute(WallPressure{}, ContinuityDensity{})); // the mass form reads no density
     ContinuityDensity weighted;
     weighted.form = ContinuityForm::RhoWeighted;
-    EXPECT_FALSE(commute(WallPressure{}, weighted)); // the walls' density enters the rho-weighted form
-    EXPECT_FALSE(commute(tait(), Momentum{}));       // momentum reads the pressure
+    EXPECT_FALSE(commute(WallPressure{}, weighted));    // the walls' density enters the rho-weighted form
+    EXPECT_FALSE(commute(tait(), Momentum{}));          // momentum reads the pressure
     EXPECT_FALSE(commute(Momentum{}, RepulsiveWall{})); // both add to the acceleration
 }
 
