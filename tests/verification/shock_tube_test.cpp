@@ -5,10 +5,18 @@
 // 25% margin for compiler and platform round-off in a problem with discontinuities:
 //   Liu tube (dt = 0.005 and 0.001): rho 0.0079-0.0099, u 0.0126-0.0159, p 0.0082-0.0109, e 0.0207-0.0229
 //   Sod tube, 400 particles (dt = 0.0025, 0.001): rho 0.0189, u 0.0325, p 0.0204, e 0.0417
+//   the lecture's tube (continuity density, 200 steps of 0.001): rho 0.0168, u 0.0160, p 0.0208, e 0.0255; the
+//   continuity form keeps the initial density jump sharp, and the pressure it gives at the contact overshoots (the
+//   "contact discontinuity can not be treated with traditional SPH" of the lecture): twice the summation form's
+//   pressure error
 // Wave positions: within 2h of the exact ones (the kernel support smears a discontinuity over about 2h).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
+#include "scenes/scene.hpp"
 #include "tests/support/profile.hpp"
+#include "tests/support/scene_files.hpp"
 #include "tests/support/shock_tube.hpp"
 
 using namespace sph;
@@ -79,6 +87,22 @@ TEST(ShockTube, LiuTubeWith40StepsMatchesTheExactSolution) {
 }
 TEST(ShockTube, LiuTubeWith200StepsMatchesTheExactSolution) {
     expectLiuTubeMatches(0.001);
+}
+
+// The lecture's own run (scenes/lecture/shock_tube_lecture.toml): the particles, gas and viscosity of the book's
+// tube, the density by the continuity equation, 200 steps of 0.001. Bounds: its measured errors (header) + 25 %.
+TEST(ShockTube, LectureTubeWithContinuityDensityMatchesTheExactSolution) {
+    Simulation<1> sim(buildSetup<1>(loadScene(sceneFile("shock_tube_lecture"))));
+    run(sim, 0.2, 0.001);
+    EXPECT_EQ(sim.stepCount(), 200);
+    const Errors e = meanErrors(sim, kLiu, -0.4, 0.4);
+    std::printf("lecture tube (continuity density, 200 x 0.001): mean |error| rho %.4f, u %.4f, p %.4f, e %.4f\n", e.rho,
+                e.u, e.p, e.e);
+    EXPECT_LE(e.rho, 0.021);
+    EXPECT_LE(e.u, 0.020);
+    EXPECT_LE(e.p, 0.026);
+    EXPECT_LE(e.e, 0.032);
+    expectWavesInPlace(sim, kLiu, 0.25, 0.015);
 }
 
 TEST(ShockTube, SodTubeMatchesTheExactSolution) {
