@@ -14,9 +14,9 @@
 #include <filesystem>
 #include <random>
 
+#include "io/snapshot_writer.hpp"
 #include "tests/support/acoustic_wave.hpp"
 #include "tests/support/shock_tube.hpp"
-#include "io/snapshot_writer.hpp"
 
 using namespace sph;
 

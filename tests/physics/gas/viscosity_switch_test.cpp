@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "tests/support/lattice.hpp"
 #include "core/error.hpp"
 #include "engine/simulation.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/lattice.hpp"
 #include "tests/support/scene_files.hpp"
 
 using namespace sph;

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "tests/support/lattice.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/lattice.hpp"
 
 using namespace sph;
 

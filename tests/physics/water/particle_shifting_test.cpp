@@ -10,8 +10,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "tests/support/lattice.hpp"
 #include "scenes/scene.hpp"
+#include "tests/support/lattice.hpp"
 #include "tests/support/scene_files.hpp"
 
 using namespace sph;

@@ -7,8 +7,8 @@
 
 #include <cmath>
 
-#include "tests/support/lattice.hpp"
 #include "integrators/integrator.hpp"
+#include "tests/support/lattice.hpp"
 
 using namespace sph;
 
