@@ -201,7 +201,8 @@ void sizesAllPairs(benchmark::internal::Benchmark* b) {
     SPH_SEARCH_BENCH(DIM, SortedCells, "SortedCells", sizesAll);                                                       \
     SPH_SEARCH_BENCH(DIM, SortedCellsMorton, "SortedCellsMorton", sizesAll);                                           \
     SPH_SEARCH_BENCH(DIM, KdTree, "KdTree", sizesAll);                                                                 \
-    SPH_SEARCH_BENCH(DIM, VerletList, "VerletList", sizesAll)
+    SPH_SEARCH_BENCH(DIM, VerletList, "VerletList", sizesAll);                                                         \
+    SPH_SEARCH_BENCH(DIM, MultilevelCells, "MultilevelCells", sizesAll)
 
 SPH_SEARCH_BENCH_DIM(3);
 SPH_SEARCH_BENCH_DIM(2);

@@ -126,11 +126,13 @@ void runSteps(benchmark::State& state, SimulationSetup<Dim> setup, bool fuse = t
 }
 
 /// The built-in Sedov-Taylor scene (scenes/gas/sedov_3d.toml) on an n^3 lattice, n = round(cbrt(N)), the energy into
-/// the 32 central particles as in the scene: every pass, the kd-tree search and the adaptive leap-frog of the file.
-SimulationSetup<3> sedov3d(std::size_t count) {
+/// the 32 central particles as in the scene: every pass, the search (multilevel_cells unless `search` names another)
+/// and the adaptive leap-frog of the file.
+SimulationSetup<3> sedov3d(std::size_t count, const char* search = nullptr) {
     const int n = std::max(4, static_cast<int>(std::lround(std::cbrt(double(count)))));
-    const std::vector<std::string> sets{"particles.0.spacing=" + std::to_string(1.0 / n),
-                                        "particles.0.energy_deposit.radius=" + std::to_string(1.92 / n)};
+    std::vector<std::string> sets{"particles.0.spacing=" + std::to_string(1.0 / n),
+                                  "particles.0.energy_deposit.radius=" + std::to_string(1.92 / n)};
+    if (search) sets.push_back(std::string("search.type=") + search);
     return buildSetup<3>(loadScene(sceneFile("sedov_3d"), sets));
 }
 
@@ -140,6 +142,10 @@ void BM_Step_Tube1D(benchmark::State& state) {
 // One step of the Sedov blast, the gas scene by which sph's whole-step speed is compared with other SPH codes.
 void BM_Step_Sedov3D(benchmark::State& state) {
     timeSteps<3>(state, sedov3d(static_cast<std::size_t>(state.range(0))), 0.05); // the scene's end_time
+}
+// The same on the k-d tree, the scene's search before the multi-level cells (issue 18).
+void BM_Step_Sedov3D_KdTree(benchmark::State& state) {
+    timeSteps<3>(state, sedov3d(static_cast<std::size_t>(state.range(0)), "kd_tree"), 0.05);
 }
 void BM_Step_Lattice3D(benchmark::State& state) {
     runSteps<3>(state, lattice3d(static_cast<std::size_t>(state.range(0))));
@@ -252,9 +258,16 @@ BENCHMARK(BM_Step_DamBreak3D)->Apply([](benchmark::internal::Benchmark* b) {
 });
 BENCHMARK(BM_DamBreak3D_ContinuityMomentumFluid)->Apply(fluidWalkSizes);
 BENCHMARK(BM_DamBreak3D_ContinuityMomentumFluidFloat)->Apply(fluidWalkSizes);
-BENCHMARK(BM_Step_Sedov3D)->Apply([](benchmark::internal::Benchmark* b) {
+// 32^3 (the scene as shipped) and 1e6.
+void sedovSizes(benchmark::internal::Benchmark* b) {
     const char* small = std::getenv("SPH_BENCH_SMALL");
-    b->Arg(small && small[0] == '1' ? 2000 : 1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
-});
+    if (small && small[0] == '1')
+        b->Arg(2000);
+    else
+        b->Arg(32768)->Arg(1000000);
+    b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+BENCHMARK(BM_Step_Sedov3D)->Apply(sedovSizes);
+BENCHMARK(BM_Step_Sedov3D_KdTree)->Apply(sedovSizes);
 
 } // namespace

@@ -417,6 +417,9 @@ SceneEstimate estimateSpec(const Spec& s, const Scene& scene, int threads) {
     case SearchType::SortedCellsMorton:
         m.search = static_cast<std::size_t>(sortedCellBytes(n, cells, dim));
         break;
+    case SearchType::MultilevelCells: // the sorted-cell arrays plus each particle's level and sorted cell
+        m.search = static_cast<std::size_t>(sortedCellBytes(n, cells, dim) + n * (kIndex + 1));
+        break;
     case SearchType::KdTree: // the index and about 2 n / 9 nodes (leaves of 12 split at half)
         m.search = static_cast<std::size_t>(n * kIndex + 2 * n / 9 * (2 * dim * kReal + kReal + 16));
         break;

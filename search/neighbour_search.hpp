@@ -1,6 +1,7 @@
 #pragma once
 /// @file
 /// @brief One interface over every search variant, chosen once per run (a closed std::variant, no virtual calls).
+#include <iterator>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -8,16 +9,17 @@
 #include "search/all_pairs.hpp"
 #include "search/kd_tree.hpp"
 #include "search/linked_list_cells.hpp"
+#include "search/multilevel_cells.hpp"
 #include "search/sorted_cells.hpp"
 #include "search/verlet_list.hpp"
 
 namespace sph {
 
-enum class SearchType { AllPairs, LinkedList, SortedCells, SortedCellsMorton, KdTree, VerletList };
+enum class SearchType { AllPairs, LinkedList, SortedCells, SortedCellsMorton, KdTree, VerletList, MultilevelCells };
 
 /// @brief The scene/CLI names of the variants, in SearchType order.
-inline constexpr std::string_view kSearchNames[] = {"all_pairs",           "linked_list", "sorted_cells",
-                                                    "sorted_cells_morton", "kd_tree",     "verlet_list"};
+inline constexpr std::string_view kSearchNames[] = {
+    "all_pairs", "linked_list", "sorted_cells", "sorted_cells_morton", "kd_tree", "verlet_list", "multilevel_cells"};
 
 inline std::string_view searchName(SearchType t) {
     return kSearchNames[static_cast<int>(t)];
@@ -25,7 +27,7 @@ inline std::string_view searchName(SearchType t) {
 
 /// @throws InvalidArgument naming the allowed values.
 inline SearchType parseSearchType(std::string_view name) {
-    for (int k = 0; k < 6; ++k)
+    for (int k = 0; k < static_cast<int>(std::size(kSearchNames)); ++k)
         if (kSearchNames[k] == name) return static_cast<SearchType>(k);
     std::string allowed;
     for (auto n : kSearchNames)
@@ -64,7 +66,7 @@ public:
 
 private:
     using Impl = std::variant<AllPairsSearch<Dim, Real>, LinkedListSearch<Dim, Real>, SortedCellSearch<Dim, Real>,
-                              KdTreeSearch<Dim, Real>, VerletListSearch<Dim, Real>>;
+                              KdTreeSearch<Dim, Real>, VerletListSearch<Dim, Real>, MultilevelCellSearch<Dim, Real>>;
     static Impl make(SearchType t, Real skin) {
         switch (t) {
         case SearchType::AllPairs:
@@ -79,6 +81,8 @@ private:
             return KdTreeSearch<Dim, Real>{};
         case SearchType::VerletList:
             return VerletListSearch<Dim, Real>{skin};
+        case SearchType::MultilevelCells:
+            return MultilevelCellSearch<Dim, Real>{};
         }
         throw InvalidArgument("NeighbourSearch: unknown variant");
     }

@@ -20,8 +20,9 @@ using sph::NeighbourSearch;
 using sph::PointSet;
 using sph::SearchType;
 
-const std::vector<SearchType> kVariants = {SearchType::LinkedList, SearchType::SortedCells,
-                                           SearchType::SortedCellsMorton, SearchType::KdTree, SearchType::VerletList};
+const std::vector<SearchType> kVariants = {SearchType::LinkedList,        SearchType::SortedCells,
+                                           SearchType::SortedCellsMorton, SearchType::KdTree,
+                                           SearchType::VerletList,        SearchType::MultilevelCells};
 
 template <int Dim, class Real = double>
 struct Cloud {
