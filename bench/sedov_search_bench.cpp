@@ -1,7 +1,8 @@
 // The neighbour searches on the state that strongly varying h makes: the Sedov blast of scenes/gas/sedov_3d.toml
-// (n^3 lattice, n = 32 unless SPH_BENCH_SEDOV_N says otherwise) run to t = 0.02, when h spans about tenfold
-// (compressed shell, rarefied centre). BM_SedovSearch_<Variant> times one build plus the full CSR list on the
-// frozen state, as each evaluation of the scene does; the state is made once per process.
+// (n^3 lattice, n = 32 unless SPH_BENCH_SEDOV_N says otherwise) run to t = 0.05 (SPH_BENCH_SEDOV_T), the scene's
+// end, when h spans about tenfold (compressed shell, rarefied centre). BM_SedovSearch_<Variant> times one build
+// plus the full CSR list on the frozen state, as each evaluation of the scene does; ..._List the list alone. The
+// state is made once per process.
 #include <benchmark/benchmark.h>
 
 #include <omp.h>
@@ -35,7 +36,7 @@ struct SedovState {
     }
 };
 
-/// The scene with the store as the run leaves it at t = 0.02 (radii kappa h, the search radius the engine uses).
+/// The scene with the store as the run leaves it (radii kappa h, the search radius the engine uses).
 const SedovState& sedovState() {
     static const SedovState state = [] {
         const char* env = std::getenv("SPH_BENCH_SEDOV_N");
@@ -45,7 +46,9 @@ const SedovState& sedovState() {
                                             "search.type=multilevel_cells"};
         SimulationSetup<3> setup = buildSetup<3>(loadScene(sceneFile("sedov_3d"), sets));
         Simulation<3> sim(setup);
-        while (sim.time() < 0.02)
+        const char* tEnv = std::getenv("SPH_BENCH_SEDOV_T");
+        const double tEnd = tEnv ? std::atof(tEnv) : 0.05;
+        while (sim.time() < tEnd)
             sim.step();
         SedovState s;
         const auto& p = sim.particles();
@@ -62,7 +65,7 @@ const SedovState& sedovState() {
     return state;
 }
 
-template <SearchType T>
+template <SearchType T, bool Build>
 void BM_SedovSearch(benchmark::State& state) {
     const SedovState& s = sedovState();
     NeighbourSearch<3> search(T);
@@ -70,7 +73,7 @@ void BM_SedovSearch(benchmark::State& state) {
     search.build(s.view(), s.box);
     search.neighbours(list); // warm-up: buffers reach their steady size
     for (auto _ : state) {
-        search.build(s.view(), s.box);
+        if constexpr (Build) search.build(s.view(), s.box);
         search.neighbours(list);
         benchmark::DoNotOptimize(list.indices.data());
     }
@@ -83,16 +86,26 @@ void BM_SedovSearch(benchmark::State& state) {
     state.counters["h_max/h_min"] = *rmax / *rmin;
     state.counters["t"] = s.time;
     state.counters["threads"] = omp_get_max_threads();
+    if constexpr (T == SearchType::MultilevelCells) {
+        MultilevelCellSearch<3> ml;
+        ml.build(s.view(), s.box);
+        state.counters["levels"] = double(ml.levelCount());
+        state.counters["candidates/pair"] = double(ml.candidateCount()) / double(list.pairCount());
+    }
 }
 
-BENCHMARK(BM_SedovSearch<SearchType::KdTree>)->Name("BM_SedovSearch_KdTree")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_SedovSearch<SearchType::SortedCells>)
-    ->Name("BM_SedovSearch_SortedCells")
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK(BM_SedovSearch<SearchType::MultilevelCells>)
-    ->Name("BM_SedovSearch_MultilevelCells")
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+#define SPH_SEDOV_SEARCH_BENCH(TYPE)                                                                                   \
+    BENCHMARK(BM_SedovSearch<SearchType::TYPE, true>)                                                                  \
+        ->Name("BM_SedovSearch_" #TYPE)                                                                                \
+        ->Unit(benchmark::kMillisecond)                                                                                \
+        ->UseRealTime();                                                                                               \
+    BENCHMARK(BM_SedovSearch<SearchType::TYPE, false>)                                                                 \
+        ->Name("BM_SedovSearch_" #TYPE "_List")                                                                        \
+        ->Unit(benchmark::kMillisecond)                                                                                \
+        ->UseRealTime()
+
+SPH_SEDOV_SEARCH_BENCH(KdTree);
+SPH_SEDOV_SEARCH_BENCH(SortedCells);
+SPH_SEDOV_SEARCH_BENCH(MultilevelCells);
 
 } // namespace

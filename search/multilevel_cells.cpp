@@ -97,6 +97,7 @@ void MultilevelCellSearch<Dim, Real>::build(const PointSet<Dim, Real>& points, c
     rs_.resize(n_);
     if (n_ == 0) {
         cellStart_.assign(1, 0);
+        lowestCells_ = 0;
         base_ = 0;
         return;
     }
@@ -150,6 +151,7 @@ void MultilevelCellSearch<Dim, Real>::build(const PointSet<Dim, Real>& points, c
         levelOfSlot[se] = static_cast<int>(levels_.size());
         levels_.push_back(level);
     }
+    lowestCells_ = levels_.front().grid.cellCount();
     if (cells >= (std::size_t{1} << 32))
         throw InvalidArgument("MultilevelCellSearch: " + std::to_string(cells) + " cells exceed 2^32");
 
@@ -182,33 +184,35 @@ void MultilevelCellSearch<Dim, Real>::build(const PointSet<Dim, Real>& points, c
     });
 }
 
+// Candidates of the query: on each level b, the cells within max(R_q, Rmax_b) of the cells the query occupies in b's
+// grid. On the lowest level the query is the whole cell (its particles' coordinate bounds and largest radius), so
+// the ranges hold for all of them and are computed once per cell; above it the query is the one particle `s`
+// (cells of the finer levels are small against its support, and a coarse cell's bounds would widen its reach on
+// them by a whole coarse cell).
 template <int Dim, class Real>
-std::size_t MultilevelCellSearch<Dim, Real>::levelOfCell(std::size_t cell) const {
-    std::size_t a = 0;
-    while (a + 1 < levels_.size() && levels_[a + 1].cellBase <= cell)
-        ++a;
-    return a;
-}
-
-// Candidates of every particle of the query cell: on each level b, the cells within max(Rmax_a, Rmax_b) of the
-// cells the query particles occupy in b's grid (their coordinate bounds, so the ranges hold for all of them).
-template <int Dim, class Real>
-void MultilevelCellSearch<Dim, Real>::rangesOf(std::size_t cell, Cache& cache) const {
-    const Level& own = levels_[levelOfCell(cell)];
+void MultilevelCellSearch<Dim, Real>::rangesOf(std::size_t cell, std::size_t s, Cache& cache) const {
+    std::size_t b0 = cellStart_[cell], b1 = cellStart_[cell + 1];
+    if (cell >= lowestCells_) {
+        b0 = s;
+        b1 = s + 1;
+    }
     std::array<Real, Dim> xmin{}, xmax{};
+    Real rq = 0;
+    for (std::size_t k = b0; k < b1; ++k)
+        rq = std::max(rq, rs_[k]);
     for (int d = 0; d < Dim; ++d) {
         const Real* x = xs_[d].data();
-        xmin[d] = xmax[d] = x[cellStart_[cell]];
-        for (std::size_t s = cellStart_[cell]; s < cellStart_[cell + 1]; ++s) {
-            xmin[d] = std::min(xmin[d], x[s]);
-            xmax[d] = std::max(xmax[d], x[s]);
+        xmin[d] = xmax[d] = x[b0];
+        for (std::size_t k = b0; k < b1; ++k) {
+            xmin[d] = std::min(xmin[d], x[k]);
+            xmax[d] = std::max(xmax[d], x[k]);
         }
     }
     cache.ranges.clear();
     cache.total = 0;
     for (const Level& level : levels_) {
         const CellGrid<Dim, Real>& g = level.grid;
-        const Real rad = std::max(own.rmax, level.rmax);
+        const Real rad = std::max(rq, level.rmax);
         for (int d = 0; d < Dim; ++d) {
             const std::int64_t k = reachOf(g, rad, d);
             axisCoordinates(g.coordinate(xmin[d], d) - k, g.coordinate(xmax[d], d) + k, g.count[d], g.periodic[d],
@@ -228,8 +232,8 @@ void MultilevelCellSearch<Dim, Real>::rangesOf(std::size_t cell, Cache& cache) c
                     ++e;
                 c[0] = a0[static_cast<std::size_t>(r)];
                 const std::size_t first = level.cellBase + g.linear(c);
-                const std::size_t last = first + static_cast<std::size_t>(a0[static_cast<std::size_t>(e)] -
-                                                                          a0[static_cast<std::size_t>(r)]);
+                const std::size_t last =
+                    first + static_cast<std::size_t>(a0[static_cast<std::size_t>(e)] - a0[static_cast<std::size_t>(r)]);
                 const std::size_t b = cellStart_[first], end = cellStart_[last + 1];
                 if (end > b) {
                     cache.ranges.push_back({b, end});
@@ -282,9 +286,10 @@ void MultilevelCellSearch<Dim, Real>::fill(NeighbourList& out, ListKind kind) {
         n_, out, kind, [] { return Cache{}; },
         [&](std::size_t s, RowBuffer& buf, Cache& cache) {
             const std::size_t cell = sortedCell_[s];
-            if (cell != cache.cell) {
-                rangesOf(cell, cache);
-                cache.cell = cell;
+            const std::size_t key = cell < lowestCells_ ? cell : lowestCells_ + s; // see rangesOf
+            if (key != cache.key) {
+                rangesOf(cell, s, cache);
+                cache.key = key;
             }
             ScanQuery<Dim, Real> q = base;
             for (int d = 0; d < Dim; ++d)
@@ -302,6 +307,23 @@ void MultilevelCellSearch<Dim, Real>::fill(NeighbourList& out, ListKind kind) {
             buf.commit(w);
         },
         identity_ ? nullptr : order_.data());
+}
+
+template <int Dim, class Real>
+std::size_t MultilevelCellSearch<Dim, Real>::candidateCount() const {
+    Cache cache;
+    std::size_t total = 0;
+    for (std::size_t cell = 0; cell < lowestCells_; ++cell) {
+        const std::size_t members = cellStart_[cell + 1] - cellStart_[cell];
+        if (!members) continue;
+        rangesOf(cell, cellStart_[cell], cache);
+        total += members * cache.total;
+    }
+    for (std::size_t s = lowestCells_ < cellStart_.size() ? cellStart_[lowestCells_] : n_; s < n_; ++s) {
+        rangesOf(sortedCell_[s], s, cache);
+        total += cache.total;
+    }
+    return total;
 }
 
 template <int Dim, class Real>

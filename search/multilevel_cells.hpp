@@ -42,6 +42,9 @@ public:
     std::size_t levelCount() const { return levels_.size(); }
     /// @brief The cell size s_0 of level 0 chosen by the last build (levels may lie below it: L < 0).
     Real baseCellSize() const { return base_; }
+    /// @brief Candidates the last build's full list tests (every particle against its cell's ranges): divided by
+    /// the pair count, the cost per neighbour found (a diagnostic, serial).
+    std::size_t candidateCount() const;
     /// @brief Bytes held by the search (sorted copies, cells, permutation, list-assembly buffers).
     std::size_t memoryBytes() const;
 
@@ -51,26 +54,27 @@ private:
         std::size_t cellBase = 0; // first cell of the level in cellStart_
         Real rmax = 0;            // largest support radius among the level's particles
     };
-    /// The candidate ranges of the last query cell a thread saw (consecutive sorted particles share it).
+    /// The candidate ranges of the last query a thread saw: a cell of the lowest level (consecutive sorted particles
+    /// share it), or one particle above it.
     struct Cache {
-        std::size_t cell = SIZE_MAX;
+        std::size_t key = SIZE_MAX;
         std::size_t total = 0;
         std::vector<CandidateRange> ranges;
         std::array<std::vector<std::int64_t>, Dim> axis; // scratch: the cell coordinates scanned on each axis
     };
     template <bool Uniform, ScanIsa Isa>
     void fill(NeighbourList& out, ListKind kind);
-    void rangesOf(std::size_t cell, Cache& cache) const;
-    std::size_t levelOfCell(std::size_t cell) const;
+    void rangesOf(std::size_t cell, std::size_t s, Cache& cache) const;
 
     Box<Dim, Real> box_ = Box<Dim, Real>::unbounded();
     Real base_ = 0;
     std::vector<Level> levels_;
-    std::vector<std::size_t> cellStart_; // by global cell (levels one after the other): first sorted particle
-    std::vector<std::uint32_t> order_;   // sorted position -> input index
+    std::size_t lowestCells_ = 0;           // cells of the lowest level (they come first)
+    std::vector<std::size_t> cellStart_;    // by global cell (levels one after the other): first sorted particle
+    std::vector<std::uint32_t> order_;      // sorted position -> input index
     std::vector<std::uint32_t> cellKey_;    // scratch: input index -> global cell
     std::vector<std::uint32_t> sortedCell_; // sorted position -> global cell
-    std::vector<std::int8_t> exponent_;  // scratch: the level exponent L of each input particle
+    std::vector<std::int8_t> exponent_;     // scratch: the level exponent L of each input particle
     std::array<AlignedVector<Real>, Dim> xs_;
     AlignedVector<Real> rs_;
     bool uniform_ = true;
