@@ -3,7 +3,8 @@
 // order, time and step count. Scenes cover every kind of carried state: leap-frog's half-step values (Liu tube,
 // 3-D gas), velocity Verlet's current rates (Taylor-Green with particle shifting), adaptive_rk's proposed step (Sod
 // tube with h following the density), the spatial re-sort due right after the restart (reorder_every = 3, restart
-// at step 6), and the k-d tree (Sedov blast). Also: what is not a checkpoint is refused with a clear message.
+// at step 6), the k-d tree and the multi-level cells (Sedov blast). Also: what is not a checkpoint is refused with a
+// clear message.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -119,6 +120,10 @@ INSTANTIATE_TEST_SUITE_P(
                     5},
         RestartCase{"taylor_green", "taylor_green.toml", {"particles.0.spacing=0.05"}, 5},
         RestartCase{"sedov_kd_tree",
+                    "sedov_3d.toml",
+                    {"particles.0.spacing=0.125", "particles.0.energy_deposit.radius=0.24", "search.type=kd_tree"},
+                    4},
+        RestartCase{"sedov_multilevel_cells",
                     "sedov_3d.toml",
                     {"particles.0.spacing=0.125", "particles.0.energy_deposit.radius=0.24"},
                     4}),

@@ -92,8 +92,8 @@ void expectMatchesAllPairs(const Points<Dim, Real>& c, const std::string& what, 
         ml.neighbours(b, kind);
         ASSERT_EQ(b.particleCount(), c.r.size());
         EXPECT_GT(a.pairCount(), c.r.size()) << what << ": the input should give neighbours";
-        EXPECT_EQ(rowSets(b), rowSets(a)) << what << (kind == ListKind::Half ? ", half list" : ", full list")
-                                          << ", Dim " << Dim;
+        EXPECT_EQ(rowSets(b), rowSets(a))
+            << what << (kind == ListKind::Half ? ", half list" : ", full list") << ", Dim " << Dim;
     }
 }
 

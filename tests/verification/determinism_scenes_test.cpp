@@ -2,9 +2,9 @@
 // ends in bit-identical states (every field, the ids and the store order). The parallel loops split work by static
 // chunks and combine per-thread partials in thread order, so no result may depend on the thread count or on
 // scheduling. Scenes: Liu's tube (leap-frog, wall particles), Sod (adaptive_rk, h following the density), the
-// Taylor-Green vortex (velocity Verlet, particle shifting, adaptive step), the Sedov blast (k-d tree), a 3-D periodic
-// gas with spatial re-sorting every 3 steps, the hydrostatic tank (continuity density, density diffusion, walls) and
-// the Eulerian Taylor-Green vortex (fixed nodes, the masses integrated).
+// Taylor-Green vortex (velocity Verlet, particle shifting, adaptive step), the Sedov blast (multi-level cells, and the
+// k-d tree), a 3-D periodic gas with spatial re-sorting every 3 steps, the hydrostatic tank (continuity density,
+// density diffusion, walls) and the Eulerian Taylor-Green vortex (fixed nodes, the masses integrated).
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -89,6 +89,10 @@ INSTANTIATE_TEST_SUITE_P(
                  {"particles.0.spacing=0.05", "passes.3.spacing=0.05"},
                  8},
         SceneRun{"sedov_kd_tree",
+                 "sedov_3d.toml",
+                 {"particles.0.spacing=0.0625", "particles.0.energy_deposit.radius=0.12", "search.type=kd_tree"},
+                 4},
+        SceneRun{"sedov_multilevel_cells",
                  "sedov_3d.toml",
                  {"particles.0.spacing=0.0625", "particles.0.energy_deposit.radius=0.12"},
                  4},
