@@ -19,10 +19,6 @@ int levelExponent(Real r, Real s0) {
     return er - es + (ms >= mr ? 0 : 1);
 }
 
-/// Cells a little wider than the radius they must hold, so that a level whose largest radius sits at the bottom of
-/// its size class still has reach 1 (with the relative margin of reachOf below).
-constexpr double kCellSlack = 1.001;
-
 /// s_0 minimising sum_i (s_L(i) / R_i)^Dim, the candidate volume per particle in units of its own support, over a
 /// strided sample of the radii (deterministic, independent of the thread count), trying the sample's quantiles.
 template <int Dim, class Real>
@@ -32,11 +28,11 @@ Real chooseBase(const Real* radius, std::size_t n) {
     for (std::size_t k = 0; k < m; ++k)
         sample[k] = radius[k * n / m];
     std::sort(sample.begin(), sample.end());
-    Real best = sample.back() * Real(kCellSlack);
+    Real best = sample.back();
     double bestCost = std::numeric_limits<double>::infinity();
     constexpr int kQuantiles = 16;
     for (int q = 0; q <= kQuantiles; ++q) {
-        const Real s0 = sample[(m - 1) * static_cast<std::size_t>(q) / kQuantiles] * Real(kCellSlack);
+        const Real s0 = sample[(m - 1) * static_cast<std::size_t>(q) / kQuantiles];
         double cost = 0;
         for (const Real r : sample) {
             const double ratio = double(std::ldexp(s0, levelExponent(r, s0))) / double(r);
@@ -54,11 +50,12 @@ Real chooseBase(const Real* radius, std::size_t n) {
 }
 
 /// Cells of `grid` along axis d that a query must reach to see every point within `rad`: |x_i - x_j| < rad puts
-/// the two cell coordinates at most ceil(rad / width) apart. The relative margin covers the round-off of the cell
-/// coordinates (a few ulps of the coordinate, far below 1e-4 of a cell).
+/// the two cell coordinates at most ceil(rad / width) apart; a cell at least as wide as rad gives reach 1, as the
+/// sorted-cell search assumes (so a radius equal to the width, to round-off, does not double the reach).
 template <int Dim, class Real>
 std::int64_t reachOf(const CellGrid<Dim, Real>& grid, Real rad, int d) {
-    const double k = std::ceil(double(rad) * double(grid.inverseCellSize[d]) * (1 + 1e-4));
+    constexpr double shave = 1 - 4 * double(std::numeric_limits<Real>::epsilon());
+    const double k = std::ceil(double(rad) * double(grid.inverseCellSize[d]) * shave);
     return std::max<std::int64_t>(1, static_cast<std::int64_t>(k));
 }
 

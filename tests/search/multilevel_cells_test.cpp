@@ -142,12 +142,23 @@ TEST(SearchMultilevel, MixedPeriodicAndOpenAxes) {
 }
 
 // At uniform h there is one level, and the list is the sorted-cell list, row for row and in the same order.
-TEST(SearchMultilevel, UniformRadiusIsOneLevel) {
-    auto c = cloud<3>(3000, 1, Spread::Random, true, 9);
-    sph::MultilevelCellSearch<3> ml;
-    ml.build(c.view(), c.box);
-    EXPECT_EQ(ml.levelCount(), 1u);
-    expectMatchesAllPairs(c, "uniform", false);
+TEST(SearchMultilevel, UniformRadiusIsTheSortedCellList) {
+    for (const bool periodic : {false, true}) {
+        const auto c = cloud<3>(3000, 1, Spread::Random, periodic, 9);
+        sph::MultilevelCellSearch<3> ml;
+        sph::SortedCellSearch<3> sc;
+        ml.build(c.view(), c.box);
+        sc.build(c.view(), c.box);
+        EXPECT_EQ(ml.levelCount(), 1u);
+        for (const ListKind kind : {ListKind::Full, ListKind::Half}) {
+            NeighbourList a, b;
+            ml.neighbours(a, kind);
+            sc.neighbours(b, kind);
+            EXPECT_EQ(a.offsets, b.offsets);
+            EXPECT_TRUE(a.indices == b.indices);
+        }
+        expectMatchesAllPairs(c, "uniform", false);
+    }
 }
 
 // Two radii an exact factor of 2 apart on a binary lattice: pairs exactly at either radius are excluded, one ulp
