@@ -20,21 +20,24 @@ int levelExponent(Real r, Real s0) {
 }
 
 /// s_0 minimising sum_i (s_L(i) / R_i)^Dim, the candidate volume per particle in units of its own support, over a
-/// strided sample of the radii (deterministic, independent of the thread count), trying the sample's quantiles.
+/// strided sample of the radii (deterministic, independent of the thread count). Between two sample radii the sum
+/// grows with s_0, and at each it drops (that particle moves down a level), so the minimum sits at a sample radius:
+/// every one is tried. (A cluster of nearly equal radii, as in the undisturbed gas around a blast, then shares the
+/// level of its largest member instead of being split between two.)
 template <int Dim, class Real>
 Real chooseBase(const Real* radius, std::size_t n) {
-    const std::size_t m = std::min<std::size_t>(n, 4096);
+    const std::size_t m = std::min<std::size_t>(n, 256);
     std::vector<Real> sample(m);
     for (std::size_t k = 0; k < m; ++k)
         sample[k] = radius[k * n / m];
     std::sort(sample.begin(), sample.end());
+    sample.erase(std::unique(sample.begin(), sample.end()), sample.end());
     Real best = sample.back();
     double bestCost = std::numeric_limits<double>::infinity();
-    constexpr int kQuantiles = 16;
-    for (int q = 0; q <= kQuantiles; ++q) {
-        const Real s0 = sample[(m - 1) * static_cast<std::size_t>(q) / kQuantiles];
+    for (const Real s0 : sample) {
         double cost = 0;
-        for (const Real r : sample) {
+        for (std::size_t k = 0; k < m; ++k) {
+            const Real r = radius[k * n / m];
             const double ratio = double(std::ldexp(s0, levelExponent(r, s0))) / double(r);
             double v = 1;
             for (int d = 0; d < Dim; ++d)
@@ -101,13 +104,22 @@ void MultilevelCellSearch<Dim, Real>::build(const PointSet<Dim, Real>& points, c
 
     // Levels: exponents e relative to s_0, at most 31 of them (tinier radii join the lowest, a cell wider than
     // needed: still correct).
-    base_ = chooseBase<Dim, Real>(points.radius, n_);
     Real rmin = points.radius[0], rmax = points.radius[0];
     for (std::size_t i = 0; i < n_; ++i) {
         rmin = std::min(rmin, points.radius[i]);
         rmax = std::max(rmax, points.radius[i]);
     }
     uniform_ = rmin == rmax;
+    base_ = rmax;
+    if (!uniform_) {
+        // The sample rarely holds the largest radius of a cluster of nearly equal ones: lift s_0 to the largest
+        // radius within 3 % above it, so the cluster's top is not split off into the level above (8x the candidate
+        // volume in 3-D, against at most 3 % more cell width for the rest).
+        const Real s0 = chooseBase<Dim, Real>(points.radius, n_);
+        base_ = s0;
+        for (std::size_t i = 0; i < n_; ++i)
+            if (points.radius[i] > base_ && points.radius[i] <= s0 * Real(1.03)) base_ = points.radius[i];
+    }
     const int eTop = levelExponent(rmax, base_);
     const int eLow = std::max(levelExponent(rmin, base_), eTop - 30);
     const int slots = eTop - eLow + 1;
@@ -144,6 +156,8 @@ void MultilevelCellSearch<Dim, Real>::build(const PointSet<Dim, Real>& points, c
         level.grid.splitAxis(0, 2); // as SortedCellSearch: rows along axis 0 span 2.5 cells of R, not 3
         level.cellBase = cells;
         level.rmax = slotMax[se];
+        for (int d = 0; d < Dim; ++d)
+            level.reach[static_cast<std::size_t>(d)] = reachOf(level.grid, level.rmax, d);
         cells += level.grid.cellCount();
         levelOfSlot[se] = static_cast<int>(levels_.size());
         levels_.push_back(level);
@@ -185,35 +199,50 @@ void MultilevelCellSearch<Dim, Real>::build(const PointSet<Dim, Real>& points, c
 // grid. On the lowest level the query is the whole cell (its particles' coordinate bounds and largest radius), so
 // the ranges hold for all of them and are computed once per cell; above it the query is the one particle `s`
 // (cells of the finer levels are small against its support, and a coarse cell's bounds would widen its reach on
-// them by a whole coarse cell).
+// them by a whole coarse cell). Radii grow with the level, so on the query's own level and above the reach is
+// the target level's own (Level::reach); only finer levels need the query's radius.
 template <int Dim, class Real>
 void MultilevelCellSearch<Dim, Real>::rangesOf(std::size_t cell, std::size_t s, Cache& cache) const {
-    std::size_t b0 = cellStart_[cell], b1 = cellStart_[cell + 1];
-    if (cell >= lowestCells_) {
-        b0 = s;
-        b1 = s + 1;
-    }
+    std::size_t own = 0;
+    while (own + 1 < levels_.size() && levels_[own + 1].cellBase <= cell)
+        ++own;
+    const bool wholeCell = own == 0;
+    const std::size_t b0 = wholeCell ? cellStart_[cell] : s, b1 = wholeCell ? cellStart_[cell + 1] : s + 1;
     std::array<Real, Dim> xmin{}, xmax{};
     Real rq = 0;
-    for (std::size_t k = b0; k < b1; ++k)
-        rq = std::max(rq, rs_[k]);
-    for (int d = 0; d < Dim; ++d) {
-        const Real* x = xs_[d].data();
-        xmin[d] = xmax[d] = x[b0];
-        for (std::size_t k = b0; k < b1; ++k) {
-            xmin[d] = std::min(xmin[d], x[k]);
-            xmax[d] = std::max(xmax[d], x[k]);
+    if (levels_.size() > 1) { // the bounds are needed only on other levels' grids
+        for (std::size_t k = b0; k < b1; ++k)
+            rq = std::max(rq, rs_[k]);
+        for (int d = 0; d < Dim; ++d) {
+            const Real* x = xs_[d].data();
+            xmin[d] = xmax[d] = x[b0];
+            for (std::size_t k = b0; k < b1; ++k) {
+                xmin[d] = std::min(xmin[d], x[k]);
+                xmax[d] = std::max(xmax[d], x[k]);
+            }
+        }
+    }
+    // The query cell's own coordinates (row-major, axis 0 fastest).
+    std::array<std::int64_t, Dim> home{};
+    {
+        std::size_t rest = cell - levels_[own].cellBase;
+        for (int d = 0; d < Dim; ++d) {
+            const auto n = static_cast<std::size_t>(levels_[own].grid.count[d]);
+            home[d] = static_cast<std::int64_t>(rest % n);
+            rest /= n;
         }
     }
     cache.ranges.clear();
     cache.total = 0;
-    for (const Level& level : levels_) {
+    for (std::size_t b = 0; b < levels_.size(); ++b) {
+        const Level& level = levels_[b];
         const CellGrid<Dim, Real>& g = level.grid;
-        const Real rad = std::max(rq, level.rmax);
         for (int d = 0; d < Dim; ++d) {
-            const std::int64_t k = reachOf(g, rad, d);
-            axisCoordinates(g.coordinate(xmin[d], d) - k, g.coordinate(xmax[d], d) + k, g.count[d], g.periodic[d],
-                            cache.axis[static_cast<std::size_t>(d)]);
+            const auto sd = static_cast<std::size_t>(d);
+            const std::int64_t k = b >= own ? level.reach[sd] : reachOf(g, rq, d);
+            const std::int64_t lo = b == own ? home[d] : g.coordinate(xmin[d], d);
+            const std::int64_t hi = b == own ? home[d] : g.coordinate(xmax[d], d);
+            axisCoordinates(lo - k, hi + k, g.count[d], g.periodic[d], cache.axis[sd]);
         }
         const auto& a0 = cache.axis[0];
         const int n0 = static_cast<int>(a0.size());
@@ -231,10 +260,10 @@ void MultilevelCellSearch<Dim, Real>::rangesOf(std::size_t cell, std::size_t s, 
                 const std::size_t first = level.cellBase + g.linear(c);
                 const std::size_t last =
                     first + static_cast<std::size_t>(a0[static_cast<std::size_t>(e)] - a0[static_cast<std::size_t>(r)]);
-                const std::size_t b = cellStart_[first], end = cellStart_[last + 1];
-                if (end > b) {
-                    cache.ranges.push_back({b, end});
-                    cache.total += end - b;
+                const std::size_t begin = cellStart_[first], end = cellStart_[last + 1];
+                if (end > begin) {
+                    cache.ranges.push_back({begin, end});
+                    cache.total += end - begin;
                 }
                 r = e + 1;
             }

@@ -51,8 +51,9 @@ public:
 private:
     struct Level {
         CellGrid<Dim, Real> grid;
-        std::size_t cellBase = 0; // first cell of the level in cellStart_
-        Real rmax = 0;            // largest support radius among the level's particles
+        std::size_t cellBase = 0;              // first cell of the level in cellStart_
+        Real rmax = 0;                         // largest support radius among the level's particles
+        std::array<std::int64_t, Dim> reach{}; // cells within rmax on each axis
     };
     /// The candidate ranges of the last query a thread saw: a cell of the lowest level (consecutive sorted particles
     /// share it), or one particle above it.
