@@ -96,8 +96,8 @@ TEST(ShockTube, LectureTubeWithContinuityDensityMatchesTheExactSolution) {
     run(sim, 0.2, 0.001);
     EXPECT_EQ(sim.stepCount(), 200);
     const Errors e = meanErrors(sim, kLiu, -0.4, 0.4);
-    std::printf("lecture tube (continuity density, 200 x 0.001): mean |error| rho %.4f, u %.4f, p %.4f, e %.4f\n", e.rho,
-                e.u, e.p, e.e);
+    std::printf("lecture tube (continuity density, 200 x 0.001): mean |error| rho %.4f, u %.4f, p %.4f, e %.4f\n",
+                e.rho, e.u, e.p, e.e);
     EXPECT_LE(e.rho, 0.021);
     EXPECT_LE(e.u, 0.020);
     EXPECT_LE(e.p, 0.026);
