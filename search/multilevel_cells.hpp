@@ -3,14 +3,15 @@
 /// @brief Multi-level sorted-cell search for strongly varying smoothing lengths. Each particle goes to the level L
 /// whose cell size s_L = s_0 2^L is the smallest at or above its support radius R_i; every level is a sorted-cell
 /// grid of its own particles (row-major, axis-0 cells split in two, as in SortedCellSearch), and all levels share
-/// one sorted copy of the coordinates, level after level. A query of level a scans, on each level b, the cells
-/// within max(Rmax_a, Rmax_b) of its cell (Rmax the largest radius of a level): that covers every j with
-/// r < R_i or r < R_j, i.e. the pair rule r < max(R_i, R_j), with candidates spanning a few of the query's own
-/// support instead of the largest one in the box. The distance test is the sorted-cell scan (candidate_scan.hpp),
-/// so the pair set is bit-identical to every other variant's. s_0 is chosen from a sample of the radii to minimise
-/// the summed (s_L / R_i)^Dim, the candidate volume per particle; at uniform h there is one level and the search is
-/// the sorted-cell search. Compare the hierarchical grids of Ihmsen et al. 2011 and the multi-level cell lists of
-/// GADGET/SWIFT-style codes (cells per smoothing-length class).
+/// one sorted copy of the coordinates, level after level. A query scans, on each level b, the cells within
+/// max(R_q, Rmax_b) of its cell (R_q its own radius, the largest of its cell on the lowest level; Rmax_b the largest
+/// radius of level b): since every R_j on level b is at most Rmax_b, that covers every j with r < R_i or r < R_j,
+/// i.e. the pair rule r < max(R_i, R_j), with candidates spanning a few of the query's own support instead of the
+/// largest one in the box. The distance test is the sorted-cell scan (candidate_scan.hpp), so the pair set is
+/// bit-identical to every other variant's. s_0 is the sampled radius minimising the summed (s_L / R_i)^Dim, the
+/// candidate volume per particle in units of its own support; at uniform h there is one level and the list is the
+/// sorted-cell list. The idea of cells sized per smoothing-length class is that of the cell hierarchy of SWIFT
+/// (Schaller et al. 2016), here flattened into independent grids.
 #include <array>
 #include <cstddef>
 #include <cstdint>
