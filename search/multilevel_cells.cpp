@@ -22,8 +22,7 @@ int levelExponent(Real r, Real s0) {
 /// s_0 minimising sum_i (s_L(i) / R_i)^Dim, the candidate volume per particle in units of its own support, over a
 /// strided sample of the radii (deterministic, independent of the thread count). Between two sample radii the sum
 /// grows with s_0, and at each it drops (that particle moves down a level), so the minimum sits at a sample radius:
-/// every one is tried. (A cluster of nearly equal radii, as in the undisturbed gas around a blast, then shares the
-/// level of its largest member instead of being split between two.)
+/// 33 quantiles of the sample are tried (the caller then lifts s_0 to the top of its cluster).
 template <int Dim, class Real>
 Real chooseBase(const Real* radius, std::size_t n) {
     const std::size_t m = std::min<std::size_t>(n, 256);
@@ -31,13 +30,15 @@ Real chooseBase(const Real* radius, std::size_t n) {
     for (std::size_t k = 0; k < m; ++k)
         sample[k] = radius[k * n / m];
     std::sort(sample.begin(), sample.end());
-    sample.erase(std::unique(sample.begin(), sample.end()), sample.end());
     Real best = sample.back();
     double bestCost = std::numeric_limits<double>::infinity();
-    for (const Real s0 : sample) {
+    constexpr std::size_t kQuantiles = 32;
+    for (std::size_t q = 0; q <= kQuantiles; ++q) {
+        const Real s0 = sample[(m - 1) * q / kQuantiles];
+        if (q > 0 && s0 == sample[(m - 1) * (q - 1) / kQuantiles]) continue;
         double cost = 0;
         for (std::size_t k = 0; k < m; ++k) {
-            const Real r = radius[k * n / m];
+            const Real r = sample[k];
             const double ratio = double(std::ldexp(s0, levelExponent(r, s0))) / double(r);
             double v = 1;
             for (int d = 0; d < Dim; ++d)
