@@ -14,8 +14,8 @@
 #include <filesystem>
 #include <random>
 
-#include "../support/acoustic_wave.hpp"
-#include "../support/shock_tube.hpp"
+#include "../../support/acoustic_wave.hpp"
+#include "../../support/shock_tube.hpp"
 #include "io/snapshot_writer.hpp"
 
 using namespace sph;

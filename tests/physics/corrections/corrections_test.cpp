@@ -13,7 +13,7 @@
 
 #include <cmath>
 
-#include "../support/lattice.hpp"
+#include "../../support/lattice.hpp"
 
 using namespace sph;
 

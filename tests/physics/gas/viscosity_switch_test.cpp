@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "../support/lattice.hpp"
+#include "../../support/lattice.hpp"
 #include "core/error.hpp"
 #include "engine/simulation.hpp"
 #include "scenes/scene.hpp"

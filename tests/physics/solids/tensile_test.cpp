@@ -11,7 +11,7 @@
 #include <cmath>
 #include <limits>
 
-#include "../support/lattice.hpp"
+#include "../../support/lattice.hpp"
 
 using namespace sph;
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "../support/lattice.hpp"
+#include "../../support/lattice.hpp"
 #include "scenes/scene.hpp"
 
 using namespace sph;

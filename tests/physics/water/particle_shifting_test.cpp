@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "../support/lattice.hpp"
+#include "../../support/lattice.hpp"
 #include "scenes/scene.hpp"
 #include "tests/support/scene_files.hpp"
 

@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "../support/lattice.hpp"
+#include "../../support/lattice.hpp"
 #include "integrators/integrator.hpp"
 
 using namespace sph;
