@@ -44,6 +44,25 @@ void parallelForDynamic(std::int64_t begin, std::int64_t end, Body&& body, bool 
         body(i);
 }
 
+/// As parallelForDynamic with per-thread scratch space: body(i, scratch), the scratch made by make() once on each
+/// thread that runs part of the loop (so a row's buffers are allocated once per thread, not once per row).
+template <class Make, class Body>
+void parallelForDynamicWith(std::int64_t begin, std::int64_t end, Make&& make, Body&& body, bool parallel = true) {
+    if (!parallel || oneThreadHere()) {
+        auto scratch = make();
+        for (std::int64_t i = begin; i < end; ++i)
+            body(i, scratch);
+        return;
+    }
+#pragma omp parallel
+    {
+        auto scratch = make();
+#pragma omp for schedule(dynamic, 256)
+        for (std::int64_t i = begin; i < end; ++i)
+            body(i, scratch);
+    }
+}
+
 /// body() once per thread of a team (`#pragma omp parallel`), or once on the calling thread when the team would have
 /// one: orphaned `omp for`, `single` and `barrier` constructs inside body then run as on a team of one.
 template <class Body>

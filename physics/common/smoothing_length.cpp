@@ -32,9 +32,7 @@ void SmoothingLengthUpdate::run(const PassContext<Dim, Real>& ctx) const {
     if (mode == SmoothingLengthMode::Rate) {
         const Real* __restrict drho = p.data(field::density_rate);
         Real* __restrict dh = p.data(field::smoothing_length_rate);
-#pragma omp parallel for schedule(static)
-        for (std::int64_t i = 0; i < n; ++i)
-            dh[i] = -invDim * h[i] / rho[i] * drho[i];
+        parallelFor(0, n, [&](std::int64_t i) { dh[i] = -invDim * h[i] / rho[i] * drho[i]; });
         return;
     }
     Real* __restrict href = p.data(kSmoothingLengthReference);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "physics/describe.hpp"
 #include "physics/gas/gradh_density.hpp"
 
@@ -109,52 +110,54 @@ void GasForce::run(const PassContext<Dim, Real>& ctx) const {
     visitKernel<Dim>(ctx.kernel, [&](auto kernel) {
         using K = decltype(kernel);
         const Real kappa = Real(K::kappa);
-#pragma omp parallel for schedule(dynamic, 256) if (n >= kGasParallelFrom)
-        for (std::int64_t ii = 0; ii < n; ++ii) {
-            const auto i = static_cast<std::size_t>(ii);
-            const Real hi = h[i], qi = q[i], ai = alphaI ? alphaI[i] : a0;
-            Real a[Dim] = {}, dui = 0, dissU = 0;
-            for (const std::uint32_t jj : list.neighbours(i)) {
-                const std::size_t j = jj;
-                Real dx[Dim], r2 = 0;
-                for (int d = 0; d < Dim; ++d) {
-                    dx[d] = box.minimumImage(x[d][i] - x[d][j], d);
-                    r2 += dx[d] * dx[d];
-                }
-                const Real hj = h[j], hmax = hi > hj ? hi : hj;
-                if (!(r2 < kappa * kappa * hmax * hmax) || !(r2 > 0)) continue; // outside both supports
-                const Real r = std::sqrt(r2);
-                Real wi, dwi, wj, dwj;
-                kernelAt<K>(r, hi, hInv[i], wi, dwi);
-                kernelAt<K>(r, hj, hInv[j], wj, dwj);
-                Real w = 0; // v_ij . rhat_ij
-                for (int d = 0; d < Dim; ++d) {
-                    dx[d] = Dim == 1 ? std::copysign(Real(1), dx[d]) : dx[d] / r; // 1-D: r = |dx| exactly
-                    w += (v[d][i] - v[d][j]) * dx[d];
-                }
-                const Real fbar = Real(0.5) * (dwi + dwj); // gradbar W = fbar rhat
-                // pressure: grad W(h_i), grad W(h_j); pressure-energy: (gamma-1)^2 u_i u_j (dW_i/P_i + dW_j/P_j)
-                Real f = pe ? gu[j] * qi * dwi + gu[i] * q[j] * dwj : qi * dwi + q[j] * dwj;
-                dui += (pe ? gu[j] : Real(1)) * qi * m[j] * w * dwi;
-                const Real rhobar = Real(0.5) * (rho[i] + rho[j]);
-                if (w < 0) {
-                    const Real aij = Real(0.5) * (ai + (alphaI ? alphaI[j] : a0));
-                    const Real vsig = c[i] + c[j] - b * w;
-                    const Real Pi = -Real(0.5) * aij * vsig * w / rhobar;
-                    f += Pi * fbar;
-                    dissU += Real(0.5) * m[j] * Pi * w * fbar;
-                }
-                if (conduct) {
-                    const Real vu = bySpeed ? std::abs(w) : std::sqrt(std::abs(pr[i] - pr[j]) / rhobar);
-                    dissU += m[j] * au * vu * (u[i] - u[j]) / rhobar * fbar;
+        parallelForDynamic(
+            0, n,
+            [&](std::int64_t ii) {
+                const auto i = static_cast<std::size_t>(ii);
+                const Real hi = h[i], qi = q[i], ai = alphaI ? alphaI[i] : a0;
+                Real a[Dim] = {}, dui = 0, dissU = 0;
+                for (const std::uint32_t jj : list.neighbours(i)) {
+                    const std::size_t j = jj;
+                    Real dx[Dim], r2 = 0;
+                    for (int d = 0; d < Dim; ++d) {
+                        dx[d] = box.minimumImage(x[d][i] - x[d][j], d);
+                        r2 += dx[d] * dx[d];
+                    }
+                    const Real hj = h[j], hmax = hi > hj ? hi : hj;
+                    if (!(r2 < kappa * kappa * hmax * hmax) || !(r2 > 0)) continue; // outside both supports
+                    const Real r = std::sqrt(r2);
+                    Real wi, dwi, wj, dwj;
+                    kernelAt<K>(r, hi, hInv[i], wi, dwi);
+                    kernelAt<K>(r, hj, hInv[j], wj, dwj);
+                    Real w = 0; // v_ij . rhat_ij
+                    for (int d = 0; d < Dim; ++d) {
+                        dx[d] = Dim == 1 ? std::copysign(Real(1), dx[d]) : dx[d] / r; // 1-D: r = |dx| exactly
+                        w += (v[d][i] - v[d][j]) * dx[d];
+                    }
+                    const Real fbar = Real(0.5) * (dwi + dwj); // gradbar W = fbar rhat
+                    // pressure: grad W(h_i), grad W(h_j); pressure-energy: (gamma-1)^2 u_i u_j (dW_i/P_i + dW_j/P_j)
+                    Real f = pe ? gu[j] * qi * dwi + gu[i] * q[j] * dwj : qi * dwi + q[j] * dwj;
+                    dui += (pe ? gu[j] : Real(1)) * qi * m[j] * w * dwi;
+                    const Real rhobar = Real(0.5) * (rho[i] + rho[j]);
+                    if (w < 0) {
+                        const Real aij = Real(0.5) * (ai + (alphaI ? alphaI[j] : a0));
+                        const Real vsig = c[i] + c[j] - b * w;
+                        const Real Pi = -Real(0.5) * aij * vsig * w / rhobar;
+                        f += Pi * fbar;
+                        dissU += Real(0.5) * m[j] * Pi * w * fbar;
+                    }
+                    if (conduct) {
+                        const Real vu = bySpeed ? std::abs(w) : std::sqrt(std::abs(pr[i] - pr[j]) / rhobar);
+                        dissU += m[j] * au * vu * (u[i] - u[j]) / rhobar * fbar;
+                    }
+                    for (int d = 0; d < Dim; ++d)
+                        a[d] -= m[j] * f * dx[d];
                 }
                 for (int d = 0; d < Dim; ++d)
-                    a[d] -= m[j] * f * dx[d];
-            }
-            for (int d = 0; d < Dim; ++d)
-                acc[d][i] = a[d];
-            du[i] = dui + dissU;
-        }
+                    acc[d][i] = a[d];
+                du[i] = dui + dissU;
+            },
+            n >= kGasParallelFrom);
     });
 }
 

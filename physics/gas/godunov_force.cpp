@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "physics/describe.hpp"
 #include "physics/gas/gradh_density.hpp"
 
@@ -110,102 +111,107 @@ void GodunovForce::run(const PassContext<Dim, Real>& ctx) const {
         using K = decltype(kernel);
         const Real kappa = Real(K::kappa);
         if (second) {
-#pragma omp parallel for schedule(dynamic, 256) if (n >= kGasParallelFrom)
-            for (std::int64_t ii = 0; ii < n; ++ii) {
+            parallelForDynamic(
+                0, n,
+                [&](std::int64_t ii) {
+                    const auto i = static_cast<std::size_t>(ii);
+                    Real sr[Dim] = {}, sp[Dim] = {}, sv[Dim * Dim] = {};
+                    for (const std::uint32_t jj : list.neighbours(i)) {
+                        const std::size_t j = jj;
+                        Real dx[Dim], r2 = 0;
+                        for (int d = 0; d < Dim; ++d) {
+                            dx[d] = box.minimumImage(x[d][i] - x[d][j], d);
+                            r2 += dx[d] * dx[d];
+                        }
+                        if (!(r2 < kappa * kappa * h[i] * h[i]) || !(r2 > 0)) continue;
+                        const Real r = std::sqrt(r2);
+                        Real w, dw;
+                        K::evaluate(r, h[i], w, dw);
+                        for (int b = 0; b < Dim; ++b) {
+                            const Real g = m[j] * dw * dx[b] / r; // m_j grad_i W_ij(h_i), component b
+                            sr[b] += (rho[i] - rho[j]) * g;
+                            sp[b] += (pr[i] - pr[j]) * g;
+                            for (int a = 0; a < Dim; ++a)
+                                sv[a * Dim + b] += (v[a][i] - v[a][j]) * g;
+                        }
+                    }
+                    const Real scale = -1 / (omega[i] * rho[i]);
+                    for (int b = 0; b < Dim; ++b) {
+                        gRho[i * Dim + b] = scale * sr[b];
+                        gP[i * Dim + b] = scale * sp[b];
+                        for (int a = 0; a < Dim; ++a)
+                            gV[(i * Dim + a) * Dim + b] = scale * sv[a * Dim + b];
+                    }
+                },
+                n >= kGasParallelFrom);
+        }
+        const double g = gamma;
+        parallelForDynamic(
+            0, n,
+            [&](std::int64_t ii) {
                 const auto i = static_cast<std::size_t>(ii);
-                Real sr[Dim] = {}, sp[Dim] = {}, sv[Dim * Dim] = {};
+                const Real hi = h[i];
+                Real a[Dim] = {}, dui = 0;
                 for (const std::uint32_t jj : list.neighbours(i)) {
                     const std::size_t j = jj;
-                    Real dx[Dim], r2 = 0;
+                    Real dx[Dim], r2 = 0; // dx = x_i - x_j
                     for (int d = 0; d < Dim; ++d) {
                         dx[d] = box.minimumImage(x[d][i] - x[d][j], d);
                         r2 += dx[d] * dx[d];
                     }
-                    if (!(r2 < kappa * kappa * h[i] * h[i]) || !(r2 > 0)) continue;
+                    const Real hj = h[j], hmax = hi > hj ? hi : hj;
+                    if (!(r2 < kappa * kappa * hmax * hmax) || !(r2 > 0)) continue;
                     const Real r = std::sqrt(r2);
-                    Real w, dw;
-                    K::evaluate(r, h[i], w, dw);
-                    for (int b = 0; b < Dim; ++b) {
-                        const Real g = m[j] * dw * dx[b] / r; // m_j grad_i W_ij(h_i), component b
-                        sr[b] += (rho[i] - rho[j]) * g;
-                        sp[b] += (pr[i] - pr[j]) * g;
-                        for (int a = 0; a < Dim; ++a)
-                            sv[a * Dim + b] += (v[a][i] - v[a][j]) * g;
+                    Real wi, dwi, wj, dwj;
+                    K::evaluate(r, hi, wi, dwi);
+                    K::evaluate(r, hj, wj, dwj);
+                    Real nij[Dim], ul = 0, ur = 0; // n_ij = (x_j - x_i)/r: i on the left, j on the right
+                    for (int d = 0; d < Dim; ++d) {
+                        nij[d] = -dx[d] / r;
+                        ul += v[d][i] * nij[d];
+                        ur += v[d][j] * nij[d];
                     }
-                }
-                const Real scale = -1 / (omega[i] * rho[i]);
-                for (int b = 0; b < Dim; ++b) {
-                    gRho[i * Dim + b] = scale * sr[b];
-                    gP[i * Dim + b] = scale * sp[b];
-                    for (int a = 0; a < Dim; ++a)
-                        gV[(i * Dim + a) * Dim + b] = scale * sv[a * Dim + b];
-                }
-            }
-        }
-        const double g = gamma;
-#pragma omp parallel for schedule(dynamic, 256) if (n >= kGasParallelFrom)
-        for (std::int64_t ii = 0; ii < n; ++ii) {
-            const auto i = static_cast<std::size_t>(ii);
-            const Real hi = h[i];
-            Real a[Dim] = {}, dui = 0;
-            for (const std::uint32_t jj : list.neighbours(i)) {
-                const std::size_t j = jj;
-                Real dx[Dim], r2 = 0; // dx = x_i - x_j
-                for (int d = 0; d < Dim; ++d) {
-                    dx[d] = box.minimumImage(x[d][i] - x[d][j], d);
-                    r2 += dx[d] * dx[d];
-                }
-                const Real hj = h[j], hmax = hi > hj ? hi : hj;
-                if (!(r2 < kappa * kappa * hmax * hmax) || !(r2 > 0)) continue;
-                const Real r = std::sqrt(r2);
-                Real wi, dwi, wj, dwj;
-                K::evaluate(r, hi, wi, dwi);
-                K::evaluate(r, hj, wj, dwj);
-                Real nij[Dim], ul = 0, ur = 0; // n_ij = (x_j - x_i)/r: i on the left, j on the right
-                for (int d = 0; d < Dim; ++d) {
-                    nij[d] = -dx[d] / r;
-                    ul += v[d][i] * nij[d];
-                    ur += v[d][j] * nij[d];
-                }
-                Real rl = rho[i], rr = rho[j], pl = pr[i], prr = pr[j];
-                if (second) {
-                    // Half the step to the mid-point along -dx: s_i = grad q_i . (x_j - x_i)/2, the same from j back.
-                    Real sRi = 0, sRj = 0, sPi = 0, sPj = 0, sUi = 0, sUj = 0;
-                    for (int b = 0; b < Dim; ++b) {
-                        const Real half = Real(-0.5) * dx[b];
-                        sRi += gRho[i * Dim + b] * half;
-                        sRj += gRho[j * Dim + b] * half;
-                        sPi += gP[i * Dim + b] * half;
-                        sPj += gP[j * Dim + b] * half;
-                        for (int c = 0; c < Dim; ++c) {
-                            sUi += nij[c] * gV[(i * Dim + c) * Dim + b] * half;
-                            sUj += nij[c] * gV[(j * Dim + c) * Dim + b] * half;
+                    Real rl = rho[i], rr = rho[j], pl = pr[i], prr = pr[j];
+                    if (second) {
+                        // Half the step to the mid-point along -dx: s_i = grad q_i . (x_j - x_i)/2, the same from j
+                        // back.
+                        Real sRi = 0, sRj = 0, sPi = 0, sPj = 0, sUi = 0, sUj = 0;
+                        for (int b = 0; b < Dim; ++b) {
+                            const Real half = Real(-0.5) * dx[b];
+                            sRi += gRho[i * Dim + b] * half;
+                            sRj += gRho[j * Dim + b] * half;
+                            sPi += gP[i * Dim + b] * half;
+                            sPj += gP[j * Dim + b] * half;
+                            for (int c = 0; c < Dim; ++c) {
+                                sUi += nij[c] * gV[(i * Dim + c) * Dim + b] * half;
+                                sUj += nij[c] * gV[(j * Dim + c) * Dim + b] * half;
+                            }
                         }
+                        const Real dR = Real(0.5) * (rr - rl), dP = Real(0.5) * (prr - pl), dU = Real(0.5) * (ur - ul);
+                        rl += minmod(sRi, dR);
+                        rr -= minmod(sRj, dR);
+                        pl += minmod(sPi, dP);
+                        prr -= minmod(sPj, dP);
+                        const Real uli = ul + minmod(sUi, dU), urj = ur - minmod(sUj, dU);
+                        ul = uli;
+                        ur = urj;
                     }
-                    const Real dR = Real(0.5) * (rr - rl), dP = Real(0.5) * (prr - pl), dU = Real(0.5) * (ur - ul);
-                    rl += minmod(sRi, dR);
-                    rr -= minmod(sRj, dR);
-                    pl += minmod(sPi, dP);
-                    prr -= minmod(sPj, dP);
-                    const Real uli = ul + minmod(sUi, dU), urj = ur - minmod(sUj, dU);
-                    ul = uli;
-                    ur = urj;
+                    double pStar, uStar;
+                    starState(double(rl), double(ul), double(pl), double(rr), double(ur), double(prr), g, pStar, uStar);
+                    // Bracket . rhat_ij with rhat = dx / r = -n_ij; (v_i - v*) . rhat = u* - v_i . n_ij.
+                    const Real f = Real(pStar) * (q[i] * dwi + q[j] * dwj);
+                    for (int d = 0; d < Dim; ++d)
+                        a[d] -= m[j] * f * dx[d] / r;
+                    Real vin = 0;
+                    for (int d = 0; d < Dim; ++d)
+                        vin += v[d][i] * nij[d];
+                    dui += m[j] * f * (Real(uStar) - vin);
                 }
-                double pStar, uStar;
-                starState(double(rl), double(ul), double(pl), double(rr), double(ur), double(prr), g, pStar, uStar);
-                // Bracket . rhat_ij with rhat = dx / r = -n_ij; (v_i - v*) . rhat = u* - v_i . n_ij.
-                const Real f = Real(pStar) * (q[i] * dwi + q[j] * dwj);
                 for (int d = 0; d < Dim; ++d)
-                    a[d] -= m[j] * f * dx[d] / r;
-                Real vin = 0;
-                for (int d = 0; d < Dim; ++d)
-                    vin += v[d][i] * nij[d];
-                dui += m[j] * f * (Real(uStar) - vin);
-            }
-            for (int d = 0; d < Dim; ++d)
-                acc[d][i] = a[d];
-            du[i] = dui;
-        }
+                    acc[d][i] = a[d];
+                du[i] = dui;
+            },
+            n >= kGasParallelFrom);
     });
 }
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "physics/describe.hpp"
 
 namespace sph {
@@ -76,11 +77,13 @@ void GradhDensity::run(const PassContext<Dim, Real>& ctx) const {
     std::int64_t failed = -1;
     visitKernel<Dim>(ctx.kernel, [&](auto kernel) {
         using K = decltype(kernel);
-#pragma omp parallel if (n >= kGasParallelFrom)
-        {
+        struct Row {
             std::vector<Real> r, mj, dwj; // per row: r_ij, m_j, dW/dr(r_ij, h_i) of the last evaluation
-#pragma omp for schedule(dynamic, 256)
-            for (std::int64_t ii = 0; ii < n; ++ii) {
+        };
+        parallelForDynamicWith(
+            0, n, [] { return Row{}; },
+            [&](std::int64_t ii, Row& buf) {
+                auto& [r, mj, dwj] = buf;
                 const auto i = static_cast<std::size_t>(ii);
                 const auto row = list.neighbours(i);
                 r.resize(row.size());
@@ -119,7 +122,7 @@ void GradhDensity::run(const PassContext<Dim, Real>& ctx) const {
                 if (!converged) {
 #pragma omp critical(gradh_failed)
                     if (failed < 0 || ii < failed) failed = ii;
-                    continue;
+                    return;
                 }
                 h[i] = hi;
                 rho[i] = rhoi;
@@ -148,8 +151,8 @@ void GradhDensity::run(const PassContext<Dim, Real>& ctx) const {
                 const Real scale = -1 / (omega[i] * rhoi);
                 divv[i] = scale * dv;
                 curl[i] = std::abs(scale) * std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-            }
-        }
+            },
+            n >= kGasParallelFrom);
     });
     if (failed >= 0) {
         const auto i = static_cast<std::size_t>(failed);

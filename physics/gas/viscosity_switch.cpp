@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "physics/describe.hpp"
 #include "physics/gas/gradh_density.hpp"
 
@@ -94,69 +95,71 @@ void cullenDehnen(const ViscositySwitch& s, const PassContext<Dim, Real>& ctx) {
     const Real kappa = Real(K::kappa);
     const std::int64_t n = static_cast<std::int64_t>(p.size());
     auto sign = [](Real q) { return q > 0 ? Real(1) : q < 0 ? Real(-1) : Real(0); };
-#pragma omp parallel for schedule(dynamic, 256) if (n >= kGasParallelFrom)
-    for (std::int64_t ii = 0; ii < n; ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
-        if (alpha[i] == 0) alpha[i] = aMax; // not yet set: start as at a shock
-        const Real hi = h[i], support = kappa * hi;
-        Real V[Dim][Dim] = {}, G[Dim][Dim] = {};
-        Real w0, dw0;
-        K::evaluate(Real(0), hi, w0, dw0);
-        Real R = sign(divv[i]) * m[i] * w0, vsig = c[i];
-        for (const std::uint32_t jj : list.neighbours(i)) {
-            const std::size_t j = jj;
-            Real dx[Dim], r2 = 0;
-            for (int d = 0; d < Dim; ++d) {
-                dx[d] = box.minimumImage(x[d][i] - x[d][j], d);
-                r2 += dx[d] * dx[d];
+    parallelForDynamic(
+        0, n,
+        [&](std::int64_t ii) {
+            const auto i = static_cast<std::size_t>(ii);
+            if (alpha[i] == 0) alpha[i] = aMax; // not yet set: start as at a shock
+            const Real hi = h[i], support = kappa * hi;
+            Real V[Dim][Dim] = {}, G[Dim][Dim] = {};
+            Real w0, dw0;
+            K::evaluate(Real(0), hi, w0, dw0);
+            Real R = sign(divv[i]) * m[i] * w0, vsig = c[i];
+            for (const std::uint32_t jj : list.neighbours(i)) {
+                const std::size_t j = jj;
+                Real dx[Dim], r2 = 0;
+                for (int d = 0; d < Dim; ++d) {
+                    dx[d] = box.minimumImage(x[d][i] - x[d][j], d);
+                    r2 += dx[d] * dx[d];
+                }
+                if (!(r2 < support * support) || !(r2 > 0)) continue;
+                const Real r = std::sqrt(r2);
+                Real w, dw;
+                K::evaluate(r, hi, w, dw);
+                R += sign(divv[j]) * m[j] * w;
+                Real wij = 0; // v_ij . rhat_ij
+                for (int d = 0; d < Dim; ++d) {
+                    dx[d] /= r;
+                    wij += (v[d][i] - v[d][j]) * dx[d];
+                }
+                vsig = std::max(vsig, Real(0.5) * (c[i] + c[j]) - std::min(Real(0), wij));
+                for (int e = 0; e < Dim; ++e)
+                    for (int b = 0; b < Dim; ++b) {
+                        V[e][b] += m[j] * (v[e][i] - v[e][j]) * dx[b] * dw;
+                        G[e][b] += m[j] * (a[e][i] - a[e][j]) * dx[b] * dw;
+                    }
             }
-            if (!(r2 < support * support) || !(r2 > 0)) continue;
-            const Real r = std::sqrt(r2);
-            Real w, dw;
-            K::evaluate(r, hi, w, dw);
-            R += sign(divv[j]) * m[j] * w;
-            Real wij = 0; // v_ij . rhat_ij
-            for (int d = 0; d < Dim; ++d) {
-                dx[d] /= r;
-                wij += (v[d][i] - v[d][j]) * dx[d];
-            }
-            vsig = std::max(vsig, Real(0.5) * (c[i] + c[j]) - std::min(Real(0), wij));
+            const Real scale = -1 / (omega[i] * rho[i]);
+            Real div = 0, diva = 0, trVV = 0;
             for (int e = 0; e < Dim; ++e)
                 for (int b = 0; b < Dim; ++b) {
-                    V[e][b] += m[j] * (v[e][i] - v[e][j]) * dx[b] * dw;
-                    G[e][b] += m[j] * (a[e][i] - a[e][j]) * dx[b] * dw;
+                    V[e][b] *= scale;
+                    G[e][b] *= scale;
                 }
-        }
-        const Real scale = -1 / (omega[i] * rho[i]);
-        Real div = 0, diva = 0, trVV = 0;
-        for (int e = 0; e < Dim; ++e)
-            for (int b = 0; b < Dim; ++b) {
-                V[e][b] *= scale;
-                G[e][b] *= scale;
+            for (int e = 0; e < Dim; ++e) {
+                div += V[e][e];
+                diva += G[e][e];
+                for (int b = 0; b < Dim; ++b)
+                    trVV += V[e][b] * V[b][e];
             }
-        for (int e = 0; e < Dim; ++e) {
-            div += V[e][e];
-            diva += G[e][e];
-            for (int b = 0; b < Dim; ++b)
-                trVV += V[e][b] * V[b][e];
-        }
-        Real shear2 = 0; // tr(S S^T), S = (V + V^T)/2 - div/Dim I
-        for (int e = 0; e < Dim; ++e)
-            for (int b = 0; b < Dim; ++b) {
-                const Real sab = Real(0.5) * (V[e][b] + V[b][e]) - (e == b ? div / Dim : Real(0));
-                shear2 += sab * sab;
-            }
-        R /= rho[i];
-        const Real oneMinusR = 1 - R, q4 = oneMinusR * oneMinusR * oneMinusR * oneMinusR;
-        const Real num = (2 * q4 * div) * (2 * q4 * div);
-        const Real xi = shear2 > 0 ? num / (num + shear2) : Real(1);
-        const Real A = xi * std::max(-(diva - trVV), Real(0));
-        const Real H2A = support * support * A;
-        const Real den = vsig * vsig + H2A; // 0 only for a particle at rest with c = 0
-        const Real loc = std::max(aMin, den > 0 ? aMax * H2A / den : Real(0));
-        local[i] = loc;
-        rate[i] = alpha[i] < loc ? (loc - alpha[i]) * vsig / hi : -(alpha[i] - loc) * 2 * ell * vsig / support;
-    }
+            Real shear2 = 0; // tr(S S^T), S = (V + V^T)/2 - div/Dim I
+            for (int e = 0; e < Dim; ++e)
+                for (int b = 0; b < Dim; ++b) {
+                    const Real sab = Real(0.5) * (V[e][b] + V[b][e]) - (e == b ? div / Dim : Real(0));
+                    shear2 += sab * sab;
+                }
+            R /= rho[i];
+            const Real oneMinusR = 1 - R, q4 = oneMinusR * oneMinusR * oneMinusR * oneMinusR;
+            const Real num = (2 * q4 * div) * (2 * q4 * div);
+            const Real xi = shear2 > 0 ? num / (num + shear2) : Real(1);
+            const Real A = xi * std::max(-(diva - trVV), Real(0));
+            const Real H2A = support * support * A;
+            const Real den = vsig * vsig + H2A; // 0 only for a particle at rest with c = 0
+            const Real loc = std::max(aMin, den > 0 ? aMax * H2A / den : Real(0));
+            local[i] = loc;
+            rate[i] = alpha[i] < loc ? (loc - alpha[i]) * vsig / hi : -(alpha[i] - loc) * 2 * ell * vsig / support;
+        },
+        n >= kGasParallelFrom);
 }
 
 } // namespace

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 
 #include "core/aligned_allocator.hpp"
+#include "core/parallel.hpp"
 #include "physics/corrections/gradient_correction.hpp"
 #include "physics/describe.hpp"
 
@@ -58,8 +59,7 @@ struct StressFactors {
             for (int k = 0; k < T; ++k)
                 S[k] = p.data(field::deviatoric_stress, k);
         const double eps = as ? as->epsilon : 0;
-#pragma omp parallel for schedule(static)
-        for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(n); ++ii) {
+        parallelFor(0, static_cast<std::int64_t>(n), [&](std::int64_t ii) {
             const auto i = static_cast<std::size_t>(ii);
             Eigen::Matrix<double, Dim, Dim> sigma;
             for (int a = 0; a < Dim; ++a)
@@ -69,7 +69,7 @@ struct StressFactors {
             for (int a = 0; a < Dim; ++a)
                 for (int b = 0; b < Dim; ++b)
                     s[a * Dim + b][i] = Real(sigma(a, b) * inv2);
-            if (!as) continue;
+            if (!as) return;
             // Principal stresses; only the tensile ones (> 0) get a repulsive counter-stress.
             const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, Dim, Dim>> es(sigma);
             Eigen::Matrix<double, Dim, 1> rp;
@@ -80,7 +80,7 @@ struct StressFactors {
             for (int a = 0; a < Dim; ++a)
                 for (int b = 0; b < Dim; ++b)
                     r[a * Dim + b][i] = Real(R(a, b));
-        }
+        });
     }
 };
 

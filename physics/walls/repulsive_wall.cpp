@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/parallel.hpp"
 #include "physics/describe.hpp"
 
 namespace sph {
@@ -95,8 +96,7 @@ void RepulsiveWall::run(const PassContext<Dim, Real>& ctx) const {
     const auto a = p.vector(field::acceleration);
     const std::int64_t nf = static_cast<std::int64_t>(ctx.movingCount());
     const double r0 = range, D = strength;
-#pragma omp parallel for schedule(static)
-    for (std::int64_t ii = 0; ii < nf; ++ii) {
+    parallelFor(0, nf, [&](std::int64_t ii) {
         const auto i = static_cast<std::size_t>(ii);
         double xi[3] = {0, 0, 0};
         for (int d = 0; d < Dim; ++d)
@@ -107,7 +107,7 @@ void RepulsiveWall::run(const PassContext<Dim, Real>& ctx) const {
             const auto dd = static_cast<std::size_t>(d);
             outside = outside || c[dd] < 1 || c[dd] + 1 >= g.extent[dd];
         }
-        if (outside) continue; // farther than r0 from every wall point
+        if (outside) return; // farther than r0 from every wall point
         double acc[3] = {0, 0, 0};
         std::array<std::int64_t, 3> q = c;
         const int span[3] = {1, Dim > 1 ? 1 : 0, Dim > 2 ? 1 : 0};
@@ -132,7 +132,7 @@ void RepulsiveWall::run(const PassContext<Dim, Real>& ctx) const {
             }
         for (int d = 0; d < Dim; ++d)
             a[d][i] += Real(acc[d]);
-    }
+    });
 }
 
 template void RepulsiveWall::run<1, double>(const PassContext<1, double>&) const;
