@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -49,7 +51,7 @@ namespace {
 // K::evaluate(r, h, w, dwdr) with 1/h given (the per-pair division hoisted out of the pair loop): the same expressions
 // in the same order, so the same bits.
 template <class K, class Real>
-inline void kernelAt(Real r, Real h, Real hInv, Real& w, Real& dwdr) {
+[[gnu::always_inline]] inline void kernelAt(Real r, Real h, Real hInv, Real& w, Real& dwdr) {
     const Real kappa = static_cast<Real>(K::kappa);
     const Real q = r < kappa * h ? std::min(r * hInv, kappa) : kappa;
     Real f, dfdq;
@@ -77,15 +79,16 @@ void GasForce::run(const PassContext<Dim, Real>& ctx) const {
     const Real* __restrict c = p.data(field::sound_speed);
     const Real* __restrict u = p.data(field::internal_energy);
     const Real* __restrict omega = p.data(kGradhOmega);
-    const Real* __restrict alphaI = alphaFromSwitch ? p.data(kViscosityAlpha) : nullptr;
-    std::vector<Real> raised; // the Cullen & Dehnen switch's instant rise: max(alpha_i, alpha_loc,i)
-    if (alphaI && p.hasField(kViscosityAlphaLocal)) {
-        const Real* local = p.data(kViscosityAlphaLocal);
-        raised.resize(p.size());
+    // alpha_i: the switch's (with the Cullen & Dehnen instant rise max(alpha_i, alpha_loc,i)), else the constant alpha
+    // (an array either way: the pair loop reads alpha_j without a branch).
+    std::vector<Real> alphaAll(p.size(), Real(alpha));
+    if (alphaFromSwitch) {
+        const Real* sw = p.data(kViscosityAlpha);
+        const Real* local = p.hasField(kViscosityAlphaLocal) ? p.data(kViscosityAlphaLocal) : nullptr;
         for (std::size_t i = 0; i < p.size(); ++i)
-            raised[i] = std::max(alphaI[i], local[i]);
-        alphaI = raised.data();
+            alphaAll[i] = local ? std::max(sw[i], local[i]) : sw[i];
     }
+    const Real* __restrict alphaI = alphaAll.data();
     const auto acc = pm.vector(field::acceleration);
     Real* __restrict du = pm.data(field::internal_energy_rate);
     const auto& box = ctx.box;
@@ -105,16 +108,18 @@ void GasForce::run(const PassContext<Dim, Real>& ctx) const {
             q[k] = pr[i] / (omega[i] * rho[i] * rho[i]);
         }
     }
-    const Real a0 = Real(alpha), b = Real(beta), au = Real(conductivity);
-    const bool conduct = conductivity > 0, bySpeed = signal == ConductivitySignal::Velocity;
-    visitKernel<Dim>(ctx.kernel, [&](auto kernel) {
+    const Real b = Real(beta), au = Real(conductivity);
+    const bool bySpeed = signal == ConductivitySignal::Velocity;
+    // The rows for kernel K, the formulation and the conduction term fixed at compile time (PE, Conduct).
+    auto rows = [&](auto kernel, auto pressureEnergy, auto conduction) {
         using K = decltype(kernel);
+        constexpr bool PE = decltype(pressureEnergy)::value, Conduct = decltype(conduction)::value;
         const Real kappa = Real(K::kappa);
         parallelForDynamic(
             0, n,
             [&](std::int64_t ii) {
                 const auto i = static_cast<std::size_t>(ii);
-                const Real hi = h[i], qi = q[i], ai = alphaI ? alphaI[i] : a0;
+                const Real hi = h[i], qi = q[i], ai = alphaI[i];
                 Real a[Dim] = {}, dui = 0, dissU = 0;
                 for (const std::uint32_t jj : list.neighbours(i)) {
                     const std::size_t j = jj;
@@ -136,17 +141,17 @@ void GasForce::run(const PassContext<Dim, Real>& ctx) const {
                     }
                     const Real fbar = Real(0.5) * (dwi + dwj); // gradbar W = fbar rhat
                     // pressure: grad W(h_i), grad W(h_j); pressure-energy: (gamma-1)^2 u_i u_j (dW_i/P_i + dW_j/P_j)
-                    Real f = pe ? gu[j] * qi * dwi + gu[i] * q[j] * dwj : qi * dwi + q[j] * dwj;
-                    dui += (pe ? gu[j] : Real(1)) * qi * m[j] * w * dwi;
+                    Real f = PE ? gu[j] * qi * dwi + gu[i] * q[j] * dwj : qi * dwi + q[j] * dwj;
+                    dui += (PE ? gu[j] : Real(1)) * qi * m[j] * w * dwi;
                     const Real rhobar = Real(0.5) * (rho[i] + rho[j]);
                     if (w < 0) {
-                        const Real aij = Real(0.5) * (ai + (alphaI ? alphaI[j] : a0));
+                        const Real aij = Real(0.5) * (ai + alphaI[j]);
                         const Real vsig = c[i] + c[j] - b * w;
                         const Real Pi = -Real(0.5) * aij * vsig * w / rhobar;
                         f += Pi * fbar;
                         dissU += Real(0.5) * m[j] * Pi * w * fbar;
                     }
-                    if (conduct) {
+                    if constexpr (Conduct) {
                         const Real vu = bySpeed ? std::abs(w) : std::sqrt(std::abs(pr[i] - pr[j]) / rhobar);
                         dissU += m[j] * au * vu * (u[i] - u[j]) / rhobar * fbar;
                     }
@@ -158,6 +163,14 @@ void GasForce::run(const PassContext<Dim, Real>& ctx) const {
                 du[i] = dui + dissU;
             },
             n >= kGasParallelFrom);
+    };
+    visitKernel<Dim>(ctx.kernel, [&](auto kernel) {
+        using T = std::true_type;
+        using F = std::false_type;
+        if (pe)
+            conductivity > 0 ? rows(kernel, T{}, T{}) : rows(kernel, T{}, F{});
+        else
+            conductivity > 0 ? rows(kernel, F{}, T{}) : rows(kernel, F{}, F{});
     });
 }
 

@@ -86,9 +86,11 @@ void GradhDensity::run(const PassContext<Dim, Real>& ctx) const {
                 auto& [r, mj, dwj] = buf;
                 const auto i = static_cast<std::size_t>(ii);
                 const auto row = list.neighbours(i);
-                r.resize(row.size());
-                mj.resize(row.size());
-                dwj.resize(row.size());
+                if (r.size() < row.size()) { // the buffers only grow: entries [0, row.size()) are read
+                    r.resize(row.size());
+                    mj.resize(row.size());
+                    dwj.resize(row.size());
+                }
                 for (std::size_t k = 0; k < row.size(); ++k) {
                     Real r2 = 0;
                     for (int d = 0; d < Dim; ++d) {
