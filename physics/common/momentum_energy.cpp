@@ -23,7 +23,7 @@ struct TextbookBody {
     ArtificialViscosity pi;
     Real g[Dim];
     Acc begin(std::size_t) const { return Acc{}; }
-    void pair(std::size_t i, std::size_t j, const PairGeometry<Dim, Real>& geo, Acc& s) const {
+    [[gnu::always_inline]] void pair(std::size_t i, std::size_t j, const PairGeometry<Dim, Real>& geo, Acc& s) const {
         Real vdotx = 0, vdotg = 0;
         for (int d = 0; d < Dim; ++d)
             vdotx += (v[d][i] - v[d][j]) * geo.dx[d];
