@@ -61,7 +61,7 @@ struct PairLoopInput {
 };
 
 template <class Real>
-inline Real symmetricH(HSymmetrisation s, Real hi, Real hj) {
+[[gnu::always_inline]] inline Real symmetricH(HSymmetrisation s, Real hi, Real hj) {
     switch (s) {
     case HSymmetrisation::HarmonicMean:
         return 2 * hi * hj / (hi + hj);
