@@ -108,7 +108,7 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
                     bool readToo = !writtenHere;
                     for (const auto& v : uses)
                         if (v.name == u.name && !v.written) readToo = true;
-                    if (name == kSmoothingLengthReference) readToo = false; // created by the pass itself
+                    if (name == field::smoothing_length_reference) readToo = false; // created by the pass itself
                     if (readToo && !available.count(name))
                         throw InvalidArgument("pass " + std::to_string(k) + " ('" + std::string(P::name) +
                                               "') reads '" + name +

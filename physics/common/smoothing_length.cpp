@@ -19,7 +19,7 @@ std::vector<FieldUse> SmoothingLengthUpdate::fields() const {
                 rateOf(field::smoothing_length_rate, FieldKind::Scalar, field::smoothing_length)};
     return {{field::smoothing_length, FieldKind::Scalar, true},
             {field::density, FieldKind::Scalar, false},
-            {kSmoothingLengthReference, FieldKind::Scalar, true}};
+            {field::smoothing_length_reference, FieldKind::Scalar, true}};
 }
 
 template <int Dim, class Real>
@@ -35,7 +35,7 @@ void SmoothingLengthUpdate::run(const PassContext<Dim, Real>& ctx) const {
         parallelFor(0, n, [&](std::int64_t i) { dh[i] = -invDim * h[i] / rho[i] * drho[i]; });
         return;
     }
-    Real* __restrict href = p.data(kSmoothingLengthReference);
+    Real* __restrict href = p.data(field::smoothing_length_reference);
     parallelFor(0, n, [&](std::int64_t i) {
         const Real root = std::pow(rho[i], invDim);
         if (href[i] == 0) href[i] = h[i] * root; // first call: remember h0 rho0^(1/d)

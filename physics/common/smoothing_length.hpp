@@ -14,7 +14,9 @@ namespace sph {
 
 enum class SmoothingLengthMode { Density, Rate };
 
-inline constexpr std::string_view kSmoothingLengthReference = "smoothing_length_reference";
+namespace field { // the field names this pass brings (core/fields.hpp has the shared ones)
+inline constexpr std::string_view smoothing_length_reference = "smoothing_length_reference";
+} // namespace field
 
 struct SmoothingLengthUpdate {
     static constexpr std::string_view name = "smoothing_length";

@@ -39,10 +39,10 @@ std::vector<FieldUse> GasForce::fields() const {
                                {field::pressure, FieldKind::Scalar, false},
                                {field::sound_speed, FieldKind::Scalar, false},
                                {field::internal_energy, FieldKind::Scalar, false},
-                               {kGradhOmega, FieldKind::Scalar, false},
+                               {field::gradh_omega, FieldKind::Scalar, false},
                                rateOf(field::acceleration, FieldKind::Vector, field::velocity),
                                rateOf(field::internal_energy_rate, FieldKind::Scalar, field::internal_energy)};
-    if (alphaFromSwitch) f.push_back({kViscosityAlpha, FieldKind::Scalar, false});
+    if (alphaFromSwitch) f.push_back({field::viscosity_alpha, FieldKind::Scalar, false});
     return f;
 }
 
@@ -78,13 +78,13 @@ void GasForce::run(const PassContext<Dim, Real>& ctx) const {
     const Real* __restrict pr = p.data(field::pressure);
     const Real* __restrict c = p.data(field::sound_speed);
     const Real* __restrict u = p.data(field::internal_energy);
-    const Real* __restrict omega = p.data(kGradhOmega);
+    const Real* __restrict omega = p.data(field::gradh_omega);
     // alpha_i: the switch's (with the Cullen & Dehnen instant rise max(alpha_i, alpha_loc,i)), else the constant alpha
     // (an array either way: the pair loop reads alpha_j without a branch).
     std::vector<Real> alphaAll(p.size(), Real(alpha));
     if (alphaFromSwitch) {
-        const Real* sw = p.data(kViscosityAlpha);
-        const Real* local = p.hasField(kViscosityAlphaLocal) ? p.data(kViscosityAlphaLocal) : nullptr;
+        const Real* sw = p.data(field::viscosity_alpha);
+        const Real* local = p.hasField(field::viscosity_alpha_local) ? p.data(field::viscosity_alpha_local) : nullptr;
         for (std::size_t i = 0; i < p.size(); ++i)
             alphaAll[i] = local ? std::max(sw[i], local[i]) : sw[i];
     }

@@ -30,10 +30,12 @@
 
 namespace sph {
 
-inline constexpr std::string_view kViscosityAlpha = "viscosity_alpha";
+namespace field { // the field names this pass brings (core/fields.hpp has the shared ones)
+inline constexpr std::string_view viscosity_alpha = "viscosity_alpha";
 /// alpha_loc of the Cullen & Dehnen switch (viscosity_switch.hpp): where a switch writes it, the alpha used is
 /// max(alpha_i, alpha_loc,i).
-inline constexpr std::string_view kViscosityAlphaLocal = "viscosity_alpha_local";
+inline constexpr std::string_view viscosity_alpha_local = "viscosity_alpha_local";
+} // namespace field
 
 enum class ConductivitySignal { Pressure, Velocity };
 

@@ -29,7 +29,7 @@ std::vector<FieldUse> GodunovForce::fields() const {
             {field::smoothing_length, FieldKind::Scalar, false},
             {field::density, FieldKind::Scalar, false},
             {field::pressure, FieldKind::Scalar, false},
-            {kGradhOmega, FieldKind::Scalar, false},
+            {field::gradh_omega, FieldKind::Scalar, false},
             rateOf(field::acceleration, FieldKind::Vector, field::velocity),
             rateOf(field::internal_energy_rate, FieldKind::Scalar, field::internal_energy)};
 }
@@ -96,7 +96,7 @@ void GodunovForce::run(const PassContext<Dim, Real>& ctx) const {
     const Real* __restrict h = p.data(field::smoothing_length);
     const Real* __restrict rho = p.data(field::density);
     const Real* __restrict pr = p.data(field::pressure);
-    const Real* __restrict omega = p.data(kGradhOmega);
+    const Real* __restrict omega = p.data(field::gradh_omega);
     const auto acc = pm.vector(field::acceleration);
     Real* __restrict du = pm.data(field::internal_energy_rate);
     const std::int64_t n = static_cast<std::int64_t>(p.size());

@@ -29,9 +29,9 @@ std::vector<FieldUse> GradhDensity::fields() const {
             {field::smoothing_length, FieldKind::Scalar, false},
             {field::smoothing_length, FieldKind::Scalar, true},
             {field::density, FieldKind::Scalar, true},
-            {kGradhOmega, FieldKind::Scalar, true},
-            {kVelocityDivergence, FieldKind::Scalar, true},
-            {kVelocityCurl, FieldKind::Scalar, true}};
+            {field::gradh_omega, FieldKind::Scalar, true},
+            {field::velocity_divergence, FieldKind::Scalar, true},
+            {field::velocity_curl, FieldKind::Scalar, true}};
 }
 
 namespace {
@@ -66,9 +66,9 @@ void GradhDensity::run(const PassContext<Dim, Real>& ctx) const {
     const Real* __restrict m = p.data(field::mass);
     Real* __restrict h = p.data(field::smoothing_length);
     Real* __restrict rho = p.data(field::density);
-    Real* __restrict omega = p.data(kGradhOmega);
-    Real* __restrict divv = p.data(kVelocityDivergence);
-    Real* __restrict curl = p.data(kVelocityCurl);
+    Real* __restrict omega = p.data(field::gradh_omega);
+    Real* __restrict divv = p.data(field::velocity_divergence);
+    Real* __restrict curl = p.data(field::velocity_curl);
     const auto& box = ctx.box;
     const std::int64_t n = static_cast<std::int64_t>(p.size());
     const Real etaD = Real(std::pow(eta, Dim));

@@ -25,9 +25,11 @@ namespace sph {
 /// microseconds (far more on an oversubscribed machine), comparable to the whole loop over a 1-D tube.
 inline constexpr std::int64_t kGasParallelFrom = 4096;
 
-inline constexpr std::string_view kGradhOmega = "gradh_omega";
-inline constexpr std::string_view kVelocityDivergence = "velocity_divergence";
-inline constexpr std::string_view kVelocityCurl = "velocity_curl";
+namespace field { // the field names this pass brings (core/fields.hpp has the shared ones)
+inline constexpr std::string_view gradh_omega = "gradh_omega";
+inline constexpr std::string_view velocity_divergence = "velocity_divergence";
+inline constexpr std::string_view velocity_curl = "velocity_curl";
+} // namespace field
 
 struct GradhDensity {
     static constexpr std::string_view name = "gradh_density";

@@ -30,18 +30,18 @@ std::string ViscositySwitch::describe() const {
 std::vector<FieldUse> ViscositySwitch::fields() const {
     std::vector<FieldUse> f = {{field::smoothing_length, FieldKind::Scalar, false},
                                {field::sound_speed, FieldKind::Scalar, false},
-                               {kVelocityDivergence, FieldKind::Scalar, false},
-                               {kViscosityAlpha, FieldKind::Scalar, true},
-                               rateOf(kViscosityAlphaRate, FieldKind::Scalar, kViscosityAlpha)};
+                               {field::velocity_divergence, FieldKind::Scalar, false},
+                               {field::viscosity_alpha, FieldKind::Scalar, true},
+                               rateOf(field::viscosity_alpha_rate, FieldKind::Scalar, field::viscosity_alpha)};
     if (form == SwitchForm::MorrisMonaghan) {
-        f.push_back({kVelocityCurl, FieldKind::Scalar, false});
+        f.push_back({field::velocity_curl, FieldKind::Scalar, false});
     } else {
         // The acceleration is the previous evaluation's: zero before the first.
-        for (const auto& name : {field::mass, field::density, kGradhOmega})
+        for (const auto& name : {field::mass, field::density, field::gradh_omega})
             f.push_back({name, FieldKind::Scalar, false});
         f.push_back({field::velocity, FieldKind::Vector, false});
         f.push_back(readOrZero(field::acceleration, FieldKind::Vector));
-        f.push_back({kViscosityAlphaLocal, FieldKind::Scalar, true});
+        f.push_back({field::viscosity_alpha_local, FieldKind::Scalar, true});
     }
     return f;
 }
@@ -53,10 +53,10 @@ template <int Dim, class Real>
 void morrisMonaghan(const ViscositySwitch& s, Particles<Dim, Real>& p) {
     const Real* __restrict h = p.data(field::smoothing_length);
     const Real* __restrict c = p.data(field::sound_speed);
-    const Real* __restrict divv = p.data(kVelocityDivergence);
-    const Real* __restrict curl = p.data(kVelocityCurl);
-    Real* __restrict alpha = p.data(kViscosityAlpha);
-    Real* __restrict rate = p.data(kViscosityAlphaRate);
+    const Real* __restrict divv = p.data(field::velocity_divergence);
+    const Real* __restrict curl = p.data(field::velocity_curl);
+    Real* __restrict alpha = p.data(field::viscosity_alpha);
+    Real* __restrict rate = p.data(field::viscosity_alpha_rate);
     const Real lo = Real(s.alphaMin), hi = Real(s.alphaMax), ell = Real(s.decay);
     const std::int64_t n = static_cast<std::int64_t>(p.size());
     for (std::int64_t i = 0; i < n; ++i) {
@@ -85,12 +85,12 @@ void cullenDehnen(const ViscositySwitch& s, const PassContext<Dim, Real>& ctx) {
     const Real* __restrict m = p.data(field::mass);
     const Real* __restrict h = p.data(field::smoothing_length);
     const Real* __restrict rho = p.data(field::density);
-    const Real* __restrict omega = p.data(kGradhOmega);
+    const Real* __restrict omega = p.data(field::gradh_omega);
     const Real* __restrict c = p.data(field::sound_speed);
-    const Real* __restrict divv = p.data(kVelocityDivergence);
-    Real* __restrict alpha = pm.data(kViscosityAlpha);
-    Real* __restrict rate = pm.data(kViscosityAlphaRate);
-    Real* __restrict local = pm.data(kViscosityAlphaLocal);
+    const Real* __restrict divv = p.data(field::velocity_divergence);
+    Real* __restrict alpha = pm.data(field::viscosity_alpha);
+    Real* __restrict rate = pm.data(field::viscosity_alpha_rate);
+    Real* __restrict local = pm.data(field::viscosity_alpha_local);
     const Real aMin = Real(s.alphaMin), aMax = Real(s.alphaMax), ell = Real(s.decay);
     const Real kappa = Real(K::kappa);
     const std::int64_t n = static_cast<std::int64_t>(p.size());

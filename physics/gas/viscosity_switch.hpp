@@ -37,7 +37,9 @@
 
 namespace sph {
 
-inline constexpr std::string_view kViscosityAlphaRate = "viscosity_alpha_rate";
+namespace field { // the field names this pass brings (core/fields.hpp has the shared ones)
+inline constexpr std::string_view viscosity_alpha_rate = "viscosity_alpha_rate";
+} // namespace field
 
 enum class SwitchForm { MorrisMonaghan, CullenDehnen };
 

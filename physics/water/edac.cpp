@@ -15,10 +15,11 @@ std::string Edac::describe() const {
 std::vector<FieldUse> Edac::fields() const {
     // The pressure is listed as written only: the pass creates it (zero) when the particles do not carry one; the
     // integrator advances it with pressure_rate.
-    return {{field::mass, FieldKind::Scalar, false},      {field::smoothing_length, FieldKind::Scalar, false},
-            {field::density, FieldKind::Scalar, false},   {field::velocity, FieldKind::Vector, false},
-            {field::pressure, FieldKind::Scalar, true},   rateOf(kPressureRate, FieldKind::Scalar, field::pressure),
-            {field::sound_speed, FieldKind::Scalar, true}};
+    return {
+        {field::mass, FieldKind::Scalar, false},      {field::smoothing_length, FieldKind::Scalar, false},
+        {field::density, FieldKind::Scalar, false},   {field::velocity, FieldKind::Vector, false},
+        {field::pressure, FieldKind::Scalar, true},   rateOf(field::pressure_rate, FieldKind::Scalar, field::pressure),
+        {field::sound_speed, FieldKind::Scalar, true}};
 }
 
 void Edac::validate() const {
@@ -58,8 +59,9 @@ void Edac::run(const PassContext<Dim, Real>& ctx) const {
         void end(std::size_t i, const Acc& a) const {
             rate[i] = rho[i] * c2 * a.divergence + diffusion * h[i] * a.laplacian;
         }
-    } body{cp.data(field::mass),  cp.data(field::density), cp.data(field::pressure), cp.vector(field::velocity),
-           p.data(kPressureRate), Real(c0 * c0),           Real(alpha * c0 / 8),     cp.data(field::smoothing_length)};
+    } body{cp.data(field::mass),       cp.data(field::density),         cp.data(field::pressure),
+           cp.vector(field::velocity), p.data(field::pressure_rate),    Real(c0 * c0),
+           Real(alpha * c0 / 8),       cp.data(field::smoothing_length)};
     runPairPass(ctx, body, Rows::Moving);
     Real* c = p.data(field::sound_speed);
     for (std::size_t i = 0; i < p.size(); ++i)

@@ -19,7 +19,9 @@
 
 namespace sph {
 
-inline constexpr std::string_view kPressureRate = "pressure_rate";
+namespace field { // the field names this pass brings (core/fields.hpp has the shared ones)
+inline constexpr std::string_view pressure_rate = "pressure_rate";
+} // namespace field
 
 struct Edac {
     static constexpr std::string_view name = "edac";

@@ -21,7 +21,7 @@ std::vector<FieldUse> EulerianAdvection::fields() const {
                             rateOf(field::acceleration, FieldKind::Vector, field::velocity),
                             {field::density_rate, FieldKind::Scalar, false}, // the continuity pass comes first
                             rateOf(field::density_rate, FieldKind::Scalar, field::density),
-                            rateOf(kMassRate, FieldKind::Scalar, field::mass)};
+                            rateOf(field::mass_rate, FieldKind::Scalar, field::mass)};
     if (correctedGradient) f.push_back({field::gradient_correction, FieldKind::Tensor, false});
     return f;
 }
@@ -98,7 +98,7 @@ void EulerianAdvection::run(const PassContext<Dim, Real>& ctx) const {
                                   0,
                                   {},
                                   {},
-                                  p.data(kMassRate),
+                                  p.data(field::mass_rate),
                                   {},
                                   correctedGradient};
     auto add = [&](std::string_view value, std::string_view rate) {
@@ -107,7 +107,7 @@ void EulerianAdvection::run(const PassContext<Dim, Real>& ctx) const {
         ++body.scalars;
     };
     add(field::density, field::density_rate);
-    if (p.hasField(kPressureRate)) add(field::pressure, kPressureRate);
+    if (p.hasField(field::pressure_rate)) add(field::pressure, field::pressure_rate);
     if (p.hasField(field::internal_energy_rate)) add(field::internal_energy, field::internal_energy_rate);
     if (correctedGradient)
         for (int k = 0; k < Dim * Dim; ++k)

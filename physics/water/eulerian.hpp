@@ -32,8 +32,10 @@
 
 namespace sph {
 
+namespace field { // the field names this pass brings (core/fields.hpp has the shared ones)
 /// dm/dt of a fixed control volume (written by the eulerian pass, integrated with the density).
-inline constexpr std::string_view kMassRate = "mass_rate";
+inline constexpr std::string_view mass_rate = "mass_rate";
+} // namespace field
 
 struct EulerianAdvection {
     static constexpr std::string_view name = "eulerian";

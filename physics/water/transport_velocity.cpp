@@ -17,7 +17,7 @@ std::vector<FieldUse> TransportVelocity::fields() const {
     std::vector<FieldUse> f{{field::mass, FieldKind::Scalar, false},
                             {field::smoothing_length, FieldKind::Scalar, false},
                             {field::density, FieldKind::Scalar, false},
-                            rateOf(kTransportAcceleration, FieldKind::Vector, field::position, RateRole::Kick)};
+                            rateOf(field::transport_acceleration, FieldKind::Vector, field::position, RateRole::Kick)};
     if (extraStress) {
         f.push_back({field::velocity, FieldKind::Vector, false});
         f.push_back({field::acceleration, FieldKind::Vector, false}); // added to: the momentum pass comes first
@@ -56,7 +56,8 @@ void TransportVelocity::run(const PassContext<Dim, Real>& ctx) const {
             for (int b = 0; b < Dim; ++b)
                 out[b][i] = f * a.sum[b];
         }
-    } body{cp.data(field::mass), cp.data(field::density), p.vector(kTransportAcceleration), Real(backgroundPressure)};
+    } body{cp.data(field::mass), cp.data(field::density), p.vector(field::transport_acceleration),
+           Real(backgroundPressure)};
     runPairPass(ctx, body, Rows::Moving);
     if (!extraStress || !(ctx.stepDt > 0)) return;
 
@@ -87,7 +88,7 @@ void TransportVelocity::run(const PassContext<Dim, Real>& ctx) const {
     } stress{cp.data(field::mass),
              cp.data(field::density),
              cp.vector(field::velocity),
-             cp.vector(kTransportAcceleration),
+             cp.vector(field::transport_acceleration),
              p.vector(field::acceleration),
              Real(0.5 * ctx.stepDt),
              ctx.movingCount()};

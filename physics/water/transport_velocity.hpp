@@ -24,7 +24,9 @@
 
 namespace sph {
 
-inline constexpr std::string_view kTransportAcceleration = "transport_acceleration";
+namespace field { // the field names this pass brings (core/fields.hpp has the shared ones)
+inline constexpr std::string_view transport_acceleration = "transport_acceleration";
+} // namespace field
 
 struct TransportVelocity {
     static constexpr std::string_view name = "transport_velocity";

@@ -61,9 +61,9 @@ TEST(IntegratedFields, GasSchemeAdvancesEnergyAndSmoothingLengthRate) {
 TEST(IntegratedFields, PassesThatSetAndAdvanceTheirOwnFieldKeepIt) {
     // EDAC writes the pressure (it creates it) and its rate; the switch its alpha and the alpha's rate.
     const auto f = integratedFields({SummationDensity{}, Edac{}, Momentum{}});
-    EXPECT_TRUE(advances(f, field::pressure, kPressureRate));
+    EXPECT_TRUE(advances(f, field::pressure, field::pressure_rate));
     const auto g = integratedFields({GradhDensity{}, ViscositySwitch{}, GasForce{}});
-    EXPECT_TRUE(advances(g, kViscosityAlpha, kViscosityAlphaRate));
+    EXPECT_TRUE(advances(g, field::viscosity_alpha, field::viscosity_alpha_rate));
     EXPECT_TRUE(advances(g, field::internal_energy, field::internal_energy_rate));
 }
 
@@ -71,7 +71,7 @@ TEST(IntegratedFields, DriftsAndKicks) {
     const auto x = integratedFields({SummationDensity{}, EquationOfState{}, Momentum{}, Xsph{}});
     EXPECT_EQ(x.drift, field::xsph_correction);
     const auto t = integratedFields({SummationDensity{}, EquationOfState{}, Momentum{}, TransportVelocity{}});
-    EXPECT_EQ(t.kick, kTransportAcceleration);
+    EXPECT_EQ(t.kick, field::transport_acceleration);
     const std::string two = errorOf({SummationDensity{}, EquationOfState{}, Momentum{}, Xsph{}, ParticleShifting{}});
     EXPECT_NE(two.find("'xsph' and 'particle_shifting' both correct the drift velocity"), std::string::npos) << two;
 }
@@ -79,7 +79,7 @@ TEST(IntegratedFields, DriftsAndKicks) {
 TEST(IntegratedFields, FixedNodesAdvanceTheirMassNotTheirPositions) {
     const auto f = integratedFields({ContinuityDensity{}, EquationOfState{}, EulerianAdvection{}});
     EXPECT_FALSE(f.positions);
-    EXPECT_TRUE(advances(f, field::mass, kMassRate));
+    EXPECT_TRUE(advances(f, field::mass, field::mass_rate));
     const std::string moved = errorOf({ContinuityDensity{}, EquationOfState{}, EulerianAdvection{}, Xsph{}});
     EXPECT_NE(moved.find("the eulerian pass keeps the particles fixed, and the field 'xsph_correction' (pass 'xsph')"),
               std::string::npos)

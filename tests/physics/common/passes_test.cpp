@@ -514,8 +514,8 @@ TEST(EulerianPass, ConvectiveTermsOfLinearFieldsAreExactWithTheCorrectedGradient
                     << "corrected " << corrected << ", particle " << i << ", component " << a;
             const double drho = -factor * (v[0] * gRho[0] + v[1] * gRho[1]);
             EXPECT_NEAR(s.f(field::density_rate)[i], drho, 1e-11) << "corrected " << corrected << ", particle " << i;
-            EXPECT_NEAR(s.f(kMassRate)[i], s.f(field::mass)[i] / s.f(field::density)[i] * s.f(field::density_rate)[i],
-                        1e-15);
+            EXPECT_NEAR(s.f(field::mass_rate)[i],
+                        s.f(field::mass)[i] / s.f(field::density)[i] * s.f(field::density_rate)[i], 1e-15);
             ++checked;
         }
         EXPECT_GT(checked, corrected ? n * n - 1 : 4);

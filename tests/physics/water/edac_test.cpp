@@ -42,7 +42,7 @@ double worstDeviation(bool pressureWave) {
         const double exact = pressureWave ? -nu * kK * kK * std::sin(kK * x)  // nu lap p
                                           : -kC * kC * kK * std::cos(kK * x); // -rho c^2 du/dx, rho = 1
         const double scale = pressureWave ? nu * kK * kK : kC * kC * kK;
-        worst = std::max(worst, std::abs(p.data(kPressureRate)[i] - exact) / scale);
+        worst = std::max(worst, std::abs(p.data(field::pressure_rate)[i] - exact) / scale);
     }
     return worst;
 }

@@ -36,7 +36,7 @@ double rmsTransport(const Particles<2>& p) {
     double s = 0;
     for (std::size_t i = 0; i < p.size(); ++i)
         for (int d = 0; d < 2; ++d)
-            s += std::pow(p.data(kTransportAcceleration, d)[i], 2);
+            s += std::pow(p.data(field::transport_acceleration, d)[i], 2);
     return std::sqrt(s / double(p.size()));
 }
 
@@ -49,14 +49,14 @@ TEST(TransportVelocity, ZeroOnALatticeRestoringForADisplacedParticleAndMomentumF
     s.particles.data("position", 0)[k] += 0.1 * kDx;
     Simulation<2> moved(std::move(s));
     const auto& p = moved.particles();
-    EXPECT_LT(p.data(kTransportAcceleration, 0)[k], -1.0); // back towards its site, and not by round-off
-    EXPECT_LT(std::abs(p.data(kTransportAcceleration, 1)[k]), 1e-9);
+    EXPECT_LT(p.data(field::transport_acceleration, 0)[k], -1.0); // back towards its site, and not by round-off
+    EXPECT_LT(std::abs(p.data(field::transport_acceleration, 1)[k]), 1e-9);
     double total[2] = {0, 0};
     for (std::size_t i = 0; i < p.size(); ++i)
         for (int d = 0; d < 2; ++d)
-            total[d] += p.data("mass")[i] * p.data(kTransportAcceleration, d)[i];
+            total[d] += p.data("mass")[i] * p.data(field::transport_acceleration, d)[i];
     EXPECT_LT(std::hypot(total[0], total[1]),
-              1e-12 * p.data("mass")[k] * std::abs(p.data(kTransportAcceleration, 0)[k]) * kN * kN);
+              1e-12 * p.data("mass")[k] * std::abs(p.data(field::transport_acceleration, 0)[k]) * kN * kN);
 }
 
 TEST(TransportVelocity, TheDriftKickRelaxesADisorderedArrangementAtRest) {
