@@ -47,8 +47,9 @@ struct ContinuityBody {
 /// @brief A ContinuityBody reading the particles' fields.
 template <int Dim, class Real>
 ContinuityBody<Dim, Real> makeContinuityBody(const ContinuityDensity& c, Particles<Dim, Real>& p) {
-    return {p.data(field::mass), p.data(field::density), std::as_const(p).vector(field::velocity),
-            p.data(field::density_rate), c.form == ContinuityForm::RhoWeighted};
+    const bool weighted = c.form == ContinuityForm::RhoWeighted; // the mass form reads no density (its fields())
+    return {p.data(field::mass), weighted ? p.data(field::density) : nullptr, std::as_const(p).vector(field::velocity),
+            p.data(field::density_rate), weighted};
 }
 
 /// x.grad W / (r^2 + eta2 h^2) of the Morris viscous term; 0 for a coincident pair without a guard (r = 0, eta2 = 0:

@@ -419,7 +419,9 @@ void checkLinearVelocityField(int n, const std::array<std::array<double, Dim>, D
          {KernelType::CubicSpline, KernelType::QuinticSpline, KernelType::WendlandC2, KernelType::Gaussian}) {
         Scene<Dim> s = lattice<Dim>(filled<Dim>(n), dx, allAxes<Dim>(false));
         s.kernel = kernel;
-        s.declare(ContinuityDensity{});
+        ContinuityDensity weighted; // both forms run below: the rho-weighted one also declares the density it reads
+        weighted.form = ContinuityForm::RhoWeighted;
+        s.declare(ContinuityDensity{}, weighted);
         const auto x = s.p.positions();
         for (std::size_t i = 0; i < s.p.size(); ++i) {
             s.f(field::mass)[i] = rho0 * vol;
