@@ -8,6 +8,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "core/box.hpp"
 
@@ -54,6 +55,19 @@ enum class ScanIsa { Portable, Avx2, Avx512 };
 /// @brief The scan the search uses: the best the CPU has (checked once), capped by setScanIsaLimit() or by the
 /// environment variable SPH_SCAN_ISA = portable | avx2 | avx512 (read once).
 ScanIsa scanIsa();
+
+/// @brief Calls f(std::bool_constant<Uniform>{}, std::integral_constant<ScanIsa, Isa>{}) for `uniform` and the scan's
+/// instruction set chosen at run time (scanIsa()): the one dispatch of the cell searches' templated scans.
+template <class F>
+decltype(auto) dispatchScan(bool uniform, F&& f) {
+    const ScanIsa isa = scanIsa();
+    auto withIsa = [&](auto u) -> decltype(auto) {
+        if (isa == ScanIsa::Avx512) return f(u, std::integral_constant<ScanIsa, ScanIsa::Avx512>{});
+        if (isa == ScanIsa::Avx2) return f(u, std::integral_constant<ScanIsa, ScanIsa::Avx2>{});
+        return f(u, std::integral_constant<ScanIsa, ScanIsa::Portable>{});
+    };
+    return uniform ? withIsa(std::true_type{}) : withIsa(std::false_type{});
+}
 
 /// @brief Caps the scan's instruction set (tests run every path this way; ScanIsa::Avx512 lifts the cap).
 void setScanIsaLimit(ScanIsa limit);

@@ -278,22 +278,9 @@ void MultilevelCellSearch<Dim, Real>::rangesOf(std::size_t cell, std::size_t s, 
 
 template <int Dim, class Real>
 void MultilevelCellSearch<Dim, Real>::neighbours(NeighbourList& out, ListKind kind) {
-    const ScanIsa isa = scanIsa();
-    if (uniform_) {
-        if (isa == ScanIsa::Avx512)
-            fill<true, ScanIsa::Avx512>(out, kind);
-        else if (isa == ScanIsa::Avx2)
-            fill<true, ScanIsa::Avx2>(out, kind);
-        else
-            fill<true, ScanIsa::Portable>(out, kind);
-    } else {
-        if (isa == ScanIsa::Avx512)
-            fill<false, ScanIsa::Avx512>(out, kind);
-        else if (isa == ScanIsa::Avx2)
-            fill<false, ScanIsa::Avx2>(out, kind);
-        else
-            fill<false, ScanIsa::Portable>(out, kind);
-    }
+    dispatchScan(uniform_, [&](auto uniform, auto isa) {
+        this->template fill<decltype(uniform)::value, decltype(isa)::value>(out, kind);
+    });
 }
 
 template <int Dim, class Real>

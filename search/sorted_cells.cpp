@@ -93,22 +93,9 @@ void SortedCellSearch<Dim, Real>::build(const PointSet<Dim, Real>& points, const
 
 template <int Dim, class Real>
 void SortedCellSearch<Dim, Real>::neighbours(NeighbourList& out, ListKind kind) {
-    const ScanIsa isa = scanIsa();
-    if (uniform_) {
-        if (isa == ScanIsa::Avx512)
-            fill<true, ScanIsa::Avx512>(out, kind);
-        else if (isa == ScanIsa::Avx2)
-            fill<true, ScanIsa::Avx2>(out, kind);
-        else
-            fill<true, ScanIsa::Portable>(out, kind);
-    } else {
-        if (isa == ScanIsa::Avx512)
-            fill<false, ScanIsa::Avx512>(out, kind);
-        else if (isa == ScanIsa::Avx2)
-            fill<false, ScanIsa::Avx2>(out, kind);
-        else
-            fill<false, ScanIsa::Portable>(out, kind);
-    }
+    dispatchScan(uniform_, [&](auto uniform, auto isa) {
+        this->template fill<decltype(uniform)::value, decltype(isa)::value>(out, kind);
+    });
 }
 
 template <int Dim, class Real>
@@ -217,15 +204,9 @@ void SortedCellSearch<Dim, Real>::fill(NeighbourList& out, ListKind kind) {
 
 template <int Dim, class Real>
 std::size_t SortedCellSearch<Dim, Real>::forEachRow(RowVisitor visit, void* context, std::size_t rowLimit) const {
-    const ScanIsa isa = scanIsa();
-    if (uniform_) {
-        if (isa == ScanIsa::Avx512) return visitRows<true, ScanIsa::Avx512>(visit, context, rowLimit);
-        if (isa == ScanIsa::Avx2) return visitRows<true, ScanIsa::Avx2>(visit, context, rowLimit);
-        return visitRows<true, ScanIsa::Portable>(visit, context, rowLimit);
-    }
-    if (isa == ScanIsa::Avx512) return visitRows<false, ScanIsa::Avx512>(visit, context, rowLimit);
-    if (isa == ScanIsa::Avx2) return visitRows<false, ScanIsa::Avx2>(visit, context, rowLimit);
-    return visitRows<false, ScanIsa::Portable>(visit, context, rowLimit);
+    return dispatchScan(uniform_, [&](auto uniform, auto isa) {
+        return this->template visitRows<decltype(uniform)::value, decltype(isa)::value>(visit, context, rowLimit);
+    });
 }
 
 // Rows in sorted order, in chunks of consecutive particles (which share cells, so the range cache works), handed
