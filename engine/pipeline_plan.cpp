@@ -1,22 +1,13 @@
 #include "engine/pipeline_plan.hpp"
 
 #include <algorithm>
+#include <type_traits>
 
 #include "core/text.hpp"
 
-#include "physics/common/force_bodies.hpp"
-#include "physics/water/continuity_momentum.hpp"
+#include "physics/fused_walks.hpp"
 
 namespace sph {
-
-namespace {
-
-template <class P>
-const P* at(const std::vector<Pass>& passes, std::size_t k) {
-    return k < passes.size() ? std::get_if<P>(&passes[k]) : nullptr;
-}
-
-} // namespace
 
 bool commute(const Pass& a, const Pass& b) {
     const auto fa = std::visit([](const auto& p) { return p.fields(); }, a);
@@ -42,11 +33,12 @@ std::size_t reachAcross(const std::vector<Pass>& passes, std::size_t k, std::vec
     return PlanStep::none;
 }
 
-// The first density_diffusion after `m` whose passes between commute with it (they then run after the walk).
-std::size_t diffusionAfter(const std::vector<Pass>& passes, std::size_t m, std::vector<std::size_t>& between) {
+// The first pass of type P after `m` whose passes between commute with it (they then run after the walk).
+template <class P>
+std::size_t trailingAfter(const std::vector<Pass>& passes, std::size_t m, std::vector<std::size_t>& between) {
     between.clear();
     for (std::size_t j = m + 1; j < passes.size(); ++j) {
-        if (std::holds_alternative<DensityDiffusion>(passes[j])) {
+        if (std::holds_alternative<P>(passes[j])) {
             for (std::size_t b : between)
                 if (!commute(passes[b], passes[j])) return PlanStep::none;
             return j;
@@ -54,6 +46,18 @@ std::size_t diffusionAfter(const std::vector<Pass>& passes, std::size_t m, std::
         between.push_back(j);
     }
     return PlanStep::none;
+}
+
+// Whether the walk of this step can take its rows from the sorted cells (physics/walk.hpp, rowsFromCells).
+bool rowsFromCells(const std::vector<Pass>& passes, const PlanStep& s, KernelType kernel, HSymmetrisation hsym) {
+    bool cells = false;
+    visitWalk(s.walk, [&]<class W>(std::type_identity<W>) {
+        if constexpr (kWalksCells<W>) {
+            const WalkParts<W> parts(passes, s.first, s.second, s.trailing);
+            cells = W::rowsFromCells(parts.first, parts.second, kernel, hsym);
+        }
+    });
+    return cells;
 }
 
 } // namespace
@@ -67,56 +71,42 @@ PipelinePlan PipelinePlan::make(const std::vector<Pass>& passes, KernelType kern
         if (planned[k]) continue;
         PlanStep step;
         step.first = k;
-        if (fuse) {
-            if (const auto* m = at<Momentum>(passes, k)) {
-                const std::size_t e = reachAcross<Energy>(passes, k, between);
-                if (e != PlanStep::none && canFuse(*m, std::get<Energy>(passes[e]))) {
-                    step.kind = PlanStep::Kind::MomentumEnergy;
-                    step.second = e;
-                    step.before = between;
+        if (fuse)
+            forEachWalk([&]<class W>(std::type_identity<W>) { // the first walk that takes pass k
+                if (step.fused() || !std::holds_alternative<typename W::First>(passes[k])) return;
+                const std::size_t second = reachAcross<typename W::Second>(passes, k, between);
+                if (second == PlanStep::none || !W::accepts(passes, k, second)) return;
+                step.walk = walkIndex<W>();
+                step.second = second;
+                step.before = between;
+                if constexpr (!std::is_same_v<typename W::Trailing, NoTrailing>) {
+                    step.trailing = trailingAfter<typename W::Trailing>(passes, second, after);
+                    if (step.trailing != PlanStep::none) step.after = after;
                 }
-            }
-            // continuity_density, then momentum (the passes between run first when they commute with continuity:
-            // an equation of state reads only density, which continuity does not write); not when an energy pass
-            // follows the momentum (that pair shares its own walk).
-            if (at<ContinuityDensity>(passes, k)) {
-                const std::size_t mk = reachAcross<Momentum>(passes, k, between);
-                if (mk != PlanStep::none && !at<Energy>(passes, mk + 1)) {
-                    step.kind = PlanStep::Kind::ContinuityMomentum;
-                    step.second = mk;
-                    step.before = between;
-                    // A density diffusion after it adds to the density rate continuity wrote: the same walk.
-                    step.diffusion = diffusionAfter(passes, mk, after);
-                    if (step.diffusion != PlanStep::none) step.after = after;
-                }
-            }
-        }
-        for (std::size_t j : {step.first, step.second, step.diffusion})
+            });
+        for (std::size_t j : {step.first, step.second, step.trailing})
             if (j != PlanStep::none) planned[j] = true;
         for (const auto* list : {&step.before, &step.after})
             for (std::size_t j : *list)
                 planned[j] = true;
         plan.steps.push_back(step);
     }
-    // No stored list when the one walk is the only pair pass (besides it only equations of state, which read no
-    // neighbours), on the fast kernel, and the search is sorted cells.
+    // No stored list when the one walk takes its rows from the sorted cells and every other pass reads no neighbours.
     if (fuse && sortedCells) {
         std::size_t walks = 0, others = 0;
-        bool fast = false;
-        auto perParticle = [&](std::size_t j) { return at<EquationOfState>(passes, j) != nullptr; };
+        bool cells = false;
         for (const auto& s : plan.steps) {
-            if (s.kind == PlanStep::Kind::ContinuityMomentum) {
+            for (const auto* list : {&s.before, &s.after})
+                others += static_cast<std::size_t>(
+                    std::ranges::count_if(*list, [&](std::size_t j) { return readsNeighbours(passes[j]); }));
+            if (s.fused()) {
                 ++walks;
-                fast = fastContinuityMomentum(std::get<ContinuityDensity>(passes[s.first]),
-                                              std::get<Momentum>(passes[s.second]), kernel, hsym);
-                for (const auto* list : {&s.before, &s.after})
-                    others += static_cast<std::size_t>(
-                        std::ranges::count_if(*list, [&](std::size_t j) { return !perParticle(j); }));
-            } else if (!(s.kind == PlanStep::Kind::Single && perParticle(s.first))) {
+                cells = rowsFromCells(passes, s, kernel, hsym);
+            } else if (readsNeighbours(passes[s.first])) {
                 ++others;
             }
         }
-        plan.listFree = walks == 1 && others == 0 && fast;
+        plan.listFree = walks == 1 && others == 0 && cells;
     }
     return plan;
 }
@@ -131,24 +121,18 @@ std::vector<std::string> PipelinePlan::describe(const std::vector<Pass>& passes,
     };
     std::vector<std::string> lines;
     for (const auto& s : steps) {
-        const std::string first(passName(passes[s.first]));
         std::string line = s.before.empty() ? "" : "pass: " + names(s.before) + " (before the walk), then ";
-        switch (s.kind) {
-        case PlanStep::Kind::Single:
-            line += "pass: " + first;
-            break;
-        case PlanStep::Kind::MomentumEnergy:
-            line += "walk: momentum + energy (one walk over the pairs)";
-            break;
-        case PlanStep::Kind::ContinuityMomentum: {
-            line += "walk: continuity_density + momentum";
-            if (s.diffusion != PlanStep::none) line += " + density_diffusion";
-            const bool fast = fastContinuityMomentum(std::get<ContinuityDensity>(passes[s.first]),
-                                                     std::get<Momentum>(passes[s.second]), kernel, hsym);
-            line += fast ? " (vectorised row kernel" : " (generic pair loop";
+        if (!s.fused()) {
+            line += "pass: " + std::string(passName(passes[s.first]));
+        } else {
+            line += "walk: ";
+            for (std::size_t j : {s.first, s.second, s.trailing})
+                if (j != PlanStep::none) line += (j == s.first ? "" : " + ") + std::string(passName(passes[j]));
+            visitWalk(s.walk, [&]<class W>(std::type_identity<W>) {
+                const WalkParts<W> parts(passes, s.first, s.second, s.trailing);
+                line += " (" + std::string(W::detail(parts.first, parts.second, kernel, hsym));
+            });
             line += listFree ? ", rows straight from the sorted cells, no stored list)" : ")";
-            break;
-        }
         }
         if (!s.after.empty()) line += ", then pass: " + names(s.after) + " (after the walk)";
         lines.push_back(line);

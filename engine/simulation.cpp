@@ -13,8 +13,7 @@
 #include "core/text.hpp"
 #include "engine/pipeline_plan.hpp"
 #include "engine/simulation_impl.hpp"
-#include "physics/common/force_bodies.hpp"
-#include "physics/water/continuity_momentum.hpp"
+#include "physics/fused_walks.hpp"
 
 namespace sph {
 
@@ -61,12 +60,6 @@ std::string missingFieldHint(std::string_view field) {
     return hint;
 }
 
-template <class P>
-double passViscosity(const P& p) {
-    if constexpr (requires { p.viscosity; }) return p.viscosity;
-    return 0;
-}
-
 } // namespace
 
 template <int Dim, class Real>
@@ -90,11 +83,11 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
         available.insert(f);
     double mu = 0;
     for (std::size_t k = 0; k < setup_.passes.size(); ++k) {
+        mu = std::max(mu, passViscosity(setup_.passes[k]));
         std::visit(
             [&](const auto& pass) {
                 using P = std::decay_t<decltype(pass)>;
                 if constexpr (requires { pass.validate(); }) pass.validate(); // every pass with parameters to check
-                mu = std::max(mu, passViscosity(pass));
                 const auto uses = pass.fields();
                 for (const auto& u : uses)
                     if (u.startsAtZero && !particles_.hasField(u.name)) {
@@ -205,48 +198,35 @@ void Simulation<Dim, Real>::evaluate() {
     ctx.stepDt = stepDt_;
     const auto& passes = setup_.passes;
     const PipelinePlan& plan = impl_->plan;
-    auto diffusion = [&](const PlanStep& s) {
-        return s.diffusion == PlanStep::none ? nullptr : &std::get<DensityDiffusion>(passes[s.diffusion]);
+    auto runPass = [&](std::size_t j) { std::visit([&](const auto& p) { p.run(ctx); }, passes[j]); };
+    auto runWalk = [&](const PlanStep& s, bool fromCells) {
+        visitWalk(s.walk, [&]<class W>(std::type_identity<W>) {
+            const WalkParts<W> parts(passes, s.first, s.second, s.trailing);
+            if constexpr (kWalksCells<W>)
+                if (fromCells) {
+                    impl_->visitedPairs = W::runOverCells(parts.first, parts.second, parts.trailing, ctx,
+                                                          *impl_->search.sortedCells(), &impl_->list.offsets);
+                    return;
+                }
+            W::run(parts.first, parts.second, parts.trailing, ctx);
+        });
     };
     if (plan.listFree) {
         // No stored pairs: the rows come from the search (the same rows, the same bits). The list keeps only its
         // offsets (8 bytes per particle), so the row lengths stay checkable (checkNeighbours); no pass reads it.
         if (!impl_->list.indices.empty()) impl_->list.indices = AlignedVector<std::uint32_t>{};
         impl_->list.kind = ListKind::Full;
-        for (const PlanStep& s : plan.steps) {
-            if (s.kind == PlanStep::Kind::Single) { // an equation of state (PipelinePlan::listFree)
-                std::get<EquationOfState>(passes[s.first]).run(ctx);
-                continue;
-            }
-            for (std::size_t j : s.before)
-                std::get<EquationOfState>(passes[j]).run(ctx);
-            impl_->visitedPairs = runContinuityAndMomentumOverCells(
-                std::get<ContinuityDensity>(passes[s.first]), std::get<Momentum>(passes[s.second]), ctx,
-                *impl_->search.sortedCells(), &impl_->list.offsets, diffusion(s));
-            for (std::size_t j : s.after)
-                std::get<EquationOfState>(passes[j]).run(ctx);
-        }
-        ++evaluations_;
-        return;
+    } else {
+        impl_->visitedPairs = 0;
+        impl_->search.neighbours(impl_->list, ListKind::Full);
     }
-    impl_->visitedPairs = 0;
-    impl_->search.neighbours(impl_->list, ListKind::Full);
-    auto runPass = [&](std::size_t j) { std::visit([&](const auto& p) { p.run(ctx); }, passes[j]); };
     for (const PlanStep& s : plan.steps) {
         for (std::size_t j : s.before)
             runPass(j);
-        switch (s.kind) {
-        case PlanStep::Kind::MomentumEnergy:
-            runMomentumAndEnergy(std::get<Momentum>(passes[s.first]), std::get<Energy>(passes[s.second]), ctx);
-            break;
-        case PlanStep::Kind::ContinuityMomentum:
-            runContinuityAndMomentum(std::get<ContinuityDensity>(passes[s.first]), std::get<Momentum>(passes[s.second]),
-                                     ctx, true, diffusion(s));
-            break;
-        case PlanStep::Kind::Single:
+        if (s.fused())
+            runWalk(s, plan.listFree);
+        else
             runPass(s.first);
-            break;
-        }
         for (std::size_t j : s.after)
             runPass(j);
     }

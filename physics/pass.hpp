@@ -117,4 +117,57 @@ inline double searchScaleOf(const std::vector<Pass>& passes) {
     return s;
 }
 
+/// Whether the pass reads its neighbours (the default; a pass that does not declares `static constexpr bool
+/// readsNeighbours = false`, like the equation of state): a pipeline of one walk and such passes needs no stored list.
+inline bool readsNeighbours(const Pass& pass) {
+    return std::visit(
+        [](const auto& p) {
+            using P = std::decay_t<decltype(p)>;
+            if constexpr (requires { P::readsNeighbours; })
+                return P::readsNeighbours;
+            else
+                return true;
+        },
+        pass);
+}
+
+/// The dynamic viscosity a pass adds (its `viscosity`; 0 for a pass without): the time step's viscous limit.
+inline double passViscosity(const Pass& pass) {
+    return std::visit(
+        [](const auto& p) -> double {
+            if constexpr (requires { p.viscosity; })
+                return p.viscosity;
+            else
+                return 0;
+        },
+        pass);
+}
+
+/// The arrays of one value per particle a pass allocates while it runs (`static constexpr double scratchArrays(int
+/// dim)`; 0 for a pass without): the scene estimate's working memory.
+inline double scratchArrays(const Pass& pass, int dim) {
+    return std::visit(
+        [&](const auto& p) -> double {
+            using P = std::decay_t<decltype(p)>;
+            if constexpr (requires { P::scratchArrays(dim); })
+                return P::scratchArrays(dim);
+            else
+                return 0;
+        },
+        pass);
+}
+
+/// The sound speed of the fluid at rest that a pass sets (`double soundSpeedAtRest() const`: c0 of a Tait or
+/// isothermal equation of state; 0 for a pass without): the initial time step of the scene estimate.
+inline double soundSpeedAtRest(const Pass& pass) {
+    return std::visit(
+        [](const auto& p) -> double {
+            if constexpr (requires { p.soundSpeedAtRest(); })
+                return p.soundSpeedAtRest();
+            else
+                return 0;
+        },
+        pass);
+}
+
 } // namespace sph

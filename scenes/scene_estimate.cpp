@@ -11,8 +11,8 @@
 #include "engine/live_fields.hpp"
 #include "engine/pipeline_plan.hpp"
 #include "kernels/cubic_spline.hpp"
+#include "physics/fused_walks.hpp"
 #include "physics/integrated_fields.hpp"
-#include "physics/water/continuity_momentum.hpp"
 #include "scenes/lattice_pairs.hpp"
 #include "scenes/scene_spec.hpp"
 
@@ -31,24 +31,6 @@ constexpr double kHdf5Dataset = 350;
 // What a run adds to its resident memory whatever its size: the peak resident memory of shock_tube_liu (422 particles,
 // 2 threads; bench/estimate_accuracy.sh) above the start less its estimated arrays, 5.7 - 0.2 MiB.
 constexpr double kRuntime = 5.5 * 1024 * 1024;
-
-// The fast continuity + momentum walk packs 8 values per particle for its AVX-512 kernel, kept between evaluations
-// (physics/water/continuity_momentum.cpp: the CPU test it makes, and SPH_PAIR_ISA = portable).
-bool packsForAvx512() {
-    const char* v = std::getenv("SPH_PAIR_ISA");
-    if (v && std::string(v) == "portable") return false;
-    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-           __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw");
-}
-
-// Arrays per particle that a pass allocates for one evaluation (physics/): a copy of the density (normalised,
-// reconstructed), the gas force's per-particle factors, Godunov's gradients.
-double passScratch(const Pass& pass, int dim) {
-    if (std::holds_alternative<NormalisedDensity>(pass) || std::holds_alternative<ReconstructedDensity>(pass)) return 1;
-    if (std::holds_alternative<GasForce>(pass)) return 3;
-    if (std::holds_alternative<GodunovForce>(pass)) return 1 + 2 * dim + dim * dim;
-    return 0;
-}
 
 double meanSpacing(const Block& b, int dim) {
     if (!b.random) return b.spacing;
@@ -141,12 +123,6 @@ double sphereVolume(int dim, double r) {
     return dim == 1 ? 2 * r : dim == 2 ? M_PI * r * r : 4.0 / 3.0 * M_PI * r * r * r;
 }
 
-template <class P>
-double passViscosity(const P& p) {
-    if constexpr (requires { p.viscosity; }) return p.viscosity;
-    return 0;
-}
-
 double cubicCentre(int dim, double h) { // W(0) of the cubic spline, the energy deposit's weight at its centre
     return dim == 1 ? CubicSpline<1>::W(0.0, h) : dim == 2 ? CubicSpline<2>::W(0.0, h) : CubicSpline<3>::W(0.0, h);
 }
@@ -158,9 +134,8 @@ double initialDt(const Spec& s, int dim) {
     const TimeStepPolicy& ts = s.timestep;
     double c0 = 0, mu = 0;
     for (const auto& pass : s.passes) {
-        std::visit([&](const auto& p) { mu = std::max(mu, passViscosity(p)); }, pass);
-        if (const auto* e = std::get_if<EquationOfState>(&pass); e && e->type != EosType::IdealGas)
-            c0 = std::max(c0, e->c0);
+        mu = std::max(mu, passViscosity(pass));
+        c0 = std::max(c0, soundSpeedAtRest(pass));
     }
     const double g = std::hypot(s.gravity[0], s.gravity[1], s.gravity[2]);
     double dt = std::numeric_limits<double>::infinity();
@@ -445,17 +420,21 @@ SceneEstimate estimateSpec(const Spec& s, const Scene& scene, int threads) {
                        : s.integrator == IntegratorType::PredictorCorrector                                       ? 3
                                                                                                                   : 5;
     m.integrator = static_cast<std::size_t>(copies * arrays * moving * kReal);
-    // The passes' own arrays: the fast walk's pressure factors (each evaluation) and AVX-512 records (kept).
+    // The passes' own arrays (scratchArrays) and the walks' (WalkMemory: the fast walk's pressure factors each
+    // evaluation, its AVX-512 records kept).
     double scratch = 0, kept = 0;
     const PipelinePlan plan = PipelinePlan::make(s.passes, s.kernel, s.hsym, sorted, true);
     for (const PlanStep& step : plan.steps) {
-        if (step.kind == PlanStep::Kind::ContinuityMomentum &&
-            fastContinuityMomentum(std::get<ContinuityDensity>(s.passes[step.first]),
-                                   std::get<Momentum>(s.passes[step.second]), s.kernel, s.hsym)) {
-            scratch = std::max(scratch, 1.0);
-            if (packsForAvx512()) kept = 8;
+        if (!step.fused()) {
+            scratch = std::max(scratch, scratchArrays(s.passes[step.first], dim));
+            continue;
         }
-        if (step.kind == PlanStep::Kind::Single) scratch = std::max(scratch, passScratch(s.passes[step.first], dim));
+        visitWalk(step.walk, [&]<class W>(std::type_identity<W>) {
+            const WalkParts<W> parts(s.passes, step.first, step.second, step.trailing);
+            const WalkMemory w = W::memory(parts.first, parts.second, s.kernel, s.hsym);
+            scratch = std::max(scratch, w.perEvaluation);
+            kept = std::max(kept, w.kept);
+        });
     }
     m.passes = static_cast<std::size_t>(n * (scratch + kept) * kReal);
     m.runtime = static_cast<std::size_t>(kRuntime);

@@ -16,6 +16,7 @@ enum class EosType { IdealGas, Tait, Isothermal };
 
 struct EquationOfState {
     static constexpr std::string_view name = "equation_of_state";
+    static constexpr bool readsNeighbours = false; ///< a function of each particle's own state
     EosType type = EosType::IdealGas;
     double gamma = 1.4; ///< adiabatic index (ideal gas) or Tait exponent (often 7)
     double rho0 = 1.0;  ///< reference density (Tait)
@@ -26,6 +27,8 @@ struct EquationOfState {
     std::vector<FieldUse> fields() const;
     /// @throws InvalidArgument for a parameter outside its range (gamma > 1 for the ideal gas, ...)
     void validate() const;
+    /// c0 of the Tait and isothermal laws; 0 for the ideal gas (its sound speed follows the energy).
+    double soundSpeedAtRest() const { return type == EosType::IdealGas ? 0 : c0; }
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

@@ -2,7 +2,7 @@
 /// @file
 /// @brief The pair bodies of the momentum and energy passes (the formulas are documented in momentum.hpp and
 /// energy.hpp), as types of their own so the simulation can also run them fused in one loop over the pairs
-/// (runMomentumAndEnergy): the same expressions in the same order, so fused and separate give identical bits.
+/// (momentum_energy.hpp): the same expressions in the same order, so fused and separate give identical bits.
 #include <array>
 #include <cmath>
 #include <utility>
@@ -301,14 +301,5 @@ struct ContinuityMomentumBody {
         momentum.end(i, acc.a);
     }
 };
-
-/// @brief True when the two passes can share one loop (the same pressure form, so the same factors).
-inline bool canFuse(const Momentum& m, const Energy& e) {
-    return m.form == e.form;
-}
-
-/// @brief Runs a momentum and an energy pass in one loop; the result is bit-identical to running them in turn.
-template <int Dim, class Real>
-void runMomentumAndEnergy(const Momentum& m, const Energy& e, const PassContext<Dim, Real>& ctx);
 
 } // namespace sph

@@ -1,3 +1,5 @@
+#include "physics/common/momentum_energy.hpp"
+
 #include <array>
 #include <cstddef>
 

@@ -20,6 +20,7 @@ namespace sph {
 
 struct ReconstructedDensity {
     static constexpr std::string_view name = "reconstructed_density";
+    static constexpr double scratchArrays(int) { return 1; } ///< the new density, before it replaces the old
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;
     std::vector<FieldUse> fields() const;

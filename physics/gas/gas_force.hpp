@@ -43,6 +43,7 @@ enum class GasFormulation { DensityEnergy, PressureEnergy };
 
 struct GasForce {
     static constexpr std::string_view name = "gas_force";
+    static constexpr double scratchArrays(int) { return 3; } ///< its per-particle factors
     double alpha = 1.0;           ///< viscosity coefficient when no viscosity_switch pass sets viscosity_alpha, >= 0
     double beta = 2.0;            ///< coefficient of |w_ij| in v_sig, >= 0
     bool alphaFromSwitch = false; ///< read alpha_i from the field viscosity_alpha (a viscosity_switch pass)

@@ -23,6 +23,7 @@ namespace sph {
 
 struct GodunovForce {
     static constexpr std::string_view name = "godunov_force";
+    static constexpr double scratchArrays(int dim) { return 1 + 2 * dim + dim * dim; } ///< the limited gradients
     double gamma = 1.4; ///< the ideal gas's adiabatic index (the Riemann solver's), > 1
     int order = 2;      ///< 1: the particles' own states; 2: limited linear interpolation to the mid-point
 

@@ -180,6 +180,10 @@ void forcePortablePairKernel(bool on) {
     portableForced().store(on, std::memory_order_relaxed);
 }
 
+bool fastPathPacksNeighbours() {
+    return useAvx512();
+}
+
 bool fastContinuityMomentum(const ContinuityDensity&, const Momentum& m, KernelType k, HSymmetrisation s) {
     return k != KernelType::Gaussian && s == HSymmetrisation::ArithmeticMean &&
            (m.viscosity == 0 || m.viscousForm == ViscousForm::Morris) && !m.correctedGradient;

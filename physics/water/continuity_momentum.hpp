@@ -27,12 +27,15 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "physics/common/density.hpp"
 #include "physics/common/momentum.hpp"
 #include "physics/common/real_power.hpp"
+#include "physics/pass.hpp"
 #include "physics/pass_context.hpp"
+#include "physics/walk.hpp"
 #include "physics/water/density_diffusion.hpp"
 #include "physics/water/hydrostatic_offset.hpp"
 #include "search/sorted_cells.hpp"
@@ -91,6 +94,10 @@ void forcePortablePairKernel(bool on);
 /// @brief Whether the fast path handles this combination.
 bool fastContinuityMomentum(const ContinuityDensity& c, const Momentum& m, KernelType k, HSymmetrisation s);
 
+/// @brief Whether the fast path packs the neighbours' x, v, rho and c in its own array of 8 values per particle
+/// (ContinuityMomentumArgs::packed: double on AVX-512, unless SPH_PAIR_ISA = portable or forcePortablePairKernel).
+bool fastPathPacksNeighbours();
+
 /// @brief Runs a continuity and a momentum pass in one loop over the pairs (the fast path when it applies), and,
 /// when dd is given, the density diffusion pass that follows them (in the same walk on the fast path; after it, as
 /// its own pass, on the generic one).
@@ -112,5 +119,40 @@ std::size_t
 runContinuityAndMomentumOverCells(const ContinuityDensity& c, const Momentum& m, const PassContext<Dim, Real>& ctx,
                                   const SortedCellSearch<Dim, Real>& search,
                                   std::vector<std::size_t>* rowOffsets = nullptr, const DensityDiffusion* dd = nullptr);
+
+/// @brief The walk of continuity_density, momentum and an optional density_diffusion after them (physics/walk.hpp): the
+/// water pipelines. The fast row kernel where fastContinuityMomentum() holds, also with no stored list.
+struct ContinuityMomentumWalk {
+    using First = ContinuityDensity;
+    using Second = Momentum;
+    using Trailing = DensityDiffusion;
+
+    /// Not when an energy pass comes right after the momentum: that pair shares its own walk (MomentumEnergyWalk).
+    static bool accepts(const std::vector<Pass>& passes, std::size_t, std::size_t second) {
+        return !(second + 1 < passes.size() && std::holds_alternative<Energy>(passes[second + 1]));
+    }
+    template <int Dim, class Real>
+    static void run(const ContinuityDensity& c, const Momentum& m, const DensityDiffusion* dd,
+                    const PassContext<Dim, Real>& ctx) {
+        runContinuityAndMomentum(c, m, ctx, true, dd);
+    }
+    static bool rowsFromCells(const ContinuityDensity& c, const Momentum& m, KernelType k, HSymmetrisation s) {
+        return fastContinuityMomentum(c, m, k, s);
+    }
+    template <int Dim, class Real>
+    static std::size_t runOverCells(const ContinuityDensity& c, const Momentum& m, const DensityDiffusion* dd,
+                                    const PassContext<Dim, Real>& ctx, const SortedCellSearch<Dim, Real>& search,
+                                    std::vector<std::size_t>* rowOffsets) {
+        return runContinuityAndMomentumOverCells(c, m, ctx, search, rowOffsets, dd);
+    }
+    static std::string_view detail(const ContinuityDensity& c, const Momentum& m, KernelType k, HSymmetrisation s) {
+        return fastContinuityMomentum(c, m, k, s) ? "vectorised row kernel" : "generic pair loop";
+    }
+    /// The fast path's pressure factors (one evaluation) and its packed neighbour records (kept).
+    static WalkMemory memory(const ContinuityDensity& c, const Momentum& m, KernelType k, HSymmetrisation s) {
+        if (!fastContinuityMomentum(c, m, k, s)) return {};
+        return {1, fastPathPacksNeighbours() ? 8.0 : 0.0};
+    }
+};
 
 } // namespace sph

@@ -10,6 +10,7 @@
 
 #include "engine/pipeline_plan.hpp"
 #include "engine/simulation.hpp"
+#include "physics/fused_walks.hpp"
 #include "scenes/scene.hpp"
 #include "tests/support/scene_files.hpp"
 
@@ -46,10 +47,10 @@ TEST(PipelinePlan, PassesThatCommuteWithTheWalkDoNotKeepItApart) {
     const PipelinePlan plan = planOf(passes);
     ASSERT_EQ(plan.steps.size(), 1u);
     const PlanStep& s = plan.steps[0];
-    EXPECT_EQ(s.kind, PlanStep::Kind::ContinuityMomentum);
+    EXPECT_EQ(s.walk, walkIndex<ContinuityMomentumWalk>());
     EXPECT_EQ(s.before, (std::vector<std::size_t>{1, 2}));
     EXPECT_EQ(s.second, 3u);
-    EXPECT_EQ(s.diffusion, 4u);
+    EXPECT_EQ(s.trailing, 4u);
     EXPECT_FALSE(plan.listFree); // the wall pressure reads neighbours: the list is kept
 
     // With the rho-weighted form the wall pressure must stay after continuity: no walk.
@@ -58,12 +59,12 @@ TEST(PipelinePlan, PassesThatCommuteWithTheWalkDoNotKeepItApart) {
     const PipelinePlan apart = planOf({weighted, tait(), WallPressure{}, Momentum{}});
     EXPECT_EQ(apart.steps.size(), 4u);
     for (const PlanStep& step : apart.steps)
-        EXPECT_EQ(step.kind, PlanStep::Kind::Single);
+        EXPECT_FALSE(step.fused());
 
     // An equation of state between momentum and energy cannot move before the momentum that reads its pressure.
     const PipelinePlan gas = planOf({SummationDensity{}, Momentum{}, EquationOfState{}, Energy{}});
     for (const PlanStep& step : gas.steps)
-        EXPECT_EQ(step.kind, PlanStep::Kind::Single);
+        EXPECT_FALSE(step.fused());
 }
 
 // The shipped tank and the same scene with its passes listed continuity first: one plan, the same bits.
