@@ -121,7 +121,9 @@ int main(int argc, char** argv) {
         } catch (const Error& e) {
             throw app::BadInput(e.what());
         }
-        if (!force) app::checkResources(scene, run.estimate, run.out);
+        if (!force)
+            app::checkResources(scene, run.estimate, run.out,
+                                app::replacedOutputBytes(scene, run.out, !restart.empty()));
         run.parseSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         run.baselineBytes = app::residentBytes();
         return app::runCommand(scene, run);

@@ -35,9 +35,23 @@ std::string memoryParts(const SceneEstimate& e) {
                mib(double(m.runtime)).c_str());
 }
 
+double replacedOutputBytes(const Scene& scene, const fs::path& out, bool restart) {
+    if (restart) return 0;
+    const fs::path h5 = out / scene.output.file;
+    fs::path xmf = h5, snapshots = h5;
+    xmf.replace_extension(".xmf");
+    snapshots.replace_extension(".snapshots");
+    double bytes = directoryBytes(snapshots);
+    for (const fs::path& f : {h5, xmf}) {
+        std::error_code ec;
+        if (fs::is_regular_file(f, ec)) bytes += static_cast<double>(fs::file_size(f, ec));
+    }
+    return bytes;
+}
+
 // Refuses (bad input, exit 2) a run that cannot fit, before anything is allocated: the memory estimate against the
 // memory available, the output's estimate against the free space of the output directory's file system.
-void checkResources(const Scene& scene, const SceneEstimate& e, const fs::path& out) {
+void checkResources(const Scene& scene, const SceneEstimate& e, const fs::path& out, double replaced) {
     const double need = static_cast<double>(e.memory.peak());
     const Available mem = memoryAvailable();
     if (mem.bytes >= 0 && need > kMemoryShare * mem.bytes)
@@ -47,7 +61,12 @@ void checkResources(const Scene& scene, const SceneEstimate& e, const fs::path& 
                            100 * kMemoryShare, mib(mem.bytes).c_str(), mem.source.c_str(),
                            spacingAdvice(scene, e, kMemoryShare * mem.bytes, false).c_str()));
     const double output = static_cast<double>(e.outputBytes);
-    const Available disk = diskAvailable(out);
+    Available disk = diskAvailable(out);
+    if (disk.bytes >= 0 && replaced > 0) { // an earlier run's output that this one removes first
+        disk.bytes += replaced;
+        disk.source +=
+            ", and " + mib(replaced) + " of an earlier run's output in " + out.string() + " that it replaces";
+    }
     if (disk.bytes >= 0 && output > kDiskShare * disk.bytes)
         throw BadInput(fmt("scene '%s' writes about %s of output (%lld snapshot(s) of %s), more than %.0f %% of the "
                            "%s free for %s (%s); write fewer snapshots or fields (output.interval, output.every, "

@@ -18,7 +18,11 @@ inline constexpr double kDiskShare = 0.95;
 
 /// The parts of the memory estimate, as one line.
 std::string memoryParts(const SceneEstimate& e);
-/// @throws BadInput (exit 2) naming the estimate, what is available and the largest spacing that fits
-void checkResources(const Scene& scene, const SceneEstimate& e, const std::filesystem::path& out);
+/// The bytes of an earlier run's output at `out` that a new run of this scene removes before it writes its own (the
+/// run file, its XDMF and its snapshot directory; not on a restart, which writes beside them): free space it gains.
+double replacedOutputBytes(const Scene& scene, const std::filesystem::path& out, bool restart);
+/// @throws BadInput (exit 2) naming the estimate, what is available and the largest spacing that fits. `replaced`:
+/// replacedOutputBytes, counted as free.
+void checkResources(const Scene& scene, const SceneEstimate& e, const std::filesystem::path& out, double replaced = 0);
 
 } // namespace sph::app

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -53,9 +54,17 @@ std::vector<std::pair<std::string, std::vector<double>>> exactProfile(const Riem
 }
 
 constexpr const char* kCheckpointFile = "checkpoint.h5";
-// A run expected to take longer than this says so after its first kTimedSteps steps.
+// A run expected to take longer than this says so after its first kTimedSteps steps (SPH_LONG_RUN_SECONDS stands in
+// for it, for tests).
 constexpr double kLongRunSeconds = 180;
 constexpr int kTimedSteps = 3;
+
+double longRunSeconds() {
+    const char* v = std::getenv("SPH_LONG_RUN_SECONDS");
+    char* end = nullptr;
+    const double s = v ? std::strtod(v, &end) : 0;
+    return v && end != v && *end == 0 && s >= 0 ? s : kLongRunSeconds;
+}
 
 // What a checkpoint must match to be continued: the merged scene without the keys that do not change the physics
 // (where and how often to write, when to stop, the description).
@@ -74,7 +83,7 @@ std::string sceneIdentity(const Scene& scene) {
 void announceLongRun(Progress& progress, const std::string& name, const SceneEstimate& estimate, std::int64_t step,
                      double perStep) {
     const std::int64_t left = estimate.steps - step;
-    if (estimate.steps > 0 && left > 0 && perStep * static_cast<double>(left) > kLongRunSeconds)
+    if (estimate.steps > 0 && left > 0 && perStep * static_cast<double>(left) > longRunSeconds())
         progress.summary(fmt("sph: %s: expected to take about %s more: ~%lld steps x %s per step (the first %d)%s",
                              name.c_str(), formatDuration(perStep * static_cast<double>(left)).c_str(),
                              static_cast<long long>(left), formatDuration(perStep).c_str(), kTimedSteps,

@@ -32,6 +32,22 @@ row disk_refused 2 "SPH_DISK_AVAILABLE=10000" "--quiet" \
 row disk_forced 0 "SPH_DISK_AVAILABLE=10000" "--force --quiet" ""
 row enough 0 "SPH_MEMORY_AVAILABLE=1e12 SPH_DISK_AVAILABLE=1e12" "" "sph: parse;sph: particles;sph: first evaluation"
 
+# The disk check counts as free the earlier run's output that a run replaces (its snapshots, run file and XDMF), and
+# not on a restart: with room for half the output, a fresh directory is refused and one holding that output is not.
+"$sph" run shock_tube_liu --out "$work/replaced" --quiet >/dev/null 2>&1 || fail "replaced: the first run failed"
+old=$(du -sb "$work/replaced" | cut -f1)
+env SPH_DISK_AVAILABLE=$((old / 2)) "$sph" run shock_tube_liu --out "$work/fresh_half" --quiet >/dev/null 2>&1
+[ $? -eq 2 ] || fail "fresh_half: a run with room for half its output was not refused"
+env SPH_DISK_AVAILABLE=$((old / 2)) "$sph" run shock_tube_liu --out "$work/replaced" --quiet >"$work/replaced.out" \
+  2>"$work/replaced.err" || fail "replaced: the earlier output it replaces was not counted: $(cat "$work/replaced.err")"
+
+# A run expected to take longer than SPH_LONG_RUN_SECONDS (180 s unless set) says so after its first 3 steps.
+env SPH_LONG_RUN_SECONDS=0 "$sph" run shock_tube_liu --out "$work/long" >/dev/null 2>"$work/long.err" \
+  || fail "long: exit $?: $(cat "$work/long.err")"
+grep -Eq '^sph: shock_tube_liu: expected to take about .* more: ~37 steps x .* per step \(the first 3\)$' \
+  "$work/long.err" || fail "long: no long-run notice: $(cat "$work/long.err")"
+grep -q 'expected to take about' "$work/enough.err" && fail "enough: a run of a second announced itself as long"
+
 # Off a terminal: one line per construction phase, then the run; the summary holds the measured memory and output.
 grep -Eq '^sph: first evaluation [0-9.]+ (s|ms)' "$work/enough.err" || fail "no phase line: $(cat "$work/enough.err")"
 grep -qF "peak resident above the start (estimated" "$work/enough.err" || fail "no memory line: $(cat "$work/enough.err")"
