@@ -38,7 +38,7 @@ void generateBlock(benchmark::State& state, const Scene& scene, std::size_t k) {
         p.addField(f, FieldKind::Scalar);
     p.addField(field::velocity, FieldKind::Vector);
     for (auto _ : state) {
-        generate<3>(b, k, p, 0, false, spec.gravity, spec.firstEos);
+        generate<3>(b, k, p, 0, false, spec.gravity, spec.fluid);
         benchmark::DoNotOptimize(p.data(field::position, 0));
     }
     state.counters["particles/s"] =

@@ -230,7 +230,7 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
     b.hydrostatic = r.optBoolean("hydrostatic").value_or(false);
     if (b.hydrostatic) {
         r.check("hydrostatic", !b.boundary && b.wall == BoundaryKind::None, "is for fluid blocks, not walls");
-        if (!s.firstEos || s.firstEos->type != EosType::Tait)
+        if (!s.fluid || !s.fluid->densityAtHead)
             r.fail("hydrostatic",
                    "the hydrostatic density inverts the Tait equation: put an equation_of_state pass with "
                    "eos = \"tait\" among the passes");
@@ -287,10 +287,10 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
         fr->check("wavenumber", f.wavenumber >= 1 && f.wavenumber == std::floor(f.wavenumber) && f.wavenumber < 1e6,
                   "must be a whole number >= 1 (vortex pairs across the block: periodic only then)");
         if (fr->optBoolean("pressure").value_or(false)) {
-            if (!s.firstEos || s.firstEos->type == EosType::IdealGas)
+            if (!s.fluid || !s.fluid->c0)
                 fr->fail("pressure", "setting the vortex's pressure through the density (rho = density + p / c0^2) "
                                      "needs a first equation_of_state pass with eos = \"tait\" or \"isothermal\"");
-            f.pressureC0 = s.firstEos->c0;
+            f.pressureC0 = *s.fluid->c0;
             if (!(f.pressureC0 > 0))
                 fr->fail("pressure", "needs a numeric c0 in the equation_of_state pass (not \"auto\")");
         }

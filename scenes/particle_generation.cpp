@@ -80,16 +80,18 @@ void depositEnergy(const Block& b, const EnergyDeposit& d, Particles<Dim>& p, st
         e[first + q] += d.energy * w[q] / sum;
 }
 
-// The Tait density of a fluid at rest under gravity g below the block's top face: p = rho0 (g . x - min_c g . c) over
-// the corners c of the block's bounding box (the face farthest against g), rho = rho0 (1 + p / B)^(1/gamma).
+// The density of a fluid at rest under gravity g below the block's top face: the fluid's law at the head
+// g . x - min_c g . c over the corners c of the block's bounding box (the face farthest against g); for the Tait law
+// p = rho0 g h, rho = rho0 (1 + p / B)^(1/gamma).
 struct Hydrostatic {
-    double rho0 = 1, invB = 0, invGamma = 1, top = 0;
+    const std::function<double(double)>* densityAtHead = nullptr;
+    double top = 0;
     std::array<double, 3> g{0, 0, 0};
     double density(const double* x, int dim) const {
         double gx = 0;
         for (std::size_t d = 0; d < static_cast<std::size_t>(dim); ++d)
             gx += g[d] * x[d];
-        return rho0 * std::pow(1 + rho0 * (gx - top) * invB, invGamma);
+        return (*densityAtHead)(gx - top);
     }
 };
 
@@ -184,7 +186,7 @@ void fillLattice(const Block& b, const std::array<double*, Dim>& x, std::size_t 
 
 template <int Dim>
 void generate(const Block& b, std::size_t blockIndex, Particles<Dim>& p, std::size_t first, bool energy,
-              const std::array<double, 3>& gravity, const std::optional<EquationOfState>& eos, bool place) {
+              const std::array<double, 3>& gravity, const std::optional<FluidLaw>& fluid, bool place) {
     SplitMix64 rng{b.seed ^ (0xD1B54A32D192ED03ull * (blockIndex + 1))};
     auto x = p.positions();
     auto v = p.vector(field::velocity);
@@ -194,7 +196,7 @@ void generate(const Block& b, std::size_t blockIndex, Particles<Dim>& p, std::si
     double* e = energy ? p.data(field::internal_energy) : nullptr;
     Hydrostatic hs;
     if (b.hydrostatic) {
-        hs.rho0 = eos->rho0, hs.invB = eos->gamma / (eos->c0 * eos->c0 * eos->rho0), hs.invGamma = 1 / eos->gamma;
+        hs.densityAtHead = &fluid->densityAtHead;
         hs.g = gravity;
         hs.top = kInf;
         for (int c = 0; c < (1 << Dim); ++c) {
@@ -261,10 +263,10 @@ void generate(const Block& b, std::size_t blockIndex, Particles<Dim>& p, std::si
 }
 
 template void generate<1>(const Block&, std::size_t, Particles<1>&, std::size_t, bool, const std::array<double, 3>&,
-                          const std::optional<EquationOfState>&, bool);
+                          const std::optional<FluidLaw>&, bool);
 template void generate<2>(const Block&, std::size_t, Particles<2>&, std::size_t, bool, const std::array<double, 3>&,
-                          const std::optional<EquationOfState>&, bool);
+                          const std::optional<FluidLaw>&, bool);
 template void generate<3>(const Block&, std::size_t, Particles<3>&, std::size_t, bool, const std::array<double, 3>&,
-                          const std::optional<EquationOfState>&, bool);
+                          const std::optional<FluidLaw>&, bool);
 
 } // namespace sph::scene_detail

@@ -3,9 +3,12 @@
 #include "scenes/scene.hpp"
 
 #include <fstream>
+#include <map>
+#include <memory>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "scenes/pass_parsing_helpers.hpp"
 #include "scenes/scene_messages.hpp"
 #include "scenes/scene_reader.hpp"
 #include "scenes/scene_spec.hpp"
@@ -170,25 +173,41 @@ SimulationSetup<Dim> buildSetup(const Scene& scene, const std::function<void(std
     SimulationSetup<Dim> setup = configure<Dim>(scene, spec, "buildSetup");
     if (onPhase) onPhase("particles");
 
-    // Repulsive wall points are geometry of the repulsive_wall passes, not particles.
-    auto points = std::make_shared<std::vector<std::array<double, 3>>>();
-    for (std::size_t k = 0; k < spec.blocks.size(); ++k) {
-        const Block& b = spec.blocks[k];
-        if (b.wall != BoundaryKind::Repulsive) continue;
-        Particles<Dim> q(static_cast<std::size_t>(b.total));
-        for (const char* f : {"mass", "density", "smoothing_length"})
-            q.addField(f, FieldKind::Scalar);
-        q.addField(field::velocity, FieldKind::Vector);
-        generate<Dim>(b, k, q, 0, false, spec.gravity, spec.firstEos);
-        for (std::size_t i = 0; i < q.size(); ++i) {
-            std::array<double, 3> x{0, 0, 0};
-            for (int d = 0; d < Dim; ++d)
-                x[static_cast<std::size_t>(d)] = q.data(field::position, d)[i];
-            points->push_back(x);
+    // Wall points: the blocks whose boundary a pass with points declares as its wallBoundary (repulsive_wall's) are
+    // geometry of that pass, not particles; one set per boundary kind, shared by the passes.
+    std::map<BoundaryKind, std::shared_ptr<std::vector<std::array<double, 3>>>> wallPoints;
+    auto pointsOf = [&](BoundaryKind kind) {
+        auto& points = wallPoints[kind];
+        if (points) return points;
+        points = std::make_shared<std::vector<std::array<double, 3>>>();
+        for (std::size_t k = 0; k < spec.blocks.size(); ++k) {
+            const Block& b = spec.blocks[k];
+            if (b.wall != kind) continue;
+            Particles<Dim> q(static_cast<std::size_t>(b.total));
+            for (const char* f : {"mass", "density", "smoothing_length"})
+                q.addField(f, FieldKind::Scalar);
+            q.addField(field::velocity, FieldKind::Vector);
+            generate<Dim>(b, k, q, 0, false, spec.gravity, spec.fluid);
+            for (std::size_t i = 0; i < q.size(); ++i) {
+                std::array<double, 3> x{0, 0, 0};
+                for (int d = 0; d < Dim; ++d)
+                    x[static_cast<std::size_t>(d)] = q.data(field::position, d)[i];
+                points->push_back(x);
+            }
         }
-    }
+        return points;
+    };
     for (auto& pass : setup.passes)
-        if (auto* rw = std::get_if<RepulsiveWall>(&pass)) rw->points = points;
+        std::visit(
+            [&](auto& p) {
+                using P = std::decay_t<decltype(p)>;
+                if constexpr (requires {
+                                  P::wallBoundary;
+                                  p.points;
+                              })
+                    p.points = pointsOf(boundaryKind(P::wallBoundary));
+            },
+            pass);
 
     std::size_t total = 0;
     for (const Block& b : spec.blocks)
@@ -212,7 +231,7 @@ SimulationSetup<Dim> buildSetup(const Scene& scene, const std::function<void(std
     std::size_t first = 0;
     for (const std::size_t k : blockOrder) {
         const Block& b = spec.blocks[k];
-        generate<Dim>(b, k, p, first, energy, spec.gravity, spec.firstEos);
+        generate<Dim>(b, k, p, first, energy, spec.gravity, spec.fluid);
         // A periodic axis wraps the particles (the simulation does); a bounded one must hold them.
         if (spec.hasDomain) {
             const auto x = p.positions();
@@ -243,7 +262,7 @@ SimulationSetup<Dim> buildSetup(const Scene& scene, const std::function<void(std
         first = 0;
         for (const std::size_t k : blockOrder) {
             if (spec.blocks[k].relax)
-                generate<Dim>(spec.blocks[k], k, p, first, energy, spec.gravity, spec.firstEos, false);
+                generate<Dim>(spec.blocks[k], k, p, first, energy, spec.gravity, spec.fluid, false);
             first += static_cast<std::size_t>(spec.blocks[k].total);
         }
     }

@@ -3,6 +3,7 @@
 #include "scenes/scene_reader.hpp"
 
 #include <algorithm>
+#include <type_traits>
 
 #include "core/error.hpp"
 #include "physics/pass.hpp"
@@ -136,8 +137,11 @@ std::optional<Kind> childKind(Kind parent, std::string_view key, bool* array) {
         const char* discriminator = kind == Kind::Pass ? "type" : "generator";
         if (const toml::node* d = t.get(discriminator))
             msg += " (" + std::string(discriminator) + " = " + formatNode(*d);
-        if (kind == Kind::Pass && stringAt(t, "type", "") == EquationOfState::name)
-            msg += ", eos = \"" + std::string(stringAt(t, "eos", "ideal_gas")) + "\"";
+        if (kind == Kind::Pass) // a key that chooses the others (equation_of_state's eos), as the pass shows it
+            visitPassType(stringAt(t, "type", ""), [&]<class P>(std::type_identity<P>) {
+                if constexpr (requires { P::sceneChoice(PassTable(t, tablePath)); })
+                    msg += ", " + P::sceneChoice(PassTable(t, tablePath));
+            });
         if (t.get(discriminator)) msg += ")";
     }
     const std::string hint = suggestion(key, allowed);

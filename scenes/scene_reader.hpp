@@ -2,7 +2,7 @@
 /// @file
 /// @brief The schema of a scene (which keys every table allows, which keys hold sub-tables) and Reader, the typed
 /// access to one table that refuses unknown keys and names the key path, value and file line of every bad value.
-/// Internal to scenes/.
+/// Internal to scenes/ and the passes' scene bindings (physics/scene_binding.hpp).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -47,14 +47,31 @@ enum class Kind {
     FaceVelocity
 };
 
-inline constexpr std::string_view kEosTypes[] = {"ideal_gas", "tait", "isothermal"};
 inline constexpr std::string_view kGenerators[] = {"lattice", "random", "container"};
 // boundary = true is "dynamic"; in BoundaryKind's order.
 inline constexpr std::string_view kBoundaryKinds[] = {"none", "dynamic", "dummy", "repulsive", "mirror"};
 
 /// The string under `key`, or `fallback` when absent or not a string (for choosing a schema before reading).
 std::string_view stringAt(const toml::table& t, std::string_view key, std::string_view fallback);
-/// The keys of a [[passes]] block of the type it names (its PassSchema, scenes/pass_schemas.cpp).
+/// A read-only view of a [[passes]] block's table: what a pass's scene binding (physics/scene_binding.hpp) may look at
+/// before its Reader exists, to choose its keys or check the key that chooses them.
+class PassTable {
+public:
+    PassTable(const toml::table& t, std::string_view path) : t_(t), path_(path) {}
+    /// The block's path ("passes[k]"; empty where the keys are chosen without one).
+    std::string_view path() const { return path_; }
+    /// The string under `key`, or `fallback` when absent or not a string.
+    std::string_view string(std::string_view key, std::string_view fallback) const {
+        return stringAt(t_, key, fallback);
+    }
+    /// The node under `key` (nullptr when absent), for a message with its value and file line (lineOf, formatNode).
+    const toml::node* node(std::string_view key) const { return t_.get(key); }
+
+private:
+    const toml::table& t_;
+    std::string_view path_;
+};
+/// The keys of a [[passes]] block of the type it names (its pass's sceneKeys, scenes/pass_parsing.cpp).
 std::vector<std::string_view> passKeys(const toml::table& t);
 /// The keys a table of this kind allows (for a pass or a particle block, those of its type or generator).
 std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t);

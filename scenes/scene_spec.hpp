@@ -1,12 +1,13 @@
 #pragma once
 /// @file
 /// @brief The parsed scene before any particle exists (Spec: its tables, passes and particle blocks, with every
-/// block's particle count), the stages that fill it, and the generation of a block's particles. Internal to scenes/:
-/// the stages live in scene_tables.cpp, pass_schemas.cpp, particle_blocks.cpp and pass_rules.cpp, the generation in
-/// particle_generation.cpp.
+/// block's particle count), the stages that fill it, and the generation of a block's particles. Internal to scenes/ and
+/// the passes' scene bindings (physics/scene_binding.hpp): the stages live in scene_tables.cpp, pass_parsing.cpp (the
+/// passes through their bindings) and particle_blocks.cpp, the generation in particle_generation.cpp.
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -59,6 +60,16 @@ struct Container {
     std::vector<std::vector<double>> faceVelocity;
 };
 
+// The fluid's equation of state as the particle blocks use it: that of the first equation_of_state pass, set by its
+// scene binding (physics/common/equation_of_state_scene.cpp), c0 = "auto" resolved with the passes.
+struct FluidLaw {
+    std::optional<double>
+        c0; // the sound speed of a tait or isothermal law (NaN until "auto" is resolved); none: ideal gas
+    // The density of the fluid at rest where the head g . (x - x_top) below its top is the argument (p = rho0 g h
+    // inverted): a tait law only, else empty.
+    std::function<double(double)> densityAtHead;
+};
+
 struct Block {
     std::string path;                 // "particles[k]"
     const toml::node* node = nullptr; // its table (in the Scene's table), for file:line in later messages
@@ -105,9 +116,8 @@ struct Spec {
     HealthChecks health;
     RelaxationSettings relaxation;
     std::vector<Pass> passes;
-    std::optional<double> idealGamma; // gamma of the first ideal-gas equation_of_state pass
-    std::optional<EquationOfState> firstEos;
-    std::vector<std::size_t> autoC0;        // equation_of_state passes with c0 = "auto"
+    std::optional<double> idealGamma;       // gamma of the first ideal-gas equation_of_state pass
+    std::optional<FluidLaw> fluid;          // none: no equation_of_state pass
     std::array<double, 3> gravity{0, 0, 0}; // body_force of the first momentum pass
     bool failOnWallCrossing = false;
     bool gravitySet = false;
@@ -126,9 +136,9 @@ void parseTimeStep(const toml::table& root, Spec& s);
 void parseHealth(const toml::table& root, Spec& s);
 void parseRelaxation(const toml::table& root, Spec& s);
 void parseOutput(const toml::table& root, Spec& s);
-void parsePasses(const toml::table& root, Spec& s); // pass_schemas.cpp
+void parsePasses(const toml::table& root, Spec& s); // pass_parsing.cpp
 void parseBlocks(const toml::table& root, Spec& s); // particle_blocks.cpp
-void completePasses(Spec& s);                       // pass_rules.cpp
+void completePasses(Spec& s);                       // pass_parsing.cpp
 void parseVerification(const toml::table& root, Spec& s);
 /// Every stage in order: the whole scene checked, no particle created.
 Spec parseSpec(const toml::table& root, std::string_view defaultName);
@@ -174,10 +184,10 @@ void forLattice(const Block& b, int dim, F&& f) {
 
 /// The particles of block `b` (number `blockIndex`, which seeds its random numbers) into p[first, first + b.total):
 /// positions (with `place` = false they are already there, after a relaxation, and only the fields are set), mass,
-/// density (hydrostatic under `gravity` with the equation of state `eos` when the block asks), velocity, h and, with
-/// `energy`, the internal energy.
+/// density (hydrostatic under `gravity` with the fluid's law when the block asks), velocity, h and, with `energy`,
+/// the internal energy.
 template <int Dim>
 void generate(const Block& b, std::size_t blockIndex, Particles<Dim>& p, std::size_t first, bool energy,
-              const std::array<double, 3>& gravity, const std::optional<EquationOfState>& eos, bool place = true);
+              const std::array<double, 3>& gravity, const std::optional<FluidLaw>& fluid, bool place = true);
 
 } // namespace sph::scene_detail

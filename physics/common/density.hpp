@@ -10,6 +10,7 @@
 
 #include "core/aligned_allocator.hpp"
 #include "physics/pass_context.hpp"
+#include "physics/scene_binding.hpp"
 
 namespace sph {
 
@@ -18,6 +19,9 @@ struct SummationDensity {
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;
     std::vector<FieldUse> fields() const;
+    /// The scene binding (physics/scene_binding.hpp), in density_scene.cpp.
+    static SceneKeys sceneKeys(const scene_detail::PassTable&);
+    static SummationDensity fromScene(const scene_detail::Reader&, scene_detail::Spec&);
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };
@@ -27,6 +31,9 @@ struct NormalisedDensity {
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;
     std::vector<FieldUse> fields() const;
+    /// The scene binding (physics/scene_binding.hpp), in density_scene.cpp.
+    static SceneKeys sceneKeys(const scene_detail::PassTable&);
+    static NormalisedDensity fromScene(const scene_detail::Reader&, scene_detail::Spec&);
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };
@@ -39,6 +46,9 @@ struct ContinuityDensity {
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;
     std::vector<FieldUse> fields() const;
+    /// The scene binding (physics/scene_binding.hpp), in density_scene.cpp.
+    static SceneKeys sceneKeys(const scene_detail::PassTable&);
+    static ContinuityDensity fromScene(const scene_detail::Reader&, scene_detail::Spec&);
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

@@ -15,6 +15,7 @@
 #include "physics/common/artificial_viscosity.hpp"
 #include "physics/common/momentum.hpp"
 #include "physics/pass_context.hpp"
+#include "physics/scene_binding.hpp"
 
 namespace sph {
 
@@ -39,6 +40,9 @@ struct Energy {
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;
     std::vector<FieldUse> fields() const;
+    /// The scene binding (physics/scene_binding.hpp), in energy_scene.cpp.
+    static SceneKeys sceneKeys(const scene_detail::PassTable&);
+    static Energy fromScene(const scene_detail::Reader&, scene_detail::Spec&);
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "physics/pass_context.hpp"
+#include "physics/scene_binding.hpp"
 
 namespace sph {
 
@@ -24,6 +25,17 @@ struct EquationOfState {
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;
     std::vector<FieldUse> fields() const;
+    /// The scene binding (physics/scene_binding.hpp), in equation_of_state_scene.cpp.
+    static SceneKeys sceneKeys(const scene_detail::PassTable&);
+    static EquationOfState fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    void completeScene(scene_detail::Spec&, std::size_t index);
+    /// The eos key chooses the others: checked before them (a string, one of the laws).
+    static void checkSceneChoice(const scene_detail::PassTable&);
+    /// `eos = "..."`, for the message about an unknown key.
+    static std::string sceneChoice(const scene_detail::PassTable&);
+    /// The scene's first equation_of_state pass, its c0 = "auto" resolved (nullptr: none); for the passes that take
+    /// their equation of state from it.
+    static const EquationOfState* firstInScene(scene_detail::Spec&);
     /// @throws InvalidArgument for a parameter outside its range (gamma > 1 for the ideal gas, ...)
     void validate() const;
     template <int Dim, class Real>

@@ -21,6 +21,7 @@
 
 #include "physics/common/artificial_viscosity.hpp"
 #include "physics/pass_context.hpp"
+#include "physics/scene_binding.hpp"
 
 namespace sph {
 
@@ -30,6 +31,8 @@ enum class ViscousForm { StrainRate, Morris };
 
 struct Momentum {
     static constexpr std::string_view name = "momentum";
+    /// The momentum pass of the scene's order rules: the passes adding to its acceleration come after it.
+    static constexpr bool sceneMomentum = true;
     PressureForm form = PressureForm::Symmetric;
     std::optional<ArtificialViscosity> artificialViscosity; ///< Monaghan Pi_ij, when present
     double viscosity = 0.0;                                 ///< dynamic viscosity mu (needs the strain_rate pass)
@@ -46,6 +49,9 @@ struct Momentum {
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;
     std::vector<FieldUse> fields() const;
+    /// The scene binding (physics/scene_binding.hpp), in momentum_scene.cpp.
+    static SceneKeys sceneKeys(const scene_detail::PassTable&);
+    static Momentum fromScene(const scene_detail::Reader&, scene_detail::Spec&);
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

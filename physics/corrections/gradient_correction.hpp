@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "physics/pass_context.hpp"
+#include "physics/scene_binding.hpp"
 
 namespace sph {
 
@@ -30,6 +31,9 @@ struct GradientCorrection {
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;
     std::vector<FieldUse> fields() const;
+    /// The scene binding (physics/scene_binding.hpp), in gradient_correction_scene.cpp.
+    static SceneKeys sceneKeys(const scene_detail::PassTable&);
+    static GradientCorrection fromScene(const scene_detail::Reader&, scene_detail::Spec&);
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "physics/pass_context.hpp"
+#include "physics/scene_binding.hpp"
 
 namespace sph {
 
@@ -31,6 +32,9 @@ struct GodunovForce {
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;
     std::vector<FieldUse> fields() const;
+    /// The scene binding (physics/scene_binding.hpp), in godunov_force_scene.cpp.
+    static SceneKeys sceneKeys(const scene_detail::PassTable&);
+    static GodunovForce fromScene(const scene_detail::Reader&, scene_detail::Spec&);
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

@@ -34,6 +34,7 @@
 
 #include "physics/gas/gas_force.hpp"
 #include "physics/pass_context.hpp"
+#include "physics/scene_binding.hpp"
 
 namespace sph {
 
@@ -56,6 +57,9 @@ struct ViscositySwitch {
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;
     std::vector<FieldUse> fields() const;
+    /// The scene binding (physics/scene_binding.hpp), in viscosity_switch_scene.cpp.
+    static SceneKeys sceneKeys(const scene_detail::PassTable&);
+    static ViscositySwitch fromScene(const scene_detail::Reader&, scene_detail::Spec&);
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

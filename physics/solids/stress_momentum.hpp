@@ -21,6 +21,7 @@
 
 #include "physics/common/artificial_viscosity.hpp"
 #include "physics/pass_context.hpp"
+#include "physics/scene_binding.hpp"
 
 namespace sph {
 
@@ -32,6 +33,8 @@ struct ArtificialStress {
 
 struct StressMomentum {
     static constexpr std::string_view name = "stress_momentum";
+    /// The momentum pass of the scene's order rules: the passes adding to its acceleration come after it.
+    static constexpr bool sceneMomentum = true;
     bool deviatoric = false; ///< include S (set when an elastic_stress pass exists)
     std::optional<ArtificialViscosity> artificialViscosity;
     std::optional<ArtificialStress> artificialStress;
@@ -41,6 +44,10 @@ struct StressMomentum {
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;
     std::vector<FieldUse> fields() const;
+    /// The scene binding (physics/scene_binding.hpp), in stress_momentum_scene.cpp.
+    static SceneKeys sceneKeys(const scene_detail::PassTable&);
+    static StressMomentum fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    void completeScene(scene_detail::Spec&, std::size_t index);
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

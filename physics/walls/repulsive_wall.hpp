@@ -13,11 +13,14 @@
 #include <vector>
 
 #include "physics/pass_context.hpp"
+#include "physics/scene_binding.hpp"
 
 namespace sph {
 
 struct RepulsiveWall {
     static constexpr std::string_view name = "repulsive_wall";
+    static constexpr std::string_view wallBoundary = "repulsive"; ///< the blocks that are its wall points
+    static constexpr std::string_view wallBoundaryNeed = "repulsive wall points act through the repulsive_wall pass";
     double strength = 1; ///< D, a squared speed
     double range = 0;    ///< r0: the wall acts within it (the initial particle spacing, usually)
     int n1 = 12, n2 = 4; ///< the exponents, n1 > n2
@@ -27,6 +30,10 @@ struct RepulsiveWall {
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;
     std::vector<FieldUse> fields() const;
+    /// The scene binding (physics/scene_binding.hpp), in repulsive_wall_scene.cpp.
+    static SceneKeys sceneKeys(const scene_detail::PassTable&);
+    static RepulsiveWall fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    void completeScene(scene_detail::Spec&, std::size_t index);
     /// @throws InvalidArgument for a non-positive strength or range, n1 <= n2, or no points
     void validate() const;
     template <int Dim, class Real>

@@ -29,6 +29,7 @@
 #include "physics/common/equation_of_state.hpp"
 #include "physics/common/momentum.hpp"
 #include "physics/pass_context.hpp"
+#include "physics/scene_binding.hpp"
 
 namespace sph {
 
@@ -36,6 +37,9 @@ enum class WallSlip { NoSlip, FreeSlip };
 
 struct WallPressure {
     static constexpr std::string_view name = "wall_pressure";
+    static constexpr std::string_view wallBoundary = "dummy"; ///< the blocks whose wall particles it sets
+    static constexpr std::string_view wallBoundaryNeed =
+        "dummy wall particles take their pressure from the wall_pressure pass";
     WallSlip slip = WallSlip::NoSlip;
     bool tension = false; ///< allow p_w < 0 (else clamped to 0)
     bool viscous = false; ///< write `viscous_velocity` (configure sets it when a momentum pass has a Morris viscosity)
@@ -45,6 +49,10 @@ struct WallPressure {
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;
     std::vector<FieldUse> fields() const;
+    /// The scene binding (physics/scene_binding.hpp), in wall_pressure_scene.cpp.
+    static SceneKeys sceneKeys(const scene_detail::PassTable&);
+    static WallPressure fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    void completeScene(scene_detail::Spec&, std::size_t index);
     /// @throws InvalidArgument for an ideal-gas or invalid equation of state
     void validate() const;
     /// Called by the simulation with the whole pipeline before the first evaluation: the walls hand Morris's viscous

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "physics/pass_context.hpp"
+#include "physics/scene_binding.hpp"
 
 namespace sph {
 
@@ -37,6 +38,10 @@ struct DensityDiffusion {
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;
     std::vector<FieldUse> fields() const;
+    /// The scene binding (physics/scene_binding.hpp), in density_diffusion_scene.cpp.
+    static SceneKeys sceneKeys(const scene_detail::PassTable&);
+    static DensityDiffusion fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    void completeScene(scene_detail::Spec&, std::size_t index);
     /// @throws InvalidArgument for delta < 0 or a non-positive c0, rho0 or gamma < 1
     void validate() const;
     template <int Dim, class Real>

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "physics/pass_context.hpp"
+#include "physics/scene_binding.hpp"
 
 namespace sph {
 
@@ -30,6 +31,10 @@ struct Edac {
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;
     std::vector<FieldUse> fields() const;
+    /// The scene binding (physics/scene_binding.hpp), in edac_scene.cpp.
+    static SceneKeys sceneKeys(const scene_detail::PassTable&);
+    static Edac fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    void completeScene(scene_detail::Spec&, std::size_t index);
     /// @throws InvalidArgument for c0 that is not > 0, or alpha < 0
     void validate() const;
     template <int Dim, class Real>

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "physics/pass_context.hpp"
+#include "physics/scene_binding.hpp"
 
 namespace sph {
 
@@ -45,6 +46,10 @@ struct EulerianAdvection {
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;
     std::vector<FieldUse> fields() const;
+    /// The scene binding (physics/scene_binding.hpp), in eulerian_scene.cpp.
+    static SceneKeys sceneKeys(const scene_detail::PassTable&);
+    static EulerianAdvection fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    void completeScene(scene_detail::Spec&, std::size_t index);
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "physics/pass_context.hpp"
+#include "physics/scene_binding.hpp"
 
 namespace sph {
 
@@ -35,6 +36,9 @@ struct ParticleShifting {
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;
     std::vector<FieldUse> fields() const;
+    /// The scene binding (physics/scene_binding.hpp), in particle_shifting_scene.cpp.
+    static SceneKeys sceneKeys(const scene_detail::PassTable&);
+    static ParticleShifting fromScene(const scene_detail::Reader&, scene_detail::Spec&);
     /// @throws InvalidArgument for a coefficient < 0, a speed or spacing that is not > 0, or a threshold < 0
     void validate() const;
     template <int Dim, class Real>

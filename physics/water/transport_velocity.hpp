@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "physics/pass_context.hpp"
+#include "physics/scene_binding.hpp"
 
 namespace sph {
 
@@ -35,6 +36,10 @@ struct TransportVelocity {
     /// The parameters as one line of text, for `sph info` ("" when there are none).
     std::string describe() const;
     std::vector<FieldUse> fields() const;
+    /// The scene binding (physics/scene_binding.hpp), in transport_velocity_scene.cpp.
+    static SceneKeys sceneKeys(const scene_detail::PassTable&);
+    static TransportVelocity fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    void completeScene(scene_detail::Spec&, std::size_t index);
     /// @throws InvalidArgument for a background pressure that is not > 0 and finite
     void validate() const;
     template <int Dim, class Real>

@@ -31,7 +31,7 @@ void expectForLatticeOrder(const std::string& toml, const std::vector<std::strin
             for (const char* f : {"mass", "density", "smoothing_length"})
                 p.addField(f, FieldKind::Scalar);
             p.addField(field::velocity, FieldKind::Vector);
-            generate<Dim>(b, k, p, 0, false, spec.gravity, spec.firstEos);
+            generate<Dim>(b, k, p, 0, false, spec.gravity, spec.fluid);
             std::size_t mismatches = 0;
             for (std::size_t i = 0; i < p.size(); ++i)
                 for (int d = 0; d < Dim; ++d)

@@ -1,0 +1,28 @@
+/// @file
+/// @brief The scene binding of viscosity_switch (physics/scene_binding.hpp).
+#include "physics/gas/viscosity_switch.hpp"
+
+#include "scenes/pass_parsing_helpers.hpp"
+
+namespace sph {
+
+using namespace scene_detail;
+
+SceneKeys ViscositySwitch::sceneKeys(const PassTable&) {
+    return {"type", "alpha_min", "alpha_max", "decay", "balsara", "form"};
+}
+ViscositySwitch ViscositySwitch::fromScene(const Reader& r, Spec&) {
+    ViscositySwitch p;
+    p.alphaMin = r.number("alpha_min", p.alphaMin);
+    nonNegative(r, "alpha_min", p.alphaMin);
+    p.alphaMax = r.number("alpha_max", p.alphaMax);
+    r.check("alpha_max", p.alphaMax > p.alphaMin, "must be > alpha_min");
+    p.decay = r.number("decay", p.decay);
+    positive(r, "decay", p.decay);
+    p.balsara = r.optBoolean("balsara").value_or(p.balsara);
+    constexpr std::string_view forms[] = {"morris_monaghan", "cullen_dehnen"};
+    p.form = r.choice("form", forms, "morris_monaghan") == 0 ? SwitchForm::MorrisMonaghan : SwitchForm::CullenDehnen;
+    return p;
+}
+
+} // namespace sph

@@ -1,0 +1,46 @@
+/// @file
+/// @brief The scene binding of stress_momentum (physics/scene_binding.hpp): with an elastic_stress pass in the scene it
+/// includes the deviatoric stress.
+#include "physics/solids/stress_momentum.hpp"
+
+#include <cmath>
+
+#include "scenes/pass_parsing_helpers.hpp"
+
+namespace sph {
+
+using namespace scene_detail;
+
+SceneKeys StressMomentum::sceneKeys(const PassTable&) {
+    return {"type", "artificial_viscosity", "artificial_stress", "corrected_gradient", "body_force"};
+}
+
+StressMomentum StressMomentum::fromScene(const Reader& r, Spec& s) {
+    StressMomentum p;
+    p.artificialViscosity = parseViscosity(r);
+    if (const auto as = r.sub("artificial_stress", Kind::ArtificialStress)) {
+        ArtificialStress a;
+        a.epsilon = as->number("epsilon", a.epsilon);
+        positive(*as, "epsilon", a.epsilon);
+        a.exponent = as->number("exponent", a.exponent);
+        positive(*as, "exponent", a.exponent);
+        a.spacing = as->requiredNumber("spacing", "the initial particle spacing dp of f = W(r) / W(dp)");
+        positive(*as, "spacing", a.spacing);
+        p.artificialStress = a;
+    }
+    p.correctedGradient = r.optBoolean("corrected_gradient").value_or(false);
+    const std::size_t dim = static_cast<std::size_t>(s.header.dimension);
+    if (const auto g = r.optNumbers("body_force", dim, kDimWhat))
+        for (std::size_t d = 0; d < dim; ++d) {
+            r.check("body_force", std::isfinite((*g)[d]), "components must be finite");
+            p.bodyForce[d] = (*g)[d];
+        }
+    return p;
+}
+
+// The momentum of a solid includes the deviatoric stress that an elastic_stress pass advances.
+void StressMomentum::completeScene(Spec& s, std::size_t) {
+    deviatoric = indexOf<ElasticStress>(s.passes) >= 0;
+}
+
+} // namespace sph
