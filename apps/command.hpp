@@ -56,8 +56,12 @@ inline std::string describePass(const Pass& pass) {
 template <int Dim>
 std::optional<Simulation<Dim>> makeSimulation(const Scene& scene, Phases* phases = nullptr) {
     try {
-        auto setup = buildSetup<Dim>(scene, [&](std::string_view phase) {
-            if (phases) phases->begin(std::string(phase));
+        auto setup = buildSetup<Dim>(scene, [&](std::string_view phase, double fraction) {
+            if (!phases) return;
+            if (fraction == 0)
+                phases->begin(std::string(phase));
+            else
+                phases->progress(fraction);
         });
         if (phases) phases->begin("first evaluation");
         std::optional<Simulation<Dim>> sim(std::in_place, std::move(setup));

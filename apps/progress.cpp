@@ -100,6 +100,17 @@ void Phases::begin(const std::string& name) {
     std::fflush(out_);
 }
 
+void Phases::progress(double fraction) {
+    if (mode_ != Progress::Mode::Bar || current_.empty()) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - lastDraw_ < std::chrono::milliseconds(100)) return;
+    lastDraw_ = now;
+    const int percent = static_cast<int>(std::clamp(fraction, 0.0, 1.0) * 100);
+    std::fprintf(out_, "\rsph: %s%s%s %d %% ...\033[K", line_.c_str(), line_.empty() ? "" : ", ", current_.c_str(),
+                 percent);
+    std::fflush(out_);
+}
+
 void Phases::end() {
     if (current_.empty()) return;
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();

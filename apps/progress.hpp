@@ -46,8 +46,8 @@ private:
 
 /// @brief The phases of a run's construction (parse, particles, relaxation, first evaluation), each reported with its
 /// time: off a terminal one line per phase as it ends ("sph: particles 1.2 s"); on a terminal one line redrawn in
-/// place, the phase under way last ("sph: parse 0.01 s, particles 1.2 s, first evaluation ..."), ended when done() is
-/// called.
+/// place, the phase under way last with its share done when it reports one ("sph: parse 0.01 s, particles 1.2 s,
+/// relaxation 40 % ..."), ended when done() is called.
 class Phases {
 public:
     explicit Phases(Progress::Mode mode, std::FILE* out = stderr) : mode_(mode), out_(out) {}
@@ -59,6 +59,9 @@ public:
     void finished(const std::string& name, double seconds);
     /// @brief Ends the phase under way (if any) and starts `name`.
     void begin(const std::string& name);
+    /// @brief The share of the phase under way that is done (0..1): on a terminal, shown after its name (redrawn at
+    /// most ~10x/s); off one, nothing (the phase's line with its time comes at its end).
+    void progress(double fraction);
     /// @brief Ends the phase under way and the line.
     void done();
 
@@ -67,7 +70,7 @@ private:
     Progress::Mode mode_;
     std::FILE* out_;
     std::string current_, line_;
-    std::chrono::steady_clock::time_point start_;
+    std::chrono::steady_clock::time_point start_, lastDraw_;
 };
 
 } // namespace sph::app

@@ -24,7 +24,8 @@ void RelaxationSettings::validate() const {
 
 template <int Dim>
 RelaxationReport relaxParticles(Particles<Dim>& particles, std::span<const char> movable, const Box<Dim>& box,
-                                KernelType kernel, HSymmetrisation hsym, const RelaxationSettings& settings) {
+                                KernelType kernel, HSymmetrisation hsym, const RelaxationSettings& settings,
+                                const std::function<void(double)>& onProgress) {
     settings.validate();
     const std::size_t n = particles.size();
     if (movable.size() != n)
@@ -110,6 +111,7 @@ RelaxationReport relaxParticles(Particles<Dim>& particles, std::span<const char>
         }
         ++report.steps;
         report.finalError = kernelSum();
+        if (onProgress) onProgress(static_cast<double>(report.steps) / settings.steps);
     }
     for (std::size_t i = 0; i < n; ++i) {
         double len2 = 0;
@@ -121,10 +123,13 @@ RelaxationReport relaxParticles(Particles<Dim>& particles, std::span<const char>
 }
 
 template RelaxationReport relaxParticles<1>(Particles<1>&, std::span<const char>, const Box<1>&, KernelType,
-                                            HSymmetrisation, const RelaxationSettings&);
+                                            HSymmetrisation, const RelaxationSettings&,
+                                            const std::function<void(double)>&);
 template RelaxationReport relaxParticles<2>(Particles<2>&, std::span<const char>, const Box<2>&, KernelType,
-                                            HSymmetrisation, const RelaxationSettings&);
+                                            HSymmetrisation, const RelaxationSettings&,
+                                            const std::function<void(double)>&);
 template RelaxationReport relaxParticles<3>(Particles<3>&, std::span<const char>, const Box<3>&, KernelType,
-                                            HSymmetrisation, const RelaxationSettings&);
+                                            HSymmetrisation, const RelaxationSettings&,
+                                            const std::function<void(double)>&);
 
 } // namespace sph

@@ -6,6 +6,7 @@
 /// jitter gives the summation density (and so the pressure) a noise of the jitter's size. Adami, Hu & Adams (2013)
 /// start their Taylor-Green runs from such a relaxed arrangement; Colagrossi et al. (2012) describe the packing.
 #include <cstddef>
+#include <functional>
 #include <span>
 
 #include "core/box.hpp"
@@ -41,9 +42,12 @@ struct RelaxationReport {
 /// V_j = m_j / rho_j from the store (the generator's nominal volume). Positions on periodic axes are wrapped; a moved
 /// particle is kept inside the box on a bounded axis. Nothing else in the store changes: the caller re-evaluates the
 /// fields that depend on position (a velocity field, the hydrostatic density).
+/// `onProgress`, when given, is called after each iteration with the share of the most iterations taken (the run stops
+/// sooner when the error reaches the tolerance).
 /// @throws InvalidArgument if movable has the wrong size; InvalidState if a position becomes non-finite.
 template <int Dim>
 RelaxationReport relaxParticles(Particles<Dim>& particles, std::span<const char> movable, const Box<Dim>& box,
-                                KernelType kernel, HSymmetrisation hsym, const RelaxationSettings& settings);
+                                KernelType kernel, HSymmetrisation hsym, const RelaxationSettings& settings,
+                                const std::function<void(double fraction)>& onProgress = {});
 
 } // namespace sph

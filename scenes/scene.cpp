@@ -168,10 +168,10 @@ SimulationSetup<Dim> describeSetup(const Scene& scene) {
 }
 
 template <int Dim>
-SimulationSetup<Dim> buildSetup(const Scene& scene, const std::function<void(std::string_view)>& onPhase) {
+SimulationSetup<Dim> buildSetup(const Scene& scene, const PhaseCallback& onPhase) {
     const Spec spec = parseSpec(scene.table, scene.name);
     SimulationSetup<Dim> setup = configure<Dim>(scene, spec, "buildSetup");
-    if (onPhase) onPhase("particles");
+    if (onPhase) onPhase("particles", 0);
 
     // Wall points: the blocks whose boundary a pass with points declares as its wallBoundary (repulsive_wall's) are
     // geometry of that pass, not particles; one set per boundary kind, shared by the passes.
@@ -246,6 +246,8 @@ SimulationSetup<Dim> buildSetup(const Scene& scene, const std::function<void(std
                 }
         }
         first += static_cast<std::size_t>(b.total);
+        if (onPhase)
+            onPhase("particles", static_cast<double>(first) / static_cast<double>(std::max<std::size_t>(total, 1)));
     }
     // Packing: the relaxed blocks move (the others count in the kernel sum), then their fields are set again at the
     // new positions (a velocity field, the hydrostatic density).
@@ -257,8 +259,10 @@ SimulationSetup<Dim> buildSetup(const Scene& scene, const std::function<void(std
         first += static_cast<std::size_t>(spec.blocks[k].total);
     }
     if (std::ranges::find(movable, char(1)) != movable.end()) {
-        if (onPhase) onPhase("relaxation");
-        setup.relaxation = relaxParticles<Dim>(p, movable, setup.box, spec.kernel, spec.hsym, spec.relaxation);
+        if (onPhase) onPhase("relaxation", 0);
+        std::function<void(double)> relaxed;
+        if (onPhase) relaxed = [&](double f) { onPhase("relaxation", f); };
+        setup.relaxation = relaxParticles<Dim>(p, movable, setup.box, spec.kernel, spec.hsym, spec.relaxation, relaxed);
         first = 0;
         for (const std::size_t k : blockOrder) {
             if (spec.blocks[k].relax)
@@ -273,8 +277,8 @@ SimulationSetup<Dim> buildSetup(const Scene& scene, const std::function<void(std
 template SimulationSetup<1> describeSetup<1>(const Scene&);
 template SimulationSetup<2> describeSetup<2>(const Scene&);
 template SimulationSetup<3> describeSetup<3>(const Scene&);
-template SimulationSetup<1> buildSetup<1>(const Scene&, const std::function<void(std::string_view)>&);
-template SimulationSetup<2> buildSetup<2>(const Scene&, const std::function<void(std::string_view)>&);
-template SimulationSetup<3> buildSetup<3>(const Scene&, const std::function<void(std::string_view)>&);
+template SimulationSetup<1> buildSetup<1>(const Scene&, const PhaseCallback&);
+template SimulationSetup<2> buildSetup<2>(const Scene&, const PhaseCallback&);
+template SimulationSetup<3> buildSetup<3>(const Scene&, const PhaseCallback&);
 
 } // namespace sph

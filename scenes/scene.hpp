@@ -71,13 +71,17 @@ Scene loadScene(const std::filesystem::path& path, std::span<const std::string> 
 /// @brief As loadScene, from TOML text; `defaultName` stands in for the file stem.
 Scene parseScene(std::string_view tomlText, std::string_view defaultName, std::span<const std::string> overrides = {});
 
+/// @brief Reports a phase of the construction: its name, and the share of it done (0 as it begins).
+using PhaseCallback = std::function<void(std::string_view phase, double fraction)>;
+
 /// @brief Builds the simulation setup: generates the particles of every [[particles]] block and the passes.
-/// `onPhase`, when given, is called as each phase begins ("particles", then "relaxation" when a block is relaxed), so
-/// that a caller can time and report them (the library prints nothing).
+/// `onPhase`, when given, is called with fraction 0 as each phase begins ("particles", then "relaxation" when a block
+/// is relaxed), then with the share of it done as it goes (after each particle block, after each relaxation iteration),
+/// so that a caller can time and report them (the library prints nothing).
 /// @throws InvalidArgument if Dim is not scene.dimension, or for a value that is only checkable here (a particle
 /// outside the [domain]).
 template <int Dim>
-SimulationSetup<Dim> buildSetup(const Scene& scene, const std::function<void(std::string_view phase)>& onPhase = {});
+SimulationSetup<Dim> buildSetup(const Scene& scene, const PhaseCallback& onPhase = {});
 
 /// @brief The setup of buildSetup without its particles (no particle is created: it costs what parsing costs): the
 /// passes, kernel, search, box, integrator, time step, health checks and walls, for describing a scene of any size.

@@ -48,6 +48,14 @@ grep -Eq '^sph: shock_tube_liu: expected to take about .* more: ~37 steps x .* p
   "$work/long.err" || fail "long: no long-run notice: $(cat "$work/long.err")"
 grep -q 'expected to take about' "$work/enough.err" && fail "enough: a run of a second announced itself as long"
 
+# On a terminal (script(1) gives the run one) a phase shows its share done as it goes: the particle blocks, the
+# relaxation's iterations.
+script -qec "$sph run taylor_green_tvf_kgc --out $work/tty --set scene.max_steps=1" /dev/null >"$work/tty.txt" 2>&1 \
+  || fail "tty: exit $?: $(tr '\r' '\n' <"$work/tty.txt" | tail -3)"
+for t in "particles 100 % ..." "relaxation [0-9]+ % ..." "relaxation [0-9.]+ m?s"; do
+  tr '\r' '\n' <"$work/tty.txt" | grep -Eq "$t" || fail "tty: no '$t' in: $(tr '\r' '\n' <"$work/tty.txt" | head -20)"
+done
+
 # Off a terminal: one line per construction phase, then the run; the summary holds the measured memory and output.
 grep -Eq '^sph: first evaluation [0-9.]+ (s|ms)' "$work/enough.err" || fail "no phase line: $(cat "$work/enough.err")"
 grep -qF "peak resident above the start (estimated" "$work/enough.err" || fail "no memory line: $(cat "$work/enough.err")"
