@@ -9,6 +9,10 @@
 ///   format reference (scenes/README.md);
 /// - `static P fromScene(const scene_detail::Reader&, scene_detail::Spec&)`: the parse, with its defaults, ranges and
 ///   messages (the Reader names the key path, value and file line of a bad value);
+/// - `static void toScene(const P&, scene_detail::PassWriter&)`: the inverse of fromScene (scenes/pass_writer.hpp):
+///   every key fromScene reads, with the pass's values, so that fromScene on the block gives back the same pass
+///   (`type` is written by the caller, passTables). A value fromScene does not read from the block (one completeScene
+///   takes from the rest of the scene) is not written; a key whose value was "auto" is written as the resolved number;
 /// - `void completeScene(scene_detail::Spec&, std::size_t index)`, only on a pass that takes something from the rest
 ///   of the scene or has rules against the other passes: called in the passes' order once every block is read.
 /// Optional traits the scene checks read: `static constexpr std::string_view wallBoundary` (the blocks with that
@@ -21,6 +25,7 @@
 namespace sph::scene_detail {
 class Reader;
 class PassTable;
+class PassWriter;
 struct Spec;
 } // namespace sph::scene_detail
 

@@ -25,19 +25,25 @@ std::optional<ArtificialViscosity> parseViscosity(const Reader& pass) {
     return av;
 }
 
+void writeViscosity(PassWriter& pass, const std::optional<ArtificialViscosity>& av) {
+    if (!av) return;
+    PassWriter w = pass.sub("artificial_viscosity");
+    w.number("alpha", av->alpha);
+    w.number("beta", av->beta);
+    w.number("eta", av->eta);
+}
+
 SceneKeys ForceTerms::keys() {
     return {"type", "form", "artificial_viscosity", "viscosity", "viscous_form", "viscous_eta"};
 }
 
 ForceTerms::ForceTerms(const Reader& r) {
-    constexpr std::string_view pressureForms[] = {"symmetric", "average"};
-    form = r.choice("form", pressureForms, "symmetric") == 0 ? PressureForm::Symmetric : PressureForm::Average;
+    form = r.choice("form", kPressureForms, "symmetric") == 0 ? PressureForm::Symmetric : PressureForm::Average;
     artificialViscosity = parseViscosity(r);
     viscosity = r.number("viscosity", 0.0);
     nonNegative(r, "viscosity", viscosity);
-    constexpr std::string_view viscousForms[] = {"strain_rate", "morris"};
     viscousForm =
-        r.choice("viscous_form", viscousForms, "strain_rate") == 0 ? ViscousForm::StrainRate : ViscousForm::Morris;
+        r.choice("viscous_form", kViscousForms, "strain_rate") == 0 ? ViscousForm::StrainRate : ViscousForm::Morris;
     viscousEta = r.number("viscous_eta", 0.1);
     nonNegative(r, "viscous_eta", viscousEta);
     r.check("viscous_eta", !r.find("viscous_eta") || viscousForm == ViscousForm::Morris,

@@ -12,6 +12,7 @@
 #include "physics/common/artificial_viscosity.hpp"
 #include "physics/common/momentum.hpp"
 #include "physics/pass.hpp"
+#include "scenes/pass_writer.hpp"
 #include "scenes/scene_reader.hpp"
 #include "scenes/scene_spec.hpp"
 
@@ -19,6 +20,12 @@ namespace sph::scene_detail {
 
 /// The artificial_viscosity = { alpha, beta, eta } sub-table of a pass (nullopt when absent).
 std::optional<ArtificialViscosity> parseViscosity(const Reader& pass);
+/// Its inverse: the sub-table when there is a viscosity, nothing when there is none.
+void writeViscosity(PassWriter& pass, const std::optional<ArtificialViscosity>& av);
+
+/// The values of the force terms' choices, in PressureForm's and ViscousForm's order.
+inline constexpr std::string_view kPressureForms[] = {"symmetric", "average"};
+inline constexpr std::string_view kViscousForms[] = {"strain_rate", "morris"};
 
 /// The terms the momentum and energy passes share, read in this order (the first bad key is the one reported).
 struct ForceTerms {
@@ -40,6 +47,17 @@ struct ForceTerms {
         p.viscousForm = viscousForm;
         p.viscousEta = viscousEta;
         p.correctedGradient = correctedGradient;
+    }
+    /// The inverse of the parse: the terms of a momentum or energy pass as their keys. viscous_eta only with
+    /// viscous_form = "morris" (the parse refuses it with the other form, and then keeps its default).
+    template <class P>
+    static void write(const P& p, PassWriter& w) {
+        w.string("form", kPressureForms[p.form == PressureForm::Symmetric ? 0 : 1]);
+        writeViscosity(w, p.artificialViscosity);
+        w.number("viscosity", p.viscosity);
+        w.string("viscous_form", kViscousForms[p.viscousForm == ViscousForm::StrainRate ? 0 : 1]);
+        if (p.viscousForm == ViscousForm::Morris) w.number("viscous_eta", p.viscousEta);
+        w.boolean("corrected_gradient", p.correctedGradient);
     }
 };
 

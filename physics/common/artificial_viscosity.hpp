@@ -24,6 +24,8 @@ struct ArtificialViscosity {
         // (-alpha cbar phi + beta phi^2) / rhobar over one division
         return (-Real(alpha) * cbar * hv * denom + Real(beta) * hv * hv) / (denom * denom * rhobar);
     }
+
+    bool operator==(const ArtificialViscosity&) const = default;
 };
 
 } // namespace sph

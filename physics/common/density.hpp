@@ -22,6 +22,8 @@ struct SummationDensity {
     /// The scene binding (physics/scene_binding.hpp), in density_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static SummationDensity fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const SummationDensity&, scene_detail::PassWriter&);
+    bool operator==(const SummationDensity&) const = default;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };
@@ -35,6 +37,8 @@ struct NormalisedDensity {
     /// The scene binding (physics/scene_binding.hpp), in density_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static NormalisedDensity fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const NormalisedDensity&, scene_detail::PassWriter&);
+    bool operator==(const NormalisedDensity&) const = default;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };
@@ -50,6 +54,8 @@ struct ContinuityDensity {
     /// The scene binding (physics/scene_binding.hpp), in density_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static ContinuityDensity fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const ContinuityDensity&, scene_detail::PassWriter&);
+    bool operator==(const ContinuityDensity&) const = default;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

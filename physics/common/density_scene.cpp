@@ -15,6 +15,7 @@ SceneKeys SummationDensity::sceneKeys(const PassTable&) {
 SummationDensity SummationDensity::fromScene(const Reader&, Spec&) {
     return {};
 }
+void SummationDensity::toScene(const SummationDensity&, PassWriter&) {}
 
 SceneKeys NormalisedDensity::sceneKeys(const PassTable&) {
     return {"type"};
@@ -22,15 +23,23 @@ SceneKeys NormalisedDensity::sceneKeys(const PassTable&) {
 NormalisedDensity NormalisedDensity::fromScene(const Reader&, Spec&) {
     return {};
 }
+void NormalisedDensity::toScene(const NormalisedDensity&, PassWriter&) {}
 
 SceneKeys ContinuityDensity::sceneKeys(const PassTable&) {
     return {"type", "form"};
 }
+namespace {
+constexpr std::string_view kContinuityForms[] = {"mass", "rho_weighted"};
+} // namespace
+
 ContinuityDensity ContinuityDensity::fromScene(const Reader& r, Spec&) {
-    constexpr std::string_view forms[] = {"mass", "rho_weighted"};
     ContinuityDensity p;
-    p.form = r.choice("form", forms, "mass") == 0 ? ContinuityForm::Mass : ContinuityForm::RhoWeighted;
+    p.form = r.choice("form", kContinuityForms, "mass") == 0 ? ContinuityForm::Mass : ContinuityForm::RhoWeighted;
     return p;
+}
+
+void ContinuityDensity::toScene(const ContinuityDensity& p, PassWriter& w) {
+    w.string("form", kContinuityForms[p.form == ContinuityForm::Mass ? 0 : 1]);
 }
 
 } // namespace sph

@@ -22,6 +22,8 @@ namespace sph {
 struct ArtificialHeat {
     double g1 = 0.1; ///< linear coefficient (on the sound speed)
     double g2 = 1.0; ///< coefficient on the compression rate |phi|
+
+    bool operator==(const ArtificialHeat&) const = default;
 };
 
 struct Energy {
@@ -43,6 +45,8 @@ struct Energy {
     /// The scene binding (physics/scene_binding.hpp), in energy_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static Energy fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const Energy&, scene_detail::PassWriter&);
+    bool operator==(const Energy&) const = default;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

@@ -30,4 +30,13 @@ Energy Energy::fromScene(const Reader& r, Spec&) {
     return p;
 }
 
+void Energy::toScene(const Energy& p, PassWriter& w) {
+    ForceTerms::write(p, w);
+    if (p.artificialHeat) {
+        PassWriter heat = w.sub("artificial_heat");
+        heat.number("g1", p.artificialHeat->g1);
+        heat.number("g2", p.artificialHeat->g2);
+    }
+}
+
 } // namespace sph

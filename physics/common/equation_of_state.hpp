@@ -29,6 +29,8 @@ struct EquationOfState {
     /// The scene binding (physics/scene_binding.hpp), in equation_of_state_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static EquationOfState fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const EquationOfState&, scene_detail::PassWriter&);
+    bool operator==(const EquationOfState&) const = default;
     void completeScene(scene_detail::Spec&, std::size_t index);
     /// The eos key chooses the others: checked before them (a string, one of the laws).
     static void checkSceneChoice(const scene_detail::PassTable&);

@@ -116,4 +116,13 @@ const EquationOfState* EquationOfState::firstInScene(Spec& s) {
     return &e;
 }
 
+// The keys of the eos (sceneKeys); c0 = "auto" is written as the number it resolved to (completeScene), which
+// reads back to the same pass.
+void EquationOfState::toScene(const EquationOfState& p, PassWriter& w) {
+    w.string("eos", kEosTypes[static_cast<std::size_t>(p.type)]);
+    if (p.type != EosType::Isothermal) w.number("gamma", p.gamma);
+    if (p.type == EosType::Tait) w.number("rho0", p.rho0);
+    if (p.type != EosType::IdealGas) w.number("c0", p.c0);
+}
+
 } // namespace sph

@@ -52,6 +52,8 @@ struct Momentum {
     /// The scene binding (physics/scene_binding.hpp), in momentum_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static Momentum fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const Momentum&, scene_detail::PassWriter&);
+    bool operator==(const Momentum&) const = default;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

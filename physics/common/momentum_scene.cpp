@@ -32,4 +32,9 @@ Momentum Momentum::fromScene(const Reader& r, Spec& s) {
     return p;
 }
 
+void Momentum::toScene(const Momentum& p, PassWriter& w) {
+    ForceTerms::write(p, w);
+    w.dimVector("body_force", p.bodyForce);
+}
+
 } // namespace sph

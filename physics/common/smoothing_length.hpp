@@ -29,6 +29,8 @@ struct SmoothingLengthUpdate {
     /// The scene binding (physics/scene_binding.hpp), in smoothing_length_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static SmoothingLengthUpdate fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const SmoothingLengthUpdate&, scene_detail::PassWriter&);
+    bool operator==(const SmoothingLengthUpdate&) const = default;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

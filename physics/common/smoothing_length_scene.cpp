@@ -11,11 +11,18 @@ using namespace scene_detail;
 SceneKeys SmoothingLengthUpdate::sceneKeys(const PassTable&) {
     return {"type", "mode"};
 }
+namespace {
+constexpr std::string_view kModes[] = {"density", "rate"};
+} // namespace
+
 SmoothingLengthUpdate SmoothingLengthUpdate::fromScene(const Reader& r, Spec&) {
-    constexpr std::string_view modes[] = {"density", "rate"};
     SmoothingLengthUpdate p;
-    p.mode = r.choice("mode", modes, "density") == 0 ? SmoothingLengthMode::Density : SmoothingLengthMode::Rate;
+    p.mode = r.choice("mode", kModes, "density") == 0 ? SmoothingLengthMode::Density : SmoothingLengthMode::Rate;
     return p;
+}
+
+void SmoothingLengthUpdate::toScene(const SmoothingLengthUpdate& p, PassWriter& w) {
+    w.string("mode", kModes[p.mode == SmoothingLengthMode::Density ? 0 : 1]);
 }
 
 } // namespace sph

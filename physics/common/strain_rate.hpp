@@ -24,6 +24,8 @@ struct StrainRate {
     /// The scene binding (physics/scene_binding.hpp), in strain_rate_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static StrainRate fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const StrainRate&, scene_detail::PassWriter&);
+    bool operator==(const StrainRate&) const = default;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

@@ -17,4 +17,8 @@ StrainRate StrainRate::fromScene(const Reader& r, Spec&) {
     return p;
 }
 
+void StrainRate::toScene(const StrainRate& p, PassWriter& w) {
+    w.boolean("corrected_gradient", p.correctedGradient);
+}
+
 } // namespace sph

@@ -34,6 +34,8 @@ struct GradientCorrection {
     /// The scene binding (physics/scene_binding.hpp), in gradient_correction_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static GradientCorrection fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const GradientCorrection&, scene_detail::PassWriter&);
+    bool operator==(const GradientCorrection&) const = default;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

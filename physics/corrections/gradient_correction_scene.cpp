@@ -11,11 +11,18 @@ using namespace scene_detail;
 SceneKeys GradientCorrection::sceneKeys(const PassTable&) {
     return {"type", "form"};
 }
+namespace {
+constexpr std::string_view kForms[] = {"kernel", "cspm"};
+} // namespace
+
 GradientCorrection GradientCorrection::fromScene(const Reader& r, Spec&) {
-    constexpr std::string_view forms[] = {"kernel", "cspm"};
     GradientCorrection p;
-    p.form = r.choice("form", forms, "kernel") == 0 ? GradientCorrectionForm::Kernel : GradientCorrectionForm::Cspm;
+    p.form = r.choice("form", kForms, "kernel") == 0 ? GradientCorrectionForm::Kernel : GradientCorrectionForm::Cspm;
     return p;
+}
+
+void GradientCorrection::toScene(const GradientCorrection& p, PassWriter& w) {
+    w.string("form", kForms[p.form == GradientCorrectionForm::Kernel ? 0 : 1]);
 }
 
 } // namespace sph

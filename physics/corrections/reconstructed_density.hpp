@@ -28,6 +28,8 @@ struct ReconstructedDensity {
     /// The scene binding (physics/scene_binding.hpp), in reconstructed_density_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static ReconstructedDensity fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const ReconstructedDensity&, scene_detail::PassWriter&);
+    bool operator==(const ReconstructedDensity&) const = default;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

@@ -15,4 +15,6 @@ ReconstructedDensity ReconstructedDensity::fromScene(const Reader&, Spec&) {
     return {};
 }
 
+void ReconstructedDensity::toScene(const ReconstructedDensity&, PassWriter&) {}
+
 } // namespace sph

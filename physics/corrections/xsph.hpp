@@ -23,6 +23,8 @@ struct Xsph {
     /// The scene binding (physics/scene_binding.hpp), in xsph_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static Xsph fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const Xsph&, scene_detail::PassWriter&);
+    bool operator==(const Xsph&) const = default;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

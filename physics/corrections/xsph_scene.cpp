@@ -18,4 +18,8 @@ Xsph Xsph::fromScene(const Reader& r, Spec&) {
     return p;
 }
 
+void Xsph::toScene(const Xsph& p, PassWriter& w) {
+    w.number("epsilon", p.epsilon);
+}
+
 } // namespace sph

@@ -61,6 +61,8 @@ struct GasForce {
     /// The scene binding (physics/scene_binding.hpp), in gas_force_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static GasForce fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const GasForce&, scene_detail::PassWriter&);
+    bool operator==(const GasForce&) const = default;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

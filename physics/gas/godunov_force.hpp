@@ -36,6 +36,8 @@ struct GodunovForce {
     /// The scene binding (physics/scene_binding.hpp), in godunov_force_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static GodunovForce fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const GodunovForce&, scene_detail::PassWriter&);
+    bool operator==(const GodunovForce&) const = default;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

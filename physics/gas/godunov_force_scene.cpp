@@ -24,4 +24,10 @@ GodunovForce GodunovForce::fromScene(const Reader& r, Spec& s) {
     return p;
 }
 
+// gamma, whose default is the ideal-gas equation of state's, is written as the number it took.
+void GodunovForce::toScene(const GodunovForce& p, PassWriter& w) {
+    w.number("gamma", p.gamma);
+    w.integer("order", p.order);
+}
+
 } // namespace sph

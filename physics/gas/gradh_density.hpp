@@ -48,6 +48,8 @@ struct GradhDensity {
     /// The scene binding (physics/scene_binding.hpp), in gradh_density_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static GradhDensity fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const GradhDensity&, scene_detail::PassWriter&);
+    bool operator==(const GradhDensity&) const = default;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

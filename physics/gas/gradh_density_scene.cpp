@@ -25,4 +25,10 @@ GradhDensity GradhDensity::fromScene(const Reader& r, Spec&) {
     return p;
 }
 
+void GradhDensity::toScene(const GradhDensity& p, PassWriter& w) {
+    w.number("eta", p.eta);
+    w.number("tolerance", p.tolerance);
+    w.integer("max_iterations", p.maxIterations);
+}
+
 } // namespace sph

@@ -60,6 +60,8 @@ struct ViscositySwitch {
     /// The scene binding (physics/scene_binding.hpp), in viscosity_switch_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static ViscositySwitch fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const ViscositySwitch&, scene_detail::PassWriter&);
+    bool operator==(const ViscositySwitch&) const = default;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

@@ -11,6 +11,10 @@ using namespace scene_detail;
 SceneKeys ViscositySwitch::sceneKeys(const PassTable&) {
     return {"type", "alpha_min", "alpha_max", "decay", "balsara", "form"};
 }
+namespace {
+constexpr std::string_view kForms[] = {"morris_monaghan", "cullen_dehnen"};
+} // namespace
+
 ViscositySwitch ViscositySwitch::fromScene(const Reader& r, Spec&) {
     ViscositySwitch p;
     p.alphaMin = r.number("alpha_min", p.alphaMin);
@@ -20,9 +24,16 @@ ViscositySwitch ViscositySwitch::fromScene(const Reader& r, Spec&) {
     p.decay = r.number("decay", p.decay);
     positive(r, "decay", p.decay);
     p.balsara = r.optBoolean("balsara").value_or(p.balsara);
-    constexpr std::string_view forms[] = {"morris_monaghan", "cullen_dehnen"};
-    p.form = r.choice("form", forms, "morris_monaghan") == 0 ? SwitchForm::MorrisMonaghan : SwitchForm::CullenDehnen;
+    p.form = r.choice("form", kForms, "morris_monaghan") == 0 ? SwitchForm::MorrisMonaghan : SwitchForm::CullenDehnen;
     return p;
+}
+
+void ViscositySwitch::toScene(const ViscositySwitch& p, PassWriter& w) {
+    w.number("alpha_min", p.alphaMin);
+    w.number("alpha_max", p.alphaMax);
+    w.number("decay", p.decay);
+    w.boolean("balsara", p.balsara);
+    w.string("form", kForms[p.form == SwitchForm::MorrisMonaghan ? 0 : 1]);
 }
 
 } // namespace sph

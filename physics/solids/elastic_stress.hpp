@@ -29,6 +29,8 @@ struct ElasticStress {
     /// The scene binding (physics/scene_binding.hpp), in elastic_stress_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static ElasticStress fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const ElasticStress&, scene_detail::PassWriter&);
+    bool operator==(const ElasticStress&) const = default;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

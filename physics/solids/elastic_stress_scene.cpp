@@ -19,4 +19,9 @@ ElasticStress ElasticStress::fromScene(const Reader& r, Spec&) {
     return p;
 }
 
+void ElasticStress::toScene(const ElasticStress& p, PassWriter& w) {
+    w.number("shear_modulus", p.shearModulus);
+    w.boolean("corrected_gradient", p.correctedGradient);
+}
+
 } // namespace sph

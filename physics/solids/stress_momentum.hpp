@@ -29,6 +29,8 @@ struct ArtificialStress {
     double epsilon = 0.3; ///< strength, > 0 (Monaghan 2000: 0.2-0.3)
     double exponent = 4;  ///< n in f^n, > 0
     double spacing = 0;   ///< dp, the initial particle spacing, > 0
+
+    bool operator==(const ArtificialStress&) const = default;
 };
 
 struct StressMomentum {
@@ -47,6 +49,8 @@ struct StressMomentum {
     /// The scene binding (physics/scene_binding.hpp), in stress_momentum_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static StressMomentum fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const StressMomentum&, scene_detail::PassWriter&);
+    bool operator==(const StressMomentum&) const = default;
     void completeScene(scene_detail::Spec&, std::size_t index);
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;

@@ -43,4 +43,17 @@ void StressMomentum::completeScene(Spec& s, std::size_t) {
     deviatoric = indexOf<ElasticStress>(s.passes) >= 0;
 }
 
+// deviatoric is not a key (completeScene: whether the scene has an elastic_stress pass).
+void StressMomentum::toScene(const StressMomentum& p, PassWriter& w) {
+    writeViscosity(w, p.artificialViscosity);
+    if (p.artificialStress) {
+        PassWriter as = w.sub("artificial_stress");
+        as.number("epsilon", p.artificialStress->epsilon);
+        as.number("exponent", p.artificialStress->exponent);
+        as.number("spacing", p.artificialStress->spacing);
+    }
+    w.boolean("corrected_gradient", p.correctedGradient);
+    w.dimVector("body_force", p.bodyForce);
+}
+
 } // namespace sph

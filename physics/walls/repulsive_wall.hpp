@@ -33,6 +33,9 @@ struct RepulsiveWall {
     /// The scene binding (physics/scene_binding.hpp), in repulsive_wall_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static RepulsiveWall fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const RepulsiveWall&, scene_detail::PassWriter&);
+    /// Equal parameters and wall points (compared by value); the search grid, a cache of the points, is not compared.
+    bool operator==(const RepulsiveWall& o) const;
     void completeScene(scene_detail::Spec&, std::size_t index);
     /// @throws InvalidArgument for a non-positive strength or range, n1 <= n2, or no points
     void validate() const;
@@ -43,5 +46,12 @@ private:
     struct Grid;
     mutable std::shared_ptr<Grid> grid_; // built on the first run (it needs the box for periodic images)
 };
+
+// Written out, not defaulted: `points` is a shared_ptr (the pointees are compared, so two parses of one scene are
+// equal), and grid_ is a cache built from the points on the first run.
+inline bool RepulsiveWall::operator==(const RepulsiveWall& o) const {
+    return strength == o.strength && range == o.range && n1 == o.n1 && n2 == o.n2 &&
+           (points == o.points || (points && o.points && *points == *o.points));
+}
 
 } // namespace sph

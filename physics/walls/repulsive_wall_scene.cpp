@@ -50,4 +50,12 @@ void RepulsiveWall::completeScene(Spec& s, std::size_t index) {
                               "it after the momentum pass");
 }
 
+// range, when the block did not give it, is written as the spacing it took (completeScene); the points are the
+// repulsive blocks', not keys.
+void RepulsiveWall::toScene(const RepulsiveWall& p, PassWriter& w) {
+    w.number("strength", p.strength);
+    w.number("range", p.range);
+    w.integers("exponents", {p.n1, p.n2});
+}
+
 } // namespace sph

@@ -52,6 +52,8 @@ struct WallPressure {
     /// The scene binding (physics/scene_binding.hpp), in wall_pressure_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static WallPressure fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const WallPressure&, scene_detail::PassWriter&);
+    bool operator==(const WallPressure&) const = default;
     void completeScene(scene_detail::Spec&, std::size_t index);
     /// @throws InvalidArgument for an ideal-gas or invalid equation of state
     void validate() const;

@@ -18,10 +18,13 @@ SceneKeys WallPressure::sceneKeys(const PassTable&) {
     return {"type", "slip"};
 }
 
+namespace {
+constexpr std::string_view kSlips[] = {"no_slip", "free_slip"};
+} // namespace
+
 WallPressure WallPressure::fromScene(const Reader& r, Spec&) { // gravity and the equation of state: completeScene
-    constexpr std::string_view slips[] = {"no_slip", "free_slip"};
     WallPressure p;
-    p.slip = r.choice("slip", slips, "no_slip") == 0 ? WallSlip::NoSlip : WallSlip::FreeSlip;
+    p.slip = r.choice("slip", kSlips, "no_slip") == 0 ? WallSlip::NoSlip : WallSlip::FreeSlip;
     return p;
 }
 
@@ -65,6 +68,12 @@ void WallPressure::completeScene(Spec& s, std::size_t index) {
         throw InvalidArgument(firstBlock(s, BoundaryKind::Dynamic).path +
                               ".boundary = \"dynamic\": the wall_pressure pass sets every fixed boundary particle, so "
                               "dynamic and dummy walls cannot be mixed in one scene; make this block \"dummy\" too");
+}
+
+// Only slip: gravity and the equation of state come from the rest of the scene (completeScene), viscous from the
+// momentum pass (configure), and tension is no key.
+void WallPressure::toScene(const WallPressure& p, PassWriter& w) {
+    w.string("slip", kSlips[p.slip == WallSlip::NoSlip ? 0 : 1]);
 }
 
 } // namespace sph

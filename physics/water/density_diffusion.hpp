@@ -41,6 +41,8 @@ struct DensityDiffusion {
     /// The scene binding (physics/scene_binding.hpp), in density_diffusion_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static DensityDiffusion fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const DensityDiffusion&, scene_detail::PassWriter&);
+    bool operator==(const DensityDiffusion&) const = default;
     void completeScene(scene_detail::Spec&, std::size_t index);
     /// @throws InvalidArgument for delta < 0 or a non-positive c0, rho0 or gamma < 1
     void validate() const;

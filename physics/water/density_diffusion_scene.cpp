@@ -15,10 +15,13 @@ SceneKeys DensityDiffusion::sceneKeys(const PassTable&) {
     return {"type", "delta", "form"};
 }
 
+namespace {
+constexpr std::string_view kForms[] = {"fourtakas", "molteni"};
+} // namespace
+
 DensityDiffusion DensityDiffusion::fromScene(const Reader& r, Spec&) { // c0, rho0, gamma, gravity: completeScene
-    constexpr std::string_view forms[] = {"fourtakas", "molteni"};
     DensityDiffusion p;
-    p.form = r.choice("form", forms, "fourtakas") == 0 ? DiffusionForm::Fourtakas : DiffusionForm::Molteni;
+    p.form = r.choice("form", kForms, "fourtakas") == 0 ? DiffusionForm::Fourtakas : DiffusionForm::Molteni;
     p.delta = r.number("delta", p.delta);
     nonNegative(r, "delta", p.delta);
     return p;
@@ -37,6 +40,12 @@ void DensityDiffusion::completeScene(Spec& s, std::size_t index) {
     if (continuity < 0 || continuity >= static_cast<std::ptrdiff_t>(index))
         throw InvalidArgument(path + " (density_diffusion): it adds to the continuity equation's density_rate; "
                                      "put a continuity_density pass before it");
+}
+
+// c0, rho0, gamma and gravity are the scene's (completeScene), not keys.
+void DensityDiffusion::toScene(const DensityDiffusion& p, PassWriter& w) {
+    w.number("delta", p.delta);
+    w.string("form", kForms[p.form == DiffusionForm::Fourtakas ? 0 : 1]);
 }
 
 } // namespace sph

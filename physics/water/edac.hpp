@@ -34,6 +34,8 @@ struct Edac {
     /// The scene binding (physics/scene_binding.hpp), in edac_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static Edac fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const Edac&, scene_detail::PassWriter&);
+    bool operator==(const Edac&) const = default;
     void completeScene(scene_detail::Spec&, std::size_t index);
     /// @throws InvalidArgument for c0 that is not > 0, or alpha < 0
     void validate() const;

@@ -36,4 +36,9 @@ void Edac::completeScene(Spec& s, std::size_t index) {
                               " (edac): the momentum pass reads its pressure and sound speed; put edac before it");
 }
 
+void Edac::toScene(const Edac& p, PassWriter& w) {
+    w.number("c0", p.c0);
+    w.number("alpha", p.alpha);
+}
+
 } // namespace sph

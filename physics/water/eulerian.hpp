@@ -49,6 +49,8 @@ struct EulerianAdvection {
     /// The scene binding (physics/scene_binding.hpp), in eulerian_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static EulerianAdvection fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const EulerianAdvection&, scene_detail::PassWriter&);
+    bool operator==(const EulerianAdvection&) const = default;
     void completeScene(scene_detail::Spec&, std::size_t index);
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;

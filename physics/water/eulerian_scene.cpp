@@ -46,4 +46,8 @@ void EulerianAdvection::completeScene(Spec& s, std::size_t index) {
     }
 }
 
+void EulerianAdvection::toScene(const EulerianAdvection& p, PassWriter& w) {
+    w.boolean("corrected_gradient", p.correctedGradient);
+}
+
 } // namespace sph

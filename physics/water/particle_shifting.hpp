@@ -39,6 +39,8 @@ struct ParticleShifting {
     /// The scene binding (physics/scene_binding.hpp), in particle_shifting_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static ParticleShifting fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const ParticleShifting&, scene_detail::PassWriter&);
+    bool operator==(const ParticleShifting&) const = default;
     /// @throws InvalidArgument for a coefficient < 0, a speed or spacing that is not > 0, or a threshold < 0
     void validate() const;
     template <int Dim, class Real>

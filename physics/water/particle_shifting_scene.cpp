@@ -25,4 +25,12 @@ ParticleShifting ParticleShifting::fromScene(const Reader& r, Spec&) {
     return p;
 }
 
+void ParticleShifting::toScene(const ParticleShifting& p, PassWriter& w) {
+    w.number("coefficient", p.coefficient);
+    w.number("speed", p.speed);
+    w.number("spacing", p.spacing);
+    w.boolean("free_surface", p.freeSurface);
+    w.number("surface_threshold", p.surfaceThreshold);
+}
+
 } // namespace sph

@@ -27,6 +27,8 @@ struct SmoothedPressure {
     /// The scene binding (physics/scene_binding.hpp), in smoothed_pressure_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static SmoothedPressure fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const SmoothedPressure&, scene_detail::PassWriter&);
+    bool operator==(const SmoothedPressure&) const = default;
     template <int Dim, class Real>
     void run(const PassContext<Dim, Real>& ctx) const;
 };

@@ -21,4 +21,8 @@ SmoothedPressure SmoothedPressure::fromScene(const Reader& r, Spec& s) {
     return p;
 }
 
+void SmoothedPressure::toScene(const SmoothedPressure& p, PassWriter& w) {
+    w.number("gamma", p.gamma);
+}
+
 } // namespace sph

@@ -39,6 +39,8 @@ struct TransportVelocity {
     /// The scene binding (physics/scene_binding.hpp), in transport_velocity_scene.cpp.
     static SceneKeys sceneKeys(const scene_detail::PassTable&);
     static TransportVelocity fromScene(const scene_detail::Reader&, scene_detail::Spec&);
+    static void toScene(const TransportVelocity&, scene_detail::PassWriter&);
+    bool operator==(const TransportVelocity&) const = default;
     void completeScene(scene_detail::Spec&, std::size_t index);
     /// @throws InvalidArgument for a background pressure that is not > 0 and finite
     void validate() const;

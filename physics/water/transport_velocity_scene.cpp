@@ -48,4 +48,9 @@ void TransportVelocity::completeScene(Spec& s, std::size_t index) {
                                      "pass computes; put it after the momentum pass");
 }
 
+// background_pressure = "auto" is written as the number it resolved to (completeScene); extraStress is no key.
+void TransportVelocity::toScene(const TransportVelocity& p, PassWriter& w) {
+    w.number("background_pressure", p.backgroundPressure);
+}
+
 } // namespace sph
