@@ -14,6 +14,7 @@
 #include "apps/resources.hpp"
 #include "core/text.hpp"
 #include "engine/pipeline_plan.hpp"
+#include "scenes/pass_writer.hpp"
 #include "scenes/scene_estimate.hpp"
 
 namespace fs = std::filesystem;
@@ -137,11 +138,21 @@ int describeScene(const Scene& scene, const fs::path& file, bool build) {
     return 0;
 }
 
+// --passes-toml: the [[passes]] blocks alone, valid TOML (a comment, then the blocks), for a file or a copy.
+template <int Dim>
+int printPasses(const Scene& scene, const fs::path& file) {
+    std::printf("# The passes of %s (%s), every default filled in.\n%s", scene.name.c_str(), file.string().c_str(),
+                passesAsToml(describeSetup<Dim>(scene).passes, Dim).c_str());
+    return 0;
+}
+
 } // namespace
 
-int infoCommand(const Scene& scene, const fs::path& file, bool build) {
-    return dispatchDimension(scene.dimension,
-                             [&](auto d) { return describeScene<decltype(d)::value>(scene, file, build); });
+int infoCommand(const Scene& scene, const fs::path& file, bool build, bool passesToml) {
+    return dispatchDimension(scene.dimension, [&](auto d) {
+        return passesToml ? printPasses<decltype(d)::value>(scene, file)
+                          : describeScene<decltype(d)::value>(scene, file, build);
+    });
 }
 
 } // namespace sph::app

@@ -3,7 +3,7 @@
 ///
 ///   sph run SCENE [--out DIR] [--set key=value ...] [--threads N] [--quiet] [--restart CHECKPOINT] [--force]
 ///   sph list
-///   sph info SCENE [--set key=value ...] [--build]
+///   sph info SCENE [--set key=value ...] [--build | --passes-toml]
 ///   sph --version
 ///
 /// Exit codes: 0 success; 1 the run failed (a step threw: the last state is written, flagged `failed = 1`);
@@ -89,6 +89,11 @@ int main(int argc, char** argv) {
     infoCmd->add_flag(
         "--build", infoBuild,
         "Also build the particles and the simulation and print the built figures (slow for a large scene)");
+    bool infoPassesToml = false;
+    infoCmd
+        ->add_flag("--passes-toml", infoPassesToml,
+                   "Print only the scene's [[passes]] as TOML, every default filled in (to copy a block from)")
+        ->excludes("--build");
 
     try {
         cli.parse(argc, argv);
@@ -111,7 +116,7 @@ int main(int argc, char** argv) {
         } catch (const Error& e) {
             throw app::BadInput(e.what());
         }
-        if (!isRun) return app::infoCommand(scene, file, infoBuild);
+        if (!isRun) return app::infoCommand(scene, file, infoBuild, infoPassesToml);
         run.sceneFile = file;
         run.out = out.empty() ? fs::path("out") / scene.name : fs::path(out);
         run.restart = restart;
