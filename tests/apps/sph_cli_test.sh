@@ -74,7 +74,14 @@ for scene in "$src"/scenes/*/*.toml; do
   grep -Eq '^passes +1\. ' "$work/info_$name.txt" || fail "sph info $name lists no passes"
   grep -E '^(passes)? +[0-9]+\. ' "$work/info_$name.txt" | grep -E '\(' | grep -vq '=' \
     && fail "sph info $name: a pass's parameters without key=value: $(cat "$work/info_$name.txt")"
+  # --passes-toml: one [[passes]] block per pass line (tests/scenes/pass_round_trip_test.cpp reads them back).
+  "$sph" info "$scene" --passes-toml >"$work/passes_$name.toml" 2>&1 \
+    || fail "sph info $name --passes-toml exited $?: $(cat "$work/passes_$name.toml")"
+  [ "$(grep -c '^\[\[passes\]\]$' "$work/passes_$name.toml")" -eq "$(grep -Ec '^(passes)? +[0-9]+\. ' "$work/info_$name.txt")" ] \
+    || fail "sph info $name --passes-toml: not one block per pass: $(cat "$work/passes_$name.toml")"
 done
+"$sph" info sod_shock_tube --passes-toml --build >/dev/null 2>&1
+[ $? -eq 2 ] || fail "sph info --passes-toml --build should be refused (exit 2)"
 
 # A time step 6x the stable-step estimate: the run blows up, a health check of the engine stops it with exit code 3
 # and the cause named, and the snapshots written before stay readable (h5py; every dataset the XDMF names exists).
