@@ -104,6 +104,10 @@ if(SPH_BUILD_APPS)
                  ${CMAKE_CURRENT_SOURCE_DIR}/tests/apps/scene_header_commands_test.py $<TARGET_FILE:sph_app>
                  ${CMAKE_CURRENT_SOURCE_DIR})
         set_tests_properties(scene_header_commands PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_WAIT_POLICY=PASSIVE")
+        # The lecture's comparisons (tools/lecture_compare.py, docs/lecture.md): every variant still parses and builds.
+        add_test(NAME lecture_variants COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/lecture_compare.py
+                 --sph $<TARGET_FILE:sph_app> --check)
+        set_tests_properties(lecture_variants PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_WAIT_POLICY=PASSIVE")
     endif()
 endif()
 

@@ -108,10 +108,12 @@ def main():
             if m:
                 checked += 1
                 script, out, options = m.group(1), m.group(2), re.findall(r"--[a-z-]+", m.group(3))
+                if out.startswith("--"):  # a script that runs sph itself (tools/lecture_compare.py): no output read
+                    options, out = [out] + options, None
                 if not (src / script).is_file():
                     failures.append(f"{scene.name}: {script} does not exist")
                     continue
-                if not re.fullmatch(rf"out/{re.escape(name)}(/run\.h5)?", out):
+                if out is not None and not re.fullmatch(rf"out/{re.escape(name)}(/run\.h5)?", out):
                     failures.append(f"{scene.name}: {script} reads {out}, but `sph run {name}` writes out/{name}")
                 if script not in helps:
                     h = subprocess.run(["/usr/bin/python3", str(src / script), "--help"], capture_output=True,
