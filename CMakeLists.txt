@@ -18,6 +18,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus REQUIRED)
+find_package(Qhull REQUIRED) # the convex-hull shell (search/convex_hull_shell.cpp): Debian's libqhull-dev
 
 # ---- the static library ------------------------------------------------------------------------------
 file(GLOB SPH_SOURCES CONFIGURE_DEPENDS
@@ -30,6 +31,7 @@ target_compile_definitions(sph PUBLIC SPH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sph PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen)
 target_link_libraries(sph PUBLIC HDF5::HDF5)
 target_link_libraries(sph PUBLIC tomlplusplus::tomlplusplus)
+target_link_libraries(sph PRIVATE Qhull::qhull_r) # a static library: consumers link it too (sphConfig finds it)
 target_compile_options(sph PRIVATE -Wall -Wextra -Wpedantic)
 # Value-safe: the results stay IEEE-exact; sqrt need not set errno and selects may be if-converted, which lets the
 # pair and kernel loops inline sqrt and vectorise. (No -ffast-math.)

@@ -1,7 +1,8 @@
 // Micro-benchmarks of the neighbour-search (NNPS) variants: BM_Search_<Variant>_Build times the spatial structure,
 // BM_Search_<Variant>_List the full CSR list from it. Jittered lattice, support radius 2 dx (about 33 neighbours
 // in 3-D, 12 in 2-D), in a sorted store as the simulation keeps it. nanoflann's k-d tree radius search runs over
-// the same points as the outside reference.
+// the same points as the outside reference. BM_Search_ConvexHullShell is the lecture's fourth method, a different
+// notion of neighbour (the minimal surrounding shell), from the sorted-cell candidates.
 #include <benchmark/benchmark.h>
 
 #include <omp.h>
@@ -12,6 +13,7 @@
 #include <random>
 #include <vector>
 
+#include "search/convex_hull_shell.hpp"
 #include "search/neighbour_search.hpp"
 
 #ifdef SPH_HAVE_NANOFLANN
@@ -113,6 +115,26 @@ void BM_List(benchmark::State& state) {
     setCounters(state, L.r.size(), list.pairCount());
 }
 
+/// The lecture's convex-hull search (search/convex_hull_shell.hpp): the shell of every particle from its sorted-cell
+/// candidates (the list is built once, outside the timing): a hull of about 12 (2-D) or 33 (3-D) mapped points per
+/// particle. "pairs/s" counts the candidates processed, "shell/particle" the mean shell.
+template <int Dim>
+void BM_ConvexHullShell(benchmark::State& state) {
+    const auto& L = lattice<Dim>(static_cast<std::size_t>(state.range(0)));
+    NeighbourSearch<Dim> search(SearchType::SortedCells);
+    search.build(L.view(), L.box);
+    NeighbourList candidates;
+    search.neighbours(candidates);
+    std::size_t shell = 0;
+    for (auto _ : state) {
+        const ConvexHullShell s = convexHullShell(L.view(), L.box, candidates);
+        shell = s.shell.pairCount();
+        benchmark::DoNotOptimize(s.shell.indices.data());
+    }
+    setCounters(state, L.r.size(), candidates.pairCount());
+    state.counters["shell/particle"] = double(shell) / double(L.r.size());
+}
+
 #ifdef SPH_HAVE_NANOFLANN
 template <int Dim>
 struct NanoflannCloud {
@@ -206,6 +228,8 @@ void sizesAllPairs(benchmark::internal::Benchmark* b) {
 
 SPH_SEARCH_BENCH_DIM(3);
 SPH_SEARCH_BENCH_DIM(2);
+BENCHMARK(BM_ConvexHullShell<3>)->Name("BM_Search_ConvexHullShell/3D")->Apply(sizesAllPairs);
+BENCHMARK(BM_ConvexHullShell<2>)->Name("BM_Search_ConvexHullShell/2D")->Apply(sizesAllPairs);
 
 #ifdef SPH_HAVE_NANOFLANN
 BENCHMARK(BM_Build_Nanoflann<3>)->Name("BM_Search_Nanoflann_Build/3D")->Apply(sizesAll);

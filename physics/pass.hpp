@@ -14,6 +14,7 @@
 #include "physics/common/energy.hpp"
 #include "physics/common/equation_of_state.hpp"
 #include "physics/common/momentum.hpp"
+#include "physics/common/shell_neighbours.hpp"
 #include "physics/common/smoothing_length.hpp"
 #include "physics/common/strain_rate.hpp"
 #include "physics/corrections/gradient_correction.hpp"
@@ -36,11 +37,11 @@
 
 namespace sph {
 
-using Pass =
-    std::variant<SummationDensity, NormalisedDensity, ContinuityDensity, ReconstructedDensity, EquationOfState,
-                 GradientCorrection, StrainRate, Momentum, Energy, SmoothingLengthUpdate, ElasticStress, StressMomentum,
-                 Xsph, ParticleShifting, GradhDensity, GasForce, ViscositySwitch, WallPressure, DensityDiffusion,
-                 RepulsiveWall, SmoothedPressure, TransportVelocity, Edac, GodunovForce, EulerianAdvection>;
+using Pass = std::variant<SummationDensity, NormalisedDensity, ContinuityDensity, ReconstructedDensity, EquationOfState,
+                          GradientCorrection, StrainRate, Momentum, Energy, SmoothingLengthUpdate, ElasticStress,
+                          StressMomentum, Xsph, ParticleShifting, GradhDensity, GasForce, ViscositySwitch, WallPressure,
+                          DensityDiffusion, RepulsiveWall, SmoothedPressure, TransportVelocity, Edac, GodunovForce,
+                          EulerianAdvection, ShellNeighbours>;
 
 inline std::string_view passName(const Pass& pass) {
     return std::visit([](const auto& p) { return std::decay_t<decltype(p)>::name; }, pass);

@@ -154,6 +154,21 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
             c.walled = containerWalls(r, s);
             b.container = c;
         }
+        if (const auto ar = r.sub("annulus", Kind::Annulus)) { // allowed on a lattice only (allowedKeys)
+            Annulus a;
+            a.outer = ar->requiredNumber("outer", "the outer radius: the points kept lie at r < outer from centre");
+            positive(*ar, "outer", a.outer);
+            a.inner = ar->number("inner", 0.0);
+            ar->check("inner", std::isfinite(a.inner) && a.inner >= 0 && a.inner < a.outer,
+                      "must be in [0, outer = " + formatExact(a.outer) + ") (0: a disc or a ball)");
+            std::vector<double> centre(dim);
+            for (std::size_t d = 0; d < dim; ++d)
+                centre[d] = 0.5 * (b.lo[d] + b.hi[d]);
+            a.centre = ar->optNumbers("centre", dim, kDimWhat).value_or(centre);
+            for (double c : a.centre)
+                ar->check("centre", std::isfinite(c), "components must be finite");
+            b.annulus = a;
+        }
         b.offset = r.number("offset", 0.5);
         r.check("offset", b.offset >= 0 && b.offset <= 1, "must be in [0, 1] (0.5 = cell-centred)");
         b.jitter = r.number("jitter", 0.0);
@@ -192,17 +207,22 @@ Block parseBlock(const toml::table& t, const std::string& path, const Spec& s) {
             b.total *= b.cells.back();
         }
         spacing = b.spacing;
-        if (b.container || !b.boxes.empty()) { // count the lattice points kept
+        if (b.container || !b.boxes.empty() || b.annulus) { // count the lattice points kept
             std::int64_t kept = 0;
             if (b.container) { // the grown box's cells minus the inside's (a whole number of cells per axis)
                 std::int64_t inside = 1;
                 for (std::size_t d = 0; d < dim; ++d)
                     inside *= std::llround((b.container->hi[d] - b.container->lo[d]) / b.spacing);
                 kept = b.total - inside;
-            } else { // a union may overlap: count the points themselves
+            } else { // a union may overlap, an annulus cuts cells: count the points themselves
                 forLattice(b, static_cast<int>(dim), [&](const double*) { ++kept; });
             }
-            r.check(b.container ? "walls" : "boxes", kept > 0, "leaves no particles");
+            r.check(b.container ? "walls"
+                    : b.annulus ? "annulus"
+                                : "boxes",
+                    kept > 0,
+                    b.annulus ? "keeps no lattice point of the block (is the centre inside lo, hi?)"
+                              : "leaves no particles");
             b.total = kept;
         }
     }

@@ -100,8 +100,8 @@ constexpr std::int64_t kParallelFrom = 32768;
 
 // Calls emit(k) for the kept points of lattice row r (the points along axis 0 at the row's coordinates q[1..] of the
 // other axes), in order: a whole row, or a container's row through its inside (the points before its lo face and after
-// its hi face, found by bisection), or keepPoint on every point (a union of boxes). The positions are forLattice's
-// expression, so the same bits.
+// its hi face, found by bisection), or keepPoint on every point (a union of boxes, an annulus). The positions are
+// forLattice's expression, so the same bits.
 template <int Dim, class F>
 void keptInRow(const Block& b, const double* q, F&& emit) {
     const std::int64_t n = b.cells[0];
@@ -131,7 +131,7 @@ void keptInRow(const Block& b, const double* q, F&& emit) {
                 emit(k, x0(k));
             return;
         }
-    } else if (!b.boxes.empty()) {
+    } else if (!b.boxes.empty() || b.annulus) {
         double p[3] = {0, q[1], q[2]};
         for (std::int64_t k = 0; k < n; ++k) {
             p[0] = x0(k);

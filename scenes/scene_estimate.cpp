@@ -40,6 +40,51 @@ double meanSpacing(const Block& b, int dim) {
     return std::pow(volume / static_cast<double>(b.count), 1.0 / dim);
 }
 
+// An annulus block as lattice boxes: each run of kept points along axis 0 of each row is one box, which counts its
+// pairs exactly. Past kMaxRows rows (a fine 3-D shell) the block is its bounding box with the kept share as weight:
+// pairs are bilinear in the weights, so its pairs among themselves come out low by that share (the estimate's
+// memory of the neighbour list with them).
+std::vector<LatticeBox> annulusRuns(const Block& b, int dim, LatticeBox whole) {
+    constexpr std::int64_t kMaxRows = 2048;
+    std::int64_t rows = 1;
+    for (std::size_t d = 1; d < static_cast<std::size_t>(dim); ++d)
+        rows *= b.cells[d];
+    if (rows > kMaxRows) {
+        whole.weight = static_cast<double>(b.total) / static_cast<double>(whole.points());
+        return {whole};
+    }
+    std::vector<LatticeBox> runs;
+    double x[3] = {0, 0, 0};
+    for (std::int64_t r = 0; r < rows; ++r) {
+        LatticeBox row = whole;
+        std::int64_t q = r;
+        for (std::size_t d = 1; d < static_cast<std::size_t>(dim); ++d) {
+            const std::int64_t k = q % b.cells[d];
+            q /= b.cells[d];
+            row.origin[d] = whole.origin[d] + static_cast<double>(k) * b.spacing;
+            row.n[d] = 1;
+            x[d] = b.lo[d] + (static_cast<double>(k) + b.offset) * b.spacing; // forLattice's expression
+        }
+        std::int64_t start = -1;
+        for (std::int64_t k = 0; k <= b.cells[0]; ++k) {
+            bool kept = false;
+            if (k < b.cells[0]) {
+                x[0] = b.lo[0] + (static_cast<double>(k) + b.offset) * b.spacing;
+                kept = keepPoint(b, x, dim);
+            }
+            if (kept && start < 0) start = k;
+            if (!kept && start >= 0) {
+                LatticeBox run = row;
+                run.origin[0] = whole.origin[0] + static_cast<double>(start) * b.spacing;
+                run.n[0] = k - start;
+                runs.push_back(run);
+                start = -1;
+            }
+        }
+    }
+    return runs;
+}
+
 // The lattice boxes of a block's particles (scenes/lattice_pairs.hpp): x = lo + (k + offset) spacing.
 std::vector<LatticeBox> boxesOf(const Block& b, int dim, double radius) {
     const auto D = static_cast<std::size_t>(dim);
@@ -70,6 +115,7 @@ std::vector<LatticeBox> boxesOf(const Block& b, int dim, double radius) {
         }
         return {whole, inside};
     }
+    if (b.boxes.empty() && b.annulus) return annulusRuns(b, dim, whole);
     if (b.boxes.empty()) return {whole};
     // A union of boxes on one lattice: the points of each box; overlaps (rare) scaled out by the exact total.
     std::vector<LatticeBox> out;
@@ -197,6 +243,10 @@ Spec scaled(Spec s, double f) {
             continue;
         }
         const double old = b.spacing;
+        double boxPoints = 1; // the bounding box's lattice points before the change: an annulus keeps a share of them
+        for (std::int64_t c : b.cells)
+            boxPoints *= static_cast<double>(c);
+        const double kept = static_cast<double>(b.total) / boxPoints;
         b.spacing *= f;
         if (b.container)
             for (std::size_t d = 0; d < D; ++d) {
@@ -222,6 +272,12 @@ Spec scaled(Spec s, double f) {
                     n *= std::max<std::int64_t>(0, std::llround((hi[d] - lo[d]) / b.spacing));
                 b.total += n;
             }
+        }
+        if (b.annulus) { // the same share of the new bounding box
+            double box = 1;
+            for (std::int64_t c : b.cells)
+                box *= static_cast<double>(c);
+            b.total = std::max<std::int64_t>(1, std::llround(kept * box));
         }
     }
     return s;
@@ -356,7 +412,6 @@ SceneEstimate estimateSpec(const Spec& s, const Scene& scene, int threads) {
     for (const auto& f : live)
         e.fields.push_back(f.name);
     e.components = componentsOf(live, dim);
-    auto has = [&](std::string_view name) { return std::ranges::find(e.fields, name) != e.fields.end(); };
     const bool sorted = s.search == SearchType::SortedCells || s.search == SearchType::SortedCellsMorton;
     e.listFree = PipelinePlan::make(s.passes, s.kernel, s.hsym, sorted, true).listFree;
 

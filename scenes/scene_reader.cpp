@@ -43,7 +43,8 @@ std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
         else if (generator == "container")
             keys.insert(keys.end(), {"spacing", "layers", "walls", "face_velocity", "slip"});
         else
-            keys.insert(keys.end(), {"boxes", "spacing", "offset", "jitter", "seed", "hydrostatic", "relax"});
+            keys.insert(keys.end(),
+                        {"boxes", "annulus", "spacing", "offset", "jitter", "seed", "hydrostatic", "relax"});
         keys.insert(keys.end(),
                     {"density", "mass", "velocity", "velocity_perturbation", "velocity_field", "internal_energy",
                      "pressure", "energy_deposit", "smoothing_length", "smoothing_length_factor", "boundary"});
@@ -77,6 +78,8 @@ std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
         return {"lo", "hi"};
     case Kind::FaceVelocity:
         return {"x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"};
+    case Kind::Annulus:
+        return {"centre", "inner", "outer"};
     case Kind::None:
         return {};
     }
@@ -109,6 +112,7 @@ std::optional<Kind> childKind(Kind parent, std::string_view key, bool* array) {
         if (key == "velocity_field") return Kind::VelocityField;
         if (key == "energy_deposit") return Kind::EnergyDeposit;
         if (key == "face_velocity") return Kind::FaceVelocity;
+        if (key == "annulus") return Kind::Annulus;
         if (key == "boxes") {
             if (array) *array = true;
             return Kind::Box;

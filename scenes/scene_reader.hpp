@@ -44,7 +44,8 @@ enum class Kind {
     Health,
     Relaxation,
     Box,
-    FaceVelocity
+    FaceVelocity,
+    Annulus
 };
 
 inline constexpr std::string_view kGenerators[] = {"lattice", "random", "container"};

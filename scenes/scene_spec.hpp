@@ -47,6 +47,13 @@ struct EnergyDeposit {
     std::vector<double> centre;
 };
 
+// A lattice block cut to the points at a distance r from `centre` with inner <= r < outer: a ring (2-D), a spherical
+// shell (3-D), a disc or ball with inner = 0.
+struct Annulus {
+    std::vector<double> centre;
+    double inner = 0, outer = 0;
+};
+
 enum class BoundaryKind { None, Dynamic, Dummy, Repulsive, Mirror };
 
 // generator = "container": wall particles around the box [lo, hi] (its inner faces), `layers` deep, on the faces
@@ -80,6 +87,7 @@ struct Block {
         WallSlip::NoSlip; // boundary = "mirror": the ghosts' velocity (physics/walls/mirror_walls.hpp)
     std::optional<Container> container;
     std::vector<std::pair<std::vector<double>, std::vector<double>>> boxes; // lattice: a union of boxes (lo, hi)
+    std::optional<Annulus> annulus;                                         // lattice: only the points inside it
     bool hydrostatic = false; // lattice: the density of a fluid at rest under the momentum pass's gravity
     bool relax = false;       // packed by the [relaxation] before the fields are set (engine/particle_relaxation.hpp)
     std::vector<double> lo, hi;
@@ -146,8 +154,14 @@ Spec parseSpec(const toml::table& root, std::string_view defaultName);
 // ---- a block's lattice and its particles -------------------------------------------------------------------------
 
 // Whether the lattice point x belongs to the block: outside the container's inside (a wall), or inside one of the
-// boxes (half-open [lo, hi), so boxes sharing a face share no point).
+// boxes (half-open [lo, hi), so boxes sharing a face share no point), and inside the annulus when there is one.
 inline bool keepPoint(const Block& b, const double* x, int dim) {
+    if (b.annulus) {
+        double r2 = 0;
+        for (std::size_t d = 0; d < static_cast<std::size_t>(dim); ++d)
+            r2 += (x[d] - b.annulus->centre[d]) * (x[d] - b.annulus->centre[d]);
+        if (r2 < b.annulus->inner * b.annulus->inner || r2 >= b.annulus->outer * b.annulus->outer) return false;
+    }
     if (b.container) {
         for (std::size_t d = 0; d < static_cast<std::size_t>(dim); ++d)
             if (x[d] < b.container->lo[d] || x[d] > b.container->hi[d]) return true;

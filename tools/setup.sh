@@ -13,6 +13,7 @@ packages=(
   libnanoflann-dev                   # outside reference in the NNPS benchmark
   libtomlplusplus-dev                # scene files
   libcli11-dev                       # the sph command line
+  libqhull-dev                       # convex hulls (the convex-hull neighbour shell)
   python3-numpy python3-matplotlib python3-h5py   # plots, run with /usr/bin/python3
 )
 

@@ -1,10 +1,11 @@
 // The lattice generators (scenes/particle_generation.cpp) fill the store in parallel and in time linear in the
 // particles: every block's positions are forLattice's, bit for bit and in its order, whatever the thread count (a
-// container, a plain block, a union of boxes; above and below the size where the threads start).
+// container, a plain block, a union of boxes, an annulus; above and below the size where the threads start).
 #include <gtest/gtest.h>
 
 #include <omp.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -84,4 +85,43 @@ TEST(ParticleGeneration, LatticesAreForLatticesPointsInParallel) {
     expectForLatticeOrder<3>(kTank, {});                                                     // 75 000 + ~40 000
     expectForLatticeOrder<3>(kTank, {"particles.0.spacing=0.05", "particles.1.spacing=0.05", // below the threads
                                      "particles.2.spacing=0.05"});
+}
+
+TEST(ParticleGeneration, AnAnnulusKeepsTheLatticePointsBetweenItsRadii) {
+    // A ring of the rubber rings' size on a finer lattice: the block keeps exactly the points of its bounding box's
+    // lattice at inner <= r < outer (counted here by brute force), about pi (outer^2 - inner^2) / dx^2 of them, and
+    // the parallel generator places them as forLattice does.
+    const char* ring = R"([scene]
+dimension = 2
+end_time = 0.1
+[time_step]
+dt = 0.001
+[[particles]]
+lo = [-0.04, -0.04]
+hi = [0.04, 0.04]
+spacing = 0.0005
+annulus = { centre = [0.0, 0.0], inner = 0.03, outer = 0.04 }
+density = 1.0
+smoothing_length_factor = 1.3
+[[passes]]
+type = "equation_of_state"
+eos = "tait"
+c0 = 10.0
+[[passes]]
+type = "continuity_density"
+)";
+    const Scene scene = parseScene(ring, "ring", {});
+    const Block& b = parseSpec(scene.table, scene.name).blocks[0];
+    std::int64_t inside = 0;
+    for (int i = 0; i < 160; ++i)
+        for (int j = 0; j < 160; ++j) {
+            const double x = -0.04 + (i + 0.5) * 0.0005, y = -0.04 + (j + 0.5) * 0.0005, r2 = x * x + y * y;
+            inside += r2 >= 0.03 * 0.03 && r2 < 0.04 * 0.04;
+        }
+    EXPECT_EQ(b.total, inside);
+    // The lattice's count of an area A differs from A / dx^2 by the points along its boundary, O(perimeter / dx).
+    const double area = 3.14159265358979 * (0.04 * 0.04 - 0.03 * 0.03) / (0.0005 * 0.0005);
+    const double perimeter = 2 * 3.14159265358979 * (0.04 + 0.03) / 0.0005;
+    EXPECT_NEAR(static_cast<double>(b.total), area, perimeter);
+    expectForLatticeOrder<2>(ring, {});
 }

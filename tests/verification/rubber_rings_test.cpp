@@ -1,7 +1,8 @@
-// Colliding rubber rings (Gray, Monaghan & Swift 2001, sec. 6.1): two elastic rings, inner radius 0.03 and outer
-// 0.04, E = 1e7, nu = 0.4, rho = 1, approaching at +-180 m/s (a few percent of the sound speed). The collision puts
-// the rings' outer parts in strong tension; without artificial stress the tensile instability tears them (particles
-// clump and the rings fragment); with it they bounce off whole. Stability suite item 2 of the accuracy issue.
+// Colliding rubber rings (Gray, Monaghan & Swift 2001, sec. 6.1), as the shipped scenes run them: two elastic rings,
+// inner radius 0.03 and outer 0.04, E = 1e7, nu = 0.4, rho = 1, approaching at +-180 m/s (a few percent of the sound
+// speed). The collision puts the rings' outer parts in strong tension; without artificial stress the tensile
+// instability tears them (particles clump and the rings fragment); with it they bounce off whole. Stability suite item
+// 2 of the accuracy issue.
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -11,53 +12,27 @@
 #include <limits>
 
 #include "engine/simulation.hpp"
+#include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
 
 using namespace sph;
 
 namespace {
 
-constexpr double kInner = 0.03, kOuter = 0.04, kE = 1e7, kNu = 0.4, kRho = 1, kSpeed = 180;
+constexpr double kSpeed = 180; // the rings' approach speed, as the scenes give it
 
 struct RingsResult {
     double minDistance;  // smallest pair distance over the run, / dp
     double leftVelocity; // x velocity of the left ring's centre of mass at the end (starts at +kSpeed)
 };
 
-RingsResult collide(bool artificialStress, double dp, double tEnd) {
-    const double K = kE / (3 * (1 - 2 * kNu)), G = kE / (2 * (1 + kNu)), c0 = std::sqrt(K / kRho);
-    const double centre = kOuter + 1.5 * dp; // a gap of 3 dp between the rings
-    std::vector<std::array<double, 3>> pts;  // x, y, vx
-    const int m = static_cast<int>(std::ceil(kOuter / dp)) + 1;
-    for (int side : {-1, 1})
-        for (int a = -m; a <= m; ++a)
-            for (int b = -m; b <= m; ++b) {
-                const double x = (a + 0.5) * dp, y = (b + 0.5) * dp, r = std::hypot(x, y);
-                if (r > kInner && r < kOuter) pts.push_back({side * centre + x, y, -side * kSpeed});
-            }
-    SimulationSetup<2> s;
-    s.particles = Particles<2>(pts.size());
-    auto& p = s.particles;
-    for (const char* f : {"mass", "smoothing_length", "density"})
-        p.addField(f, FieldKind::Scalar);
-    p.addField("velocity", FieldKind::Vector);
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-        p.data("position", 0)[i] = pts[i][0];
-        p.data("position", 1)[i] = pts[i][1];
-        p.data("velocity", 0)[i] = pts[i][2];
-        p.data("mass")[i] = kRho * dp * dp;
-        p.data("smoothing_length")[i] = 1.3 * dp;
-        p.data("density")[i] = kRho;
-    }
-    StressMomentum mom;
-    mom.deviatoric = true;
-    mom.artificialViscosity = ArtificialViscosity{1.0, 1.0, 0.1};
-    if (artificialStress) mom.artificialStress = ArtificialStress{0.3, 4, dp};
-    // Continuity density: summation would read the free surfaces' deficiency as tension.
-    s.passes = {ContinuityDensity{ContinuityForm::RhoWeighted}, EquationOfState{EosType::Tait, 1.0, kRho, c0},
-                ElasticStress{G, false}, mom};
-    s.timestep.mode = TimeStepMode::Adaptive;
-    s.timestep.cfl = 0.3;
-    Simulation<2> sim(std::move(s));
+// Runs the shipped scene (scenes/lecture/rubber_rings.toml, or scenes/failures/rubber_rings_plain.toml without
+// artificial stress) to its end time, the smallest pair distance sampled every 50 steps.
+RingsResult collide(const char* scene) {
+    const Scene sc = loadScene(sceneFile(scene));
+    Simulation<2> sim(buildSetup<2>(sc));
+    const double dp = 0.002, tEnd = sc.endTime;
+    const std::size_t n = sim.particles().size();
     auto minPair = [&] {
         const auto& q = sim.particles();
         double best = std::numeric_limits<double>::infinity();
@@ -77,7 +52,7 @@ RingsResult collide(bool artificialStress, double dp, double tEnd) {
         }
     }
     const auto& q = sim.particles();
-    const auto leftRing = static_cast<std::int64_t>(pts.size() / 2); // the first half of the ids
+    const auto leftRing = static_cast<std::int64_t>(n / 2); // the first block's ids: the left ring
     double mv = 0, mm = 0;
     for (std::size_t i = 0; i < q.size(); ++i)
         if (q.ids()[i] < leftRing) mv += q.data("mass")[i] * q.data("velocity", 0)[i], mm += q.data("mass")[i];
@@ -96,8 +71,8 @@ TEST(RubberRings, RingsFragmentWithoutArtificialStressAndBounceWithIt) {
     // depend on the thread count (Determinism.*).
     const int threads = omp_get_max_threads();
     omp_set_num_threads(1);
-    const auto plain = collide(false, 0.002, 4e-4);
-    const auto cured = collide(true, 0.002, 4e-4);
+    const auto plain = collide("rubber_rings_plain");
+    const auto cured = collide("rubber_rings");
     omp_set_num_threads(threads);
     EXPECT_LT(plain.minDistance, 0.1);
     EXPECT_GT(plain.leftVelocity, -0.5 * kSpeed);
