@@ -9,7 +9,8 @@ Every variant is a shipped scene (scenes/lecture/) with at most a few `--set` ov
 and printed as the command that ran it, so any row can be rerun by hand. The error is the mean |SPH - exact| over
 the particles in -0.4 < x < 0.4 at the last snapshot (tests/verification/shock_tube_test.cpp uses the same
 window), the exact solution being the `exact` group `sph run` writes (2,000 samples of the Riemann solution,
-interpolated to the particles). The time is the wall time of `sph run` (set-up included). Writes
+interpolated to the particles). The pass evaluations, the relative drift of the total energy and the wall time (set-up
+included) come from the run's summary and clock. Writes
 DIR/<topic>.png and DIR/<topic>.csv (DIR = --figures, default the --out directory). Needs Debian's python3-numpy,
 python3-matplotlib and python3-h5py (tools/setup.sh installs them). `--check` runs nothing: it builds every variant
 with `sph info --build` (the ctest `lecture_variants`), so a renamed key or value is caught.
@@ -17,6 +18,7 @@ with `sph info --build` (the ctest `lecture_variants`), so a renamed key or valu
 import argparse
 import csv
 import os
+import re
 import subprocess
 import sys
 import time
@@ -53,6 +55,7 @@ VARIANTS = {
         ("velocity Verlet", TUBE, ["integrator.type=velocity_verlet"]),
         ("predictor-corrector", TUBE, ["integrator.type=predictor_corrector"]),
         ("RK4", TUBE, ["integrator.type=rk4"]),
+        ("adaptive RK, rtol 1e-4", TUBE, ["integrator.type=adaptive_rk", "integrator.rtol=1e-4"]),
     ]),
     "h_rules": ("Variable h and the symmetrisation of h_ij (Sod's tube, h following the density)", [
         ("h = h0 (rho0/rho)^(1/d), h_ij = (h_i + h_j)/2", "sod_shock_tube", []),
@@ -81,7 +84,8 @@ FIELDS = (("density", r"density $\rho$"), ("velocity", "velocity $u$"), ("pressu
 
 
 def run_variant(sph, scene, sets, out):
-    cmd = [sph, "run", scene, "--out", out, "--force", "--quiet"]
+    """Runs one variant; returns its command, wall time, pass evaluations and energy drift (from the run summary)."""
+    cmd = [sph, "run", scene, "--out", out, "--force"]
     for s in sets:
         cmd += ["--set", s]
     start = time.perf_counter()
@@ -89,7 +93,10 @@ def run_variant(sph, scene, sets, out):
     seconds = time.perf_counter() - start
     if done.returncode != 0:
         sys.exit(f"lecture_compare: `{' '.join(cmd)}` failed ({done.returncode}):\n{done.stderr.strip()}")
-    return cmd, seconds
+    evaluations = re.search(r"pairs, ([0-9.]+) evaluations", done.stderr)
+    drift = re.search(r"^  energy .*relative drift ([-+0-9.e]+)", done.stderr, re.M)
+    return (cmd, seconds, float(evaluations.group(1)) if evaluations else float("nan"),
+            float(drift.group(1)) if drift else float("nan"))
 
 
 def last_profiles(run_h5):
@@ -143,13 +150,14 @@ def main():
         span = {key: [] for key, _ in FIELDS}
         for label, scene, sets in rows:
             out = os.path.join(a.out, topic, f"variant_{len(table)}")
-            cmd, seconds = run_variant(a.sph, scene, sets, out)
+            cmd, seconds, evaluations, drift = run_variant(a.sph, scene, sets, out)
             t, x, fields, exact = last_profiles(os.path.join(out, "run.h5"))
             window = (x > -0.4) & (x < 0.4)
             errors = {k: float(np.mean(np.abs(v[window] - np.interp(x[window], exact["x"], exact[k]))))
                       for k, v in fields.items()}
             table.append({"variant": label, "t": t, **{f"err_{k}": errors[k] for k, _ in FIELDS},
-                          "seconds": seconds, "command": " ".join(["sph"] + cmd[1:])})
+                          "evaluations": evaluations, "energy_drift": drift, "seconds": seconds,
+                          "command": " ".join(["sph"] + cmd[1:])})
             style = STYLES[len(table) - 1]
             for ax, (key, _) in zip(axes.flat, FIELDS):
                 ax.plot(x, fields[key], linestyle=style, lw=1.1, label=label)
@@ -174,10 +182,11 @@ def main():
             w.writeheader()
             w.writerows(table)
         print(f"\n{title} ({png})")
-        print(f"  {'variant':42s} {'rho':>7s} {'u':>7s} {'p':>7s} {'e':>7s} {'time':>7s}")
+        print(f"  {'variant':42s} {'rho':>7s} {'u':>7s} {'p':>7s} {'e':>7s} {'evals':>6s} {'energy':>9s} {'time':>7s}")
         for r in table:
             print(f"  {r['variant']:42s} {r['err_density']:7.4f} {r['err_velocity']:7.4f} {r['err_pressure']:7.4f}"
-                  f" {r['err_internal_energy']:7.4f} {r['seconds']:6.2f}s")
+                  f" {r['err_internal_energy']:7.4f} {r['evaluations']:6.0f} {r['energy_drift']:+9.1e}"
+                  f" {r['seconds']:6.2f}s")
 
 
 if __name__ == "__main__":
