@@ -352,8 +352,13 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     // Walls: fixed wall particles, mirror planes, or a pass acting through wall blocks (repulsive wall points).
     bool wallPass = false;
     for (const auto& pass : sim->setup().passes)
-        std::visit([&](const auto& p) { wallPass = wallPass || requires { std::decay_t<decltype(p)>::wallBoundary; }; },
-                   pass);
+        std::visit(
+            [&](const auto& p) {
+                wallPass = wallPass || requires {
+                    std::decay_t<decltype(p)>::wallBoundary;
+                };
+            },
+            pass);
     const bool walls = sim->setup().boundaryCount > 0 || !sim->setup().mirror.empty() || wallPass;
     const bool force = last.potential != 0 || initial.potential != 0;
     const std::string with = walls && force ? "the fixed walls and the body force"
