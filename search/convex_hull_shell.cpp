@@ -1,7 +1,7 @@
 /// @file
-/// @brief convexHullShell: the inverse-square mapping per particle and the convex hull of the mapped candidates by
-/// Qhull (reentrant libqhull_r, Debian's libqhull-dev: robust merging of the coplanar points a lattice produces,
-/// which a hand-written 3-D hull would have to reproduce).
+/// @brief convexHullShell: the inverse-square mapping per particle and the convex hull of the mapped candidates: in
+/// 2-D Andrew's monotone chain, in 3-D Qhull (reentrant libqhull_r, Debian's libqhull-dev: robust merging of the
+/// coplanar points a lattice produces, which a hand-written 3-D hull would have to reproduce).
 #include "search/convex_hull_shell.hpp"
 
 #include <algorithm>
@@ -67,6 +67,42 @@ private:
     std::FILE* messages_;
 };
 
+// The 2-D hull of `count` points (x, y pairs; point 0 the origin) by Andrew's monotone chain, in place of a Qhull
+// instance (whose set-up is most of the cost of a hull of a dozen points). A point within round-off of the line of
+// its neighbours on the hull (relative 1e-10: a lattice's cell diagonal) is not a vertex, as Qhull merges it. Writes
+// the vertices and whether the origin is strictly inside; false if the points are collinear (no area).
+bool planarHull(const double* xy, int count, std::vector<int>& order, std::vector<int>& vertices, bool& surrounded) {
+    auto x = [&](int k) { return xy[2 * k]; };
+    auto y = [&](int k) { return xy[2 * k + 1]; };
+    // > 0 when o, a, b turn left by more than round-off of the lengths involved.
+    auto left = [&](int o, int a, int b) {
+        const double ax = x(a) - x(o), ay = y(a) - y(o), bx = x(b) - x(o), by = y(b) - y(o);
+        const double cross = ax * by - ay * bx;
+        return cross > 1e-10 * std::sqrt((ax * ax + ay * ay) * (bx * bx + by * by));
+    };
+    order.resize(static_cast<std::size_t>(count));
+    for (int k = 0; k < count; ++k)
+        order[static_cast<std::size_t>(k)] = k;
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return x(a) < x(b) || (x(a) == x(b) && y(a) < y(b)); });
+    vertices.clear();
+    for (int pass = 0; pass < 2; ++pass) { // the lower chain left to right, then the upper one back
+        const std::size_t start = vertices.size();
+        for (int k = 0; k < count; ++k) {
+            const int p = order[static_cast<std::size_t>(pass == 0 ? k : count - 1 - k)];
+            while (vertices.size() >= start + 2 && !left(vertices[vertices.size() - 2], vertices.back(), p))
+                vertices.pop_back();
+            vertices.push_back(p);
+        }
+        vertices.pop_back(); // each chain's last point starts the other
+    }
+    if (vertices.size() < 3) return false;
+    surrounded = true; // strictly inside: left of every edge of the counter-clockwise hull
+    for (std::size_t k = 0; k < vertices.size() && surrounded; ++k)
+        surrounded = vertices[k] != 0 && vertices[(k + 1) % vertices.size()] != 0 &&
+                     left(vertices[k], vertices[(k + 1) % vertices.size()], 0);
+    return true;
+}
+
 } // namespace
 
 template <int Dim, class Real>
@@ -86,7 +122,7 @@ ConvexHullShell convexHullShell(const PointSet<Dim, Real>& points, const Box<Dim
     {
         HullWorker worker;
         std::vector<double> mapped;
-        std::vector<int> vertices;
+        std::vector<int> vertices, order;
 #pragma omp for schedule(dynamic, 64)
         for (std::int64_t i = 0; i < n; ++i) {
             const auto row = candidates.neighbours(static_cast<std::size_t>(i));
@@ -120,6 +156,15 @@ ConvexHullShell convexHullShell(const PointSet<Dim, Real>& points, const Box<Dim
                 out.surrounded[static_cast<std::size_t>(i)] = left < row.size() && right < row.size();
             } else if (row.size() < static_cast<std::size_t>(Dim)) { // too few to span a hull: every one is a vertex
                 shell.assign(row.begin(), row.end());
+            } else if (Dim == 2) {
+                bool inside = false;
+                if (planarHull(mapped.data(), static_cast<int>(row.size() + 1), order, vertices, inside)) {
+                    for (int v : vertices)
+                        if (v > 0) shell.push_back(row[static_cast<std::size_t>(v - 1)]);
+                    out.surrounded[static_cast<std::size_t>(i)] = inside;
+                } else {
+                    error = "it and its candidates lie on one line: a shell needs them to span the plane";
+                }
             } else {
                 double originDistance = 0;
                 error = worker.hull(Dim, static_cast<int>(row.size() + 1), mapped.data(), vertices, originDistance);

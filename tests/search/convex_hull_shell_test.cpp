@@ -288,6 +288,6 @@ TEST(ConvexHullShell, RefusesWhatHasNoShell) {
         shellOf(line, unitBox<2>());
         FAIL() << "accepted candidates on a line";
     } catch (const InvalidState& e) {
-        EXPECT_NE(std::string(e.what()).find("span the space"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("lie on one line"), std::string::npos) << e.what();
     }
 }
