@@ -49,12 +49,17 @@ grep -Eq '^sph: shock_tube_liu: expected to take about .* more: ~37 steps x .* p
 grep -q 'expected to take about' "$work/enough.err" && fail "enough: a run of a second announced itself as long"
 
 # On a terminal (script(1) gives the run one) a phase shows its share done as it goes: the particle blocks, the
-# relaxation's iterations.
-script -qec "$sph run taylor_green_tvf_kgc --out $work/tty --set scene.max_steps=1" /dev/null >"$work/tty.txt" 2>&1 \
-  || fail "tty: exit $?: $(tr '\r' '\n' <"$work/tty.txt" | tail -3)"
-for t in "particles 100 % ..." "relaxation [0-9]+ % ..." "relaxation [0-9.]+ m?s"; do
-  tr '\r' '\n' <"$work/tty.txt" | grep -Eq "$t" || fail "tty: no '$t' in: $(tr '\r' '\n' <"$work/tty.txt" | head -20)"
-done
+# relaxation's iterations. A machine that cannot open a pseudo-terminal (a chroot or container without /dev/pts)
+# skips these checks, saying so, rather than failing on what it cannot provide.
+if script -qec true /dev/null >/dev/null 2>&1; then
+  script -qec "$sph run taylor_green_tvf_kgc --out $work/tty --set scene.max_steps=1" /dev/null >"$work/tty.txt" 2>&1 \
+    || fail "tty: exit $?: $(tr '\r' '\n' <"$work/tty.txt" | tail -3)"
+  for t in "particles 100 % ..." "relaxation [0-9]+ % ..." "relaxation [0-9.]+ m?s"; do
+    tr '\r' '\n' <"$work/tty.txt" | grep -Eq "$t" || fail "tty: no '$t' in: $(tr '\r' '\n' <"$work/tty.txt" | head -20)"
+  done
+else
+  echo "sph_resources: terminal checks skipped: script(1) cannot open a pseudo-terminal here ($(script -qec true /dev/null 2>&1 | head -1))"
+fi
 
 # Off a terminal: one line per construction phase, then the run; the summary holds the measured memory and output.
 grep -Eq '^sph: first evaluation [0-9.]+ (s|ms)' "$work/enough.err" || fail "no phase line: $(cat "$work/enough.err")"
