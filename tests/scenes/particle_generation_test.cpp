@@ -111,7 +111,8 @@ c0 = 10.0
 type = "continuity_density"
 )";
     const Scene scene = parseScene(ring, "ring", {});
-    const Block& b = parseSpec(scene.table, scene.name).blocks[0];
+    const Spec spec = parseSpec(scene.table, scene.name);
+    const Block& b = spec.blocks[0];
     std::int64_t inside = 0;
     for (int i = 0; i < 160; ++i)
         for (int j = 0; j < 160; ++j) {
