@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "core/error.hpp"
@@ -41,24 +42,16 @@ struct Cloud {
     }
 };
 
-std::uint64_t splitmix(std::uint64_t& s) {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
-double uniform(std::uint64_t& s) {
-    return static_cast<double>(splitmix(s) >> 11) * 0x1.0p-53;
-}
-
 // n points uniformly at random in the unit box, support radius r.
 template <int Dim>
 Cloud<Dim> randomCloud(std::size_t n, double r, std::uint64_t seed) {
     Cloud<Dim> c;
+    std::mt19937_64 rng(seed); // as tests/search/search_test.cpp draws its clouds
+    std::uniform_real_distribution<double> uniform(0, 1);
     for (std::size_t i = 0; i < n; ++i) {
         std::array<double, Dim> q{};
         for (int d = 0; d < Dim; ++d)
-            q[static_cast<std::size_t>(d)] = uniform(seed);
+            q[static_cast<std::size_t>(d)] = uniform(rng);
         c.add(q, r);
     }
     return c;
