@@ -39,8 +39,9 @@ target_compile_options(sph PRIVATE -fno-math-errno -fno-trapping-math)
 # Searches compare distances at the support radius bit for bit across variants: no FMA contraction there.
 file(GLOB SPH_SEARCH_SOURCES CONFIGURE_DEPENDS search/*.cpp)
 set_source_files_properties(${SPH_SEARCH_SOURCES} PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-# The fused continuity + momentum rows give the same bits on every instruction set they are compiled for: no FMA.
-set_source_files_properties(physics/water/continuity_momentum.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The vectorised rows (water and gas) give the same bits on every instruction set they are compiled for: no FMA.
+set_source_files_properties(physics/water/continuity_momentum.cpp physics/gas/gas_lanes.cpp
+    PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 if(SPH_NATIVE)
     target_compile_options(sph PUBLIC -march=native)
 endif()

@@ -45,9 +45,11 @@ void parallelForDynamic(std::int64_t begin, std::int64_t end, Body&& body, bool 
 }
 
 /// As parallelForDynamic with per-thread scratch space: body(i, scratch), the scratch made by make() once on each
-/// thread that runs part of the loop (so a row's buffers are allocated once per thread, not once per row).
+/// thread that runs part of the loop (so a row's buffers are allocated once per thread, not once per row); `chunk`
+/// iterations at a time (blocks of several particles take fewer).
 template <class Make, class Body>
-void parallelForDynamicWith(std::int64_t begin, std::int64_t end, Make&& make, Body&& body, bool parallel = true) {
+void parallelForDynamicWith(std::int64_t begin, std::int64_t end, Make&& make, Body&& body, bool parallel = true,
+                            int chunk = 256) {
     if (!parallel || oneThreadHere()) {
         auto scratch = make();
         for (std::int64_t i = begin; i < end; ++i)
@@ -57,7 +59,7 @@ void parallelForDynamicWith(std::int64_t begin, std::int64_t end, Make&& make, B
 #pragma omp parallel
     {
         auto scratch = make();
-#pragma omp for schedule(dynamic, 256)
+#pragma omp for schedule(dynamic, chunk)
         for (std::int64_t i = begin; i < end; ++i)
             body(i, scratch);
     }

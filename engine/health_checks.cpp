@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/parallel.hpp"
@@ -20,6 +22,57 @@ namespace {
 
 // The health checks' O(N) loops run in parallel from this many particles on (below it a team costs more than the loop).
 constexpr std::int64_t kParallelChecks = 4096;
+
+// Whether x[lo, hi) holds only finite values: a value is not finite when its exponent bits are all set, so adding one
+// to the exponent field carries into the sign bit exactly then; the OR of these sums has its sign bit set iff some
+// value is not finite. (Integer operations in a form GCC 12 vectorises; a loop of std::isfinite it does not.)
+template <class Real>
+bool allFinite(const Real* __restrict x, std::size_t lo, std::size_t hi) {
+    using U = std::conditional_t<sizeof(Real) == 8, std::uint64_t, std::uint32_t>;
+    constexpr int mantissa = std::numeric_limits<Real>::digits - 1;
+    constexpr U exponent = U(~U(0)) >> 1 & ~((U(1) << mantissa) - 1), one = U(1) << mantissa;
+    U any = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
+        U bits;
+        std::memcpy(&bits, x + i, sizeof bits);
+        any |= (bits & exponent) + one;
+    }
+    return (any >> (8 * sizeof(U) - 1)) == 0;
+}
+
+// For the particles [begin, end): v2 = |v|^2 and, where `limit`, dt and kind = the particle's own stable step, the
+// smallest of the time-step policy's limits (integrators/time_step.hpp; the same expressions in the same order) with
+// the first kind on ties (1 CFL, 2 force, 3 viscous), else infinity and 0. Absent fields come as arrays of zeros (a =
+// 0: no force limit; c = 0: the speed alone), the viscous limit only where `viscous`. Written without branches: it
+// vectorises.
+template <int Dim, class Real>
+void speedsAndLimits(std::size_t begin, std::size_t end, bool limit, const TimeStepPolicy& ts, double mu, bool viscous,
+                     const std::array<const Real*, Dim>& v, const std::array<const Real*, Dim>& a,
+                     const Real* __restrict h, const Real* __restrict c, const Real* __restrict rho,
+                     double* __restrict v2Out, double* __restrict dtOut, double* __restrict kindOut) {
+    const double inf = std::numeric_limits<double>::infinity();
+    for (std::size_t i = begin; i < end; ++i) {
+        double v2 = 0, a2 = 0;
+        for (int d = 0; d < Dim; ++d) {
+            v2 += double(v[d][i]) * v[d][i];
+            a2 += double(a[d][i]) * a[d][i];
+        }
+        v2Out[i] = v2;
+        const double hi = h[i];
+        const double speed = double(c[i]) + std::sqrt(v2);
+        const double cfl = ts.cfl * hi / speed, force = ts.force * std::sqrt(hi / std::sqrt(a2));
+        const double visc = ts.viscous * double(rho[i]) * hi * hi / mu;
+        double best = inf, kind = 0;
+        const bool byCfl = limit & (speed > 0) & (cfl < best);
+        best = byCfl ? cfl : best, kind = byCfl ? 1 : kind;
+        const bool byForce = limit & (a2 > 0) & (force < best);
+        best = byForce ? force : best, kind = byForce ? 2 : kind;
+        const bool byViscosity = limit & viscous & (visc < best);
+        best = byViscosity ? visc : best, kind = byViscosity ? 3 : kind;
+        dtOut[i] = best;
+        kindOut[i] = kind;
+    }
+}
 
 } // namespace
 
@@ -76,34 +129,52 @@ typename Simulation<Dim, Real>::Scan Simulation<Dim, Real>::scan(bool withLimit)
     const int threads = omp_get_max_threads();
     const bool parallel = static_cast<std::int64_t>(n) >= kParallelChecks;
     std::vector<Partial> parts(static_cast<std::size_t>(threads));
+    // Three loops, the first two vectorised: the finiteness of every column and each particle's squared speed and own
+    // stable step (into scratch arrays), block by block; then the sums and extrema in index order. The same operations
+    // in the same order as one loop over the particles (the last loop has that loop's static schedule), so the same
+    // bits.
+    static thread_local std::vector<double> scratch;
+    static thread_local std::vector<Real> zeros;
+    if (scratch.size() < 3 * n) scratch.resize(3 * n);
+    if (zeros.size() < n) zeros.resize(n);
+    double* V2 = scratch.data();
+    double* DT = V2 + n;
+    double* KIND = DT + n;
+    const Real* Z = zeros.data(); // (the calling thread's buffers: the region's threads use these pointers)
+    std::array<const Real*, Dim> az;
+    az.fill(Z);
+    const auto nn = static_cast<std::int64_t>(n);
+    constexpr std::int64_t kBlock = 2048;
     parallelRegion(
         [&] {
             Partial q;
 #pragma omp for schedule(static)
-            for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(n); ++ii) {
-                const auto i = static_cast<std::size_t>(ii);
-                if (q.bad == none)
+            for (std::int64_t b = 0; b < (nn + kBlock - 1) / kBlock; ++b) {
+                const auto lo = static_cast<std::size_t>(b * kBlock);
+                const auto hi = static_cast<std::size_t>(std::min(nn, (b + 1) * kBlock));
+                if (q.bad == none) // else an earlier block of this thread has its lowest
                     for (std::size_t f = 0; f < ncol; ++f)
-                        if (!std::isfinite(columns[f][i])) q.bad = i;
-                double v2 = 0, a2 = 0;
-                for (int d = 0; d < Dim; ++d) {
-                    v2 += double(v[d][i]) * v[d][i];
-                    if (hasA) a2 += double(a[d][i]) * a[d][i];
-                }
-                q.kinetic += 0.5 * double(m[i]) * v2;
+                        if (!allFinite(columns[f], lo, hi))
+                            for (std::size_t i = lo; i < hi; ++i)
+                                if (!std::isfinite(columns[f][i])) {
+                                    q.bad = std::min(q.bad, i);
+                                    break;
+                                }
+                // Moving particles limit the step; fixed boundary particles do not.
+                const std::size_t mid = std::clamp(moving, lo, hi);
+                speedsAndLimits<Dim, Real>(lo, mid, withLimit, ts, mu, mu > 0 && rho, v, hasA ? a : az, h, c ? c : Z,
+                                           rho ? rho : Z, V2, DT, KIND);
+                speedsAndLimits<Dim, Real>(mid, hi, false, ts, mu, false, v, hasA ? a : az, h, c ? c : Z, rho ? rho : Z,
+                                           V2, DT, KIND);
+            }
+#pragma omp for schedule(static)
+            for (std::int64_t ii = 0; ii < nn; ++ii) {
+                const auto i = static_cast<std::size_t>(ii);
+                q.kinetic += 0.5 * double(m[i]) * V2[i];
                 if (e) q.internal += double(m[i]) * e[i];
                 if (c) q.acoustic += 0.5 * double(m[i]) * double(c[i]) * c[i];
-                if (v2 > q.v2max) q.v2max = v2, q.fastest = i;
-                if (!withLimit || i >= moving) continue;
-                // The expressions of the policy (integrators/time_step.hpp), in the same order as always.
-                const double hi = h[i];
-                const double speed = (c ? double(c[i]) : 0.0) + std::sqrt(v2);
-                auto take = [&](double dt, int kind) {
-                    if (dt < q.dt) q.dt = dt, q.limiting = i, q.kind = kind;
-                };
-                if (speed > 0) take(ts.cfl * hi / speed, 1);
-                if (a2 > 0) take(ts.force * std::sqrt(hi / std::sqrt(a2)), 2);
-                if (mu > 0 && rho) take(ts.viscous * double(rho[i]) * hi * hi / mu, 3);
+                if (V2[i] > q.v2max) q.v2max = V2[i], q.fastest = i;
+                if (DT[i] < q.dt) q.dt = DT[i], q.limiting = i, q.kind = static_cast<int>(KIND[i]);
             }
             parts[static_cast<std::size_t>(omp_get_thread_num())] = q;
         },

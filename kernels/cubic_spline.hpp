@@ -29,7 +29,7 @@ struct CubicSpline : RadialKernel<CubicSpline<Dim>> {
 
     /// @brief Normalisation sigma_d in W = sigma_d / h^d * f(r/h).
     template <class Real>
-    static constexpr Real sigma() {
+    [[gnu::always_inline]] static constexpr Real sigma() {
         if constexpr (Dim == 1)
             return static_cast<Real>(2.0 / 3.0);
         else if constexpr (Dim == 2)
@@ -40,7 +40,7 @@ struct CubicSpline : RadialKernel<CubicSpline<Dim>> {
 
     /// @brief Dimensionless shape f(q) and df/dq for q in [0, kappa] (both exactly 0 at q = kappa).
     template <class Real>
-    static constexpr void shape(Real q, Real& f, Real& dfdq) {
+    [[gnu::always_inline]] static constexpr void shape(Real q, Real& f, Real& dfdq) {
         // Both pieces are evaluated and one is selected (no branch, so the pair loop vectorises). The inner piece
         // is expanded in q so that df/dq -> 0 at q -> 0 without cancellation (matters in float).
         const Real a = Real(2) - q; // >= 0 for q <= kappa
@@ -48,9 +48,8 @@ struct CubicSpline : RadialKernel<CubicSpline<Dim>> {
         const Real dInner = q * (Real(-3) + Real(2.25) * q);
         const Real fOuter = Real(0.25) * a * a * a;
         const Real dOuter = Real(-0.75) * a * a;
-        const bool inner = q < Real(1);
-        f = inner ? fInner : fOuter;
-        dfdq = inner ? dInner : dOuter;
+        f = ifElse(q < Real(1), fInner, fOuter);
+        dfdq = ifElse(q < Real(1), dInner, dOuter);
     }
 };
 

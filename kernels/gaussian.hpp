@@ -39,7 +39,7 @@ struct Gaussian : RadialKernel<Gaussian<Dim>> {
 
     /// @brief Normalisation sigma_d = 1 / S_d in W = sigma_d / h^d * exp(-(r/h)^2), see the file header.
     template <class Real>
-    static constexpr Real sigma() {
+    [[gnu::always_inline]] static constexpr Real sigma() {
         constexpr double sqrtPi = 1.0 / std::numbers::inv_sqrtpi;
         if constexpr (Dim == 1)
             return static_cast<Real>(std::numbers::inv_sqrtpi / erf3);
@@ -51,8 +51,8 @@ struct Gaussian : RadialKernel<Gaussian<Dim>> {
 
     /// @brief Dimensionless shape f(q) = exp(-q^2) for q < kappa, 0 at q = kappa, and df/dq.
     template <class Real>
-    static void shape(Real q, Real& f, Real& dfdq) {
-        f = q < static_cast<Real>(kappa) ? std::exp(-q * q) : Real(0);
+    [[gnu::always_inline]] static void shape(Real q, Real& f, Real& dfdq) {
+        f = ifElse(q < static_cast<Real>(kappa), expOf(-q * q), Real(0));
         dfdq = Real(-2) * q * f;
     }
 };

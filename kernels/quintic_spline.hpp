@@ -34,7 +34,7 @@ struct QuinticSpline : RadialKernel<QuinticSpline<Dim>> {
 
     /// @brief Normalisation sigma_d in W = sigma_d / h^d * f(r/h).
     template <class Real>
-    static constexpr Real sigma() {
+    [[gnu::always_inline]] static constexpr Real sigma() {
         if constexpr (Dim == 1)
             return static_cast<Real>(1.0 / 120.0);
         else if constexpr (Dim == 2)
@@ -45,7 +45,7 @@ struct QuinticSpline : RadialKernel<QuinticSpline<Dim>> {
 
     /// @brief Dimensionless shape f(q) and df/dq for q in [0, kappa] (both exactly 0 at q = kappa).
     template <class Real>
-    static constexpr void shape(Real q, Real& f, Real& dfdq) {
+    [[gnu::always_inline]] static constexpr void shape(Real q, Real& f, Real& dfdq) {
         // Both forms are evaluated and one is selected (no branch, so the pair loop vectorises). On [0, 1) the
         // expanded polynomial avoids the cancellation 243 - 192 + 15 = 66 of the (3-q)^5 form near q = 0
         // (a factor ~7 in round-off, which matters in float).
@@ -53,14 +53,13 @@ struct QuinticSpline : RadialKernel<QuinticSpline<Dim>> {
         const Real fInner = Real(66) + q2 * (Real(-60) + q2 * (Real(30) - Real(10) * q));
         const Real dInner = q * (Real(-120) + q2 * (Real(120) - Real(50) * q));
         const Real a = Real(3) - q; // >= 0 for q <= kappa
-        const Real b = std::max(Real(2) - q, Real(0));
+        const Real b = maxOf(Real(2) - q, Real(0));
         const Real a4 = (a * a) * (a * a);
         const Real b4 = (b * b) * (b * b);
         const Real fOuter = a4 * a - Real(6) * b4 * b;
         const Real dOuter = Real(-5) * (a4 - Real(6) * b4);
-        const bool inner = q < Real(1);
-        f = inner ? fInner : fOuter;
-        dfdq = inner ? dInner : dOuter;
+        f = ifElse(q < Real(1), fInner, fOuter);
+        dfdq = ifElse(q < Real(1), dInner, dOuter);
     }
 };
 

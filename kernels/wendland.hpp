@@ -44,7 +44,7 @@ struct WendlandC2 : RadialKernel<WendlandC2<Dim>> {
 
     /// @brief Normalisation sigma_d in W = sigma_d / h^d * f(r/h).
     template <class Real>
-    static constexpr Real sigma() {
+    [[gnu::always_inline]] static constexpr Real sigma() {
         if constexpr (Dim == 1)
             return static_cast<Real>(5.0 / 8.0);
         else if constexpr (Dim == 2)
@@ -55,7 +55,7 @@ struct WendlandC2 : RadialKernel<WendlandC2<Dim>> {
 
     /// @brief Dimensionless shape f(q) and df/dq for q in [0, kappa] (both exactly 0 at q = kappa).
     template <class Real>
-    static constexpr void shape(Real q, Real& f, Real& dfdq) {
+    [[gnu::always_inline]] static constexpr void shape(Real q, Real& f, Real& dfdq) {
         const Real t = Real(0.5) * q;
         const Real u = Real(1) - t; // >= 0 for q <= kappa
         if constexpr (Dim == 1) {
@@ -83,7 +83,7 @@ struct WendlandC4 : RadialKernel<WendlandC4<Dim>> {
 
     /// @brief Normalisation sigma_d in W = sigma_d / h^d * f(r/h).
     template <class Real>
-    static constexpr Real sigma() {
+    [[gnu::always_inline]] static constexpr Real sigma() {
         if constexpr (Dim == 1)
             return static_cast<Real>(3.0 / 4.0);
         else if constexpr (Dim == 2)
@@ -94,7 +94,7 @@ struct WendlandC4 : RadialKernel<WendlandC4<Dim>> {
 
     /// @brief Dimensionless shape f(q) and df/dq for q in [0, kappa] (both exactly 0 at q = kappa).
     template <class Real>
-    static constexpr void shape(Real q, Real& f, Real& dfdq) {
+    [[gnu::always_inline]] static constexpr void shape(Real q, Real& f, Real& dfdq) {
         const Real t = Real(0.5) * q;
         const Real u = Real(1) - t; // >= 0 for q <= kappa
         const Real u2 = u * u;
@@ -123,7 +123,7 @@ struct WendlandC6 : RadialKernel<WendlandC6<Dim>> {
 
     /// @brief Normalisation sigma_d in W = sigma_d / h^d * f(r/h).
     template <class Real>
-    static constexpr Real sigma() {
+    [[gnu::always_inline]] static constexpr Real sigma() {
         if constexpr (Dim == 1)
             return static_cast<Real>(55.0 / 64.0);
         else if constexpr (Dim == 2)
@@ -134,7 +134,7 @@ struct WendlandC6 : RadialKernel<WendlandC6<Dim>> {
 
     /// @brief Dimensionless shape f(q) and df/dq for q in [0, kappa] (both exactly 0 at q = kappa).
     template <class Real>
-    static constexpr void shape(Real q, Real& f, Real& dfdq) {
+    [[gnu::always_inline]] static constexpr void shape(Real q, Real& f, Real& dfdq) {
         const Real t = Real(0.5) * q;
         const Real u = Real(1) - t; // >= 0 for q <= kappa
         const Real u2 = u * u;

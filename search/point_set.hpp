@@ -1,9 +1,12 @@
 #pragma once
 /// @file
 /// @brief What a neighbour search reads: positions and per-particle support radii, plus the one pair rule.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 #include <span>
 #include <string>
 
@@ -48,11 +51,10 @@ inline bool withinSupport(Real d2, Real ri, Real rj) {
     return d2 < r * r;
 }
 
-/// @brief Checks the input every variant relies on; throws InvalidState naming the particle and the rule broken.
-/// Positions must be finite; on a bounded axis inside [lo, hi] ([lo, hi) when periodic); radii positive and finite;
-/// on a periodic axis the largest radius below half the box length (so the minimum image is the only image).
+/// The particle-by-particle check of validatePoints: throws for the first particle at fault; returns the largest
+/// radius.
 template <int Dim, class Real>
-void validatePoints(const PointSet<Dim, Real>& p, const Box<Dim, Real>& box) {
+Real checkPointsOneByOne(const PointSet<Dim, Real>& p, const Box<Dim, Real>& box) {
     Real rmax = 0;
     for (std::size_t i = 0; i < p.n; ++i) {
         const Real r = p.radius[i];
@@ -79,6 +81,37 @@ void validatePoints(const PointSet<Dim, Real>& p, const Box<Dim, Real>& box) {
                                                     : "] (remove it or enlarge the box)"));
         }
     }
+    return rmax;
+}
+
+/// @brief Checks the input every variant relies on; throws InvalidState naming the particle and the rule broken.
+/// Positions must be finite; on a bounded axis inside [lo, hi] ([lo, hi) when periodic); radii positive and finite;
+/// on a periodic axis the largest radius below half the box length (so the minimum image is the only image).
+template <int Dim, class Real>
+void validatePoints(const PointSet<Dim, Real>& p, const Box<Dim, Real>& box) {
+    // The common case first, without branches (vectorised): every radius positive and finite, every coordinate
+    // within its bounded axis (non-finite ones fail the comparisons), the largest radius. Only when something fails
+    // does the loop below look for the first particle at fault and say what is wrong.
+    std::int64_t ok = -1;
+    Real rmax4[4] = {0, 0, 0, 0};
+    for (std::size_t i = 0; i < p.n; ++i) {
+        const Real r = p.radius[i];
+        ok &= (r > 0) & (r <= std::numeric_limits<Real>::max()) ? -1 : 0;
+        rmax4[i % 4] = r > rmax4[i % 4] ? r : rmax4[i % 4];
+    }
+    for (int d = 0; d < Dim; ++d) {
+        const Real* __restrict x = p.x[d];
+        const Real lo = box.bounded(d) ? box.lo[d] : -std::numeric_limits<Real>::max();
+        const Real hi = box.bounded(d) ? box.hi[d] : std::numeric_limits<Real>::max();
+        if (box.bounded(d) && box.periodic[d])
+            for (std::size_t i = 0; i < p.n; ++i)
+                ok &= (x[i] >= lo) & (x[i] < hi) ? -1 : 0;
+        else
+            for (std::size_t i = 0; i < p.n; ++i)
+                ok &= (x[i] >= lo) & (x[i] <= hi) ? -1 : 0;
+    }
+    Real rmax = std::max(std::max(rmax4[0], rmax4[1]), std::max(rmax4[2], rmax4[3]));
+    if (ok == 0) rmax = checkPointsOneByOne(p, box);
     for (int d = 0; d < Dim; ++d)
         if (box.periodic[d] && !(2 * rmax < box.length(d)))
             throw InvalidArgument("neighbour search: support radius " + std::to_string(rmax) +

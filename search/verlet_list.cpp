@@ -62,12 +62,17 @@ void VerletListSearch<Dim, Real>::build(const PointSet<Dim, Real>& points, const
 template <int Dim, class Real>
 void VerletListSearch<Dim, Real>::neighbours(NeighbourList& out, ListKind kind) {
     const auto& p = points_;
+    const bool half = kind == ListKind::Half;
     assembler_.assemble(p.n, out, kind, [&](std::size_t i, RowBuffer& buf) {
         const Real ri = p.radius[i];
-        for (std::uint32_t j : candidates_.neighbours(i)) {
-            if (kind == ListKind::Half && j < i) continue;
-            if (withinSupport(pairDistance2(box_, p, i, j), ri, p.radius[j])) buf.push_back(j);
+        const auto candidates = candidates_.neighbours(i);
+        // Room for every candidate, then each written and kept by advancing the cursor (no branch per candidate).
+        std::uint32_t* cursor = buf.reserveMore(candidates.size());
+        for (std::uint32_t j : candidates) {
+            *cursor = j;
+            cursor += (!half || j >= i) & withinSupport(pairDistance2(box_, p, i, j), ri, p.radius[j]);
         }
+        buf.commit(cursor);
     });
 }
 

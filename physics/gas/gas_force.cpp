@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "physics/describe.hpp"
+#include "physics/gas/gas_lanes.hpp"
 #include "physics/gas/gradh_density.hpp"
 
 namespace sph {
@@ -46,25 +47,6 @@ std::vector<FieldUse> GasForce::fields() const {
     return f;
 }
 
-namespace {
-
-// K::evaluate(r, h, w, dwdr) with 1/h given (the per-pair division hoisted out of the pair loop): the same expressions
-// in the same order, so the same bits.
-template <class K, class Real>
-[[gnu::always_inline]] inline void kernelAt(Real r, Real h, Real hInv, Real& w, Real& dwdr) {
-    const Real kappa = static_cast<Real>(K::kappa);
-    const Real q = r < kappa * h ? std::min(r * hInv, kappa) : kappa;
-    Real f, dfdq;
-    K::shape(q, f, dfdq);
-    Real norm = K::template sigma<Real>();
-    for (int k = 0; k < K::dim; ++k)
-        norm *= hInv;
-    w = norm * f;
-    dwdr = norm * hInv * dfdq;
-}
-
-} // namespace
-
 template <int Dim, class Real>
 void GasForce::run(const PassContext<Dim, Real>& ctx) const {
     auto& pm = ctx.particles;
@@ -91,7 +73,6 @@ void GasForce::run(const PassContext<Dim, Real>& ctx) const {
     const Real* __restrict alphaI = alphaAll.data();
     const auto acc = pm.vector(field::acceleration);
     Real* __restrict du = pm.data(field::internal_energy_rate);
-    const auto& box = ctx.box;
     const std::int64_t n = static_cast<std::int64_t>(p.size());
     // Per particle, once: density-energy q_i = P_i / (Omega_i rho_i^2) (and g_i = 1); pressure-energy
     // q_i = (gamma - 1) u_i / P_i and g_i = (gamma - 1) u_i, the pair factor then being g_i g_j (q_i/g_i, q_j/g_j).
@@ -108,70 +89,33 @@ void GasForce::run(const PassContext<Dim, Real>& ctx) const {
             q[k] = pr[i] / (omega[i] * rho[i] * rho[i]);
         }
     }
-    const Real b = Real(beta), au = Real(conductivity);
-    const bool bySpeed = signal == ConductivitySignal::Velocity;
-    // The rows for kernel K, the formulation and the conduction term fixed at compile time (PE, Conduct).
-    auto rows = [&](auto kernel, auto pressureEnergy, auto conduction) {
-        using K = decltype(kernel);
-        constexpr bool PE = decltype(pressureEnergy)::value, Conduct = decltype(conduction)::value;
-        const Real kappa = Real(K::kappa);
-        parallelForDynamic(
-            0, n,
-            [&](std::int64_t ii) {
-                const auto i = static_cast<std::size_t>(ii);
-                const Real hi = h[i], qi = q[i], ai = alphaI[i];
-                Real a[Dim] = {}, dui = 0, dissU = 0;
-                for (const std::uint32_t jj : list.neighbours(i)) {
-                    const std::size_t j = jj;
-                    Real dx[Dim], r2 = 0;
-                    for (int d = 0; d < Dim; ++d) {
-                        dx[d] = box.minimumImage(x[d][i] - x[d][j], d);
-                        r2 += dx[d] * dx[d];
-                    }
-                    const Real hj = h[j], hmax = hi > hj ? hi : hj;
-                    if (!(r2 < kappa * kappa * hmax * hmax) || !(r2 > 0)) continue; // outside both supports
-                    const Real r = std::sqrt(r2);
-                    Real wi, dwi, wj, dwj;
-                    kernelAt<K>(r, hi, hInv[i], wi, dwi);
-                    kernelAt<K>(r, hj, hInv[j], wj, dwj);
-                    Real w = 0; // v_ij . rhat_ij
-                    for (int d = 0; d < Dim; ++d) {
-                        dx[d] = Dim == 1 ? std::copysign(Real(1), dx[d]) : dx[d] / r; // 1-D: r = |dx| exactly
-                        w += (v[d][i] - v[d][j]) * dx[d];
-                    }
-                    const Real fbar = Real(0.5) * (dwi + dwj); // gradbar W = fbar rhat
-                    // pressure: grad W(h_i), grad W(h_j); pressure-energy: (gamma-1)^2 u_i u_j (dW_i/P_i + dW_j/P_j)
-                    Real f = PE ? gu[j] * qi * dwi + gu[i] * q[j] * dwj : qi * dwi + q[j] * dwj;
-                    dui += (PE ? gu[j] : Real(1)) * qi * m[j] * w * dwi;
-                    const Real rhobar = Real(0.5) * (rho[i] + rho[j]);
-                    if (w < 0) {
-                        const Real aij = Real(0.5) * (ai + alphaI[j]);
-                        const Real vsig = c[i] + c[j] - b * w;
-                        const Real Pi = -Real(0.5) * aij * vsig * w / rhobar;
-                        f += Pi * fbar;
-                        dissU += Real(0.5) * m[j] * Pi * w * fbar;
-                    }
-                    if constexpr (Conduct) {
-                        const Real vu = bySpeed ? std::abs(w) : std::sqrt(std::abs(pr[i] - pr[j]) / rhobar);
-                        dissU += m[j] * au * vu * (u[i] - u[j]) / rhobar * fbar;
-                    }
-                    for (int d = 0; d < Dim; ++d)
-                        a[d] -= m[j] * f * dx[d];
-                }
-                for (int d = 0; d < Dim; ++d)
-                    acc[d][i] = a[d];
-                du[i] = dui + dissU;
-            },
-            n >= kGasParallelFrom);
-    };
-    visitKernel<Dim>(ctx.kernel, [&](auto kernel) {
-        using T = std::true_type;
-        using F = std::false_type;
-        if (pe)
-            conductivity > 0 ? rows(kernel, T{}, T{}) : rows(kernel, T{}, F{});
-        else
-            conductivity > 0 ? rows(kernel, F{}, T{}) : rows(kernel, F{}, F{});
-    });
+    // The rows on SIMD lanes over blocks of particles (gas_lanes.hpp): the same bits as one particle at a time.
+    GasForceLaneArgs<Dim, Real> args;
+    args.list = &list;
+    args.box = ctx.box;
+    args.x = x;
+    args.v = v;
+    args.m = m;
+    args.h = h;
+    args.hInv = hInv.data();
+    args.rho = rho;
+    args.pr = pr;
+    args.c = c;
+    args.u = u;
+    args.alpha = alphaI;
+    args.q = q.data();
+    args.gu = gu.data();
+    args.acc = acc;
+    args.du = du;
+    args.beta = Real(beta);
+    args.conductivity = Real(conductivity);
+    args.bySpeed = signal == ConductivitySignal::Velocity;
+    args.n = n;
+    const auto block = gasForceBlock<Dim, Real>(ctx.kernel, pe, conductivity > 0);
+    parallelForDynamicWith(
+        0, (n + kGasLanes - 1) / kGasLanes, [] { return GasLaneScratch<Real>{}; },
+        [&](std::int64_t b, GasLaneScratch<Real>& scratch) { block(args, b * kGasLanes, scratch); },
+        n >= kGasParallelFrom, 256 / kGasLanes);
 }
 
 template void GasForce::run<1, double>(const PassContext<1, double>&) const;

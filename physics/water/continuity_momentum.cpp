@@ -11,6 +11,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "core/simd_isa.hpp"
 #include "physics/common/force_bodies.hpp"
 
 namespace sph {
@@ -22,25 +23,7 @@ namespace sph {
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace portable {
-// Plain GCC vectors: the compiler lowers them to SSE2 (or whatever the build targets); gathers and sqrt lane by lane.
-template <class Real>
-struct Isa {
-    static constexpr int W = 64 / static_cast<int>(sizeof(Real));
-    static constexpr bool packed = false;
-    typedef Real N __attribute__((vector_size(64)));
-    static N sqrt(N x) {
-        N r;
-        for (int l = 0; l < W; ++l)
-            r[l] = std::sqrt(x[l]);
-        return r;
-    }
-    static N gather(const Real* base, const std::uint32_t* idx) {
-        N r;
-        for (int l = 0; l < W; ++l)
-            r[l] = base[idx[l]];
-        return r;
-    }
-};
+#include "core/simd_isa_portable.inc"
 #include "physics/water/continuity_momentum_rows.inc"
 } // namespace portable
 
@@ -49,116 +32,13 @@ struct Isa {
 #pragma GCC push_options
 #pragma GCC target("avx512f,avx512vl,avx512dq,avx512bw")
 namespace avx512 {
-template <class Real>
-struct Isa;
-template <>
-struct Isa<double> {
-    static constexpr int W = 8;
-    static constexpr bool packed = true;
-    typedef double N __attribute__((vector_size(64)));
-    // out[f][l] = base[8 idx[l] + f]: the 64-byte records of 8 particles loaded and transposed (unpack, 2-source
-    // permute, 128-bit shuffle: 24 shuffles for 8 gathers). Always inlined: as a call, its 8 outputs went through the
-    // stack and the row ran 25 % slower.
-    [[gnu::always_inline]] static void loadTransposed(const double* base, const std::uint32_t* idx, N (&out)[8]) {
-        // (The maskz forms with every lane set: GCC 12 warns that the plain ones use an undefined source.)
-        const __mmask8 all = 0xFF;
-        __m512d r[8], t[8], u[8];
-        for (int l = 0; l < 8; ++l)
-            r[l] = _mm512_load_pd(base + 8 * static_cast<std::size_t>(idx[l]));
-        for (int k = 0; k < 4; ++k) { // t[2k]: fields 0, 2, 4, 6 of rows 2k, 2k+1; t[2k+1]: fields 1, 3, 5, 7
-            t[2 * k] = _mm512_maskz_unpacklo_pd(all, r[2 * k], r[2 * k + 1]);
-            t[2 * k + 1] = _mm512_maskz_unpackhi_pd(all, r[2 * k], r[2 * k + 1]);
-        }
-        const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13),
-                      hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-        for (int k = 0; k < 2; ++k) { // u[4k..4k+3]: fields (0|4), (2|6), (1|5), (3|7) of rows 4k .. 4k+3
-            u[4 * k] = _mm512_permutex2var_pd(t[4 * k], lo, t[4 * k + 2]);
-            u[4 * k + 1] = _mm512_permutex2var_pd(t[4 * k], hi, t[4 * k + 2]);
-            u[4 * k + 2] = _mm512_permutex2var_pd(t[4 * k + 1], lo, t[4 * k + 3]);
-            u[4 * k + 3] = _mm512_permutex2var_pd(t[4 * k + 1], hi, t[4 * k + 3]);
-        }
-        constexpr int field[4] = {0, 2, 1, 3};
-        for (int k = 0; k < 4; ++k) {
-            out[field[k]] = _mm512_maskz_shuffle_f64x2(all, u[k], u[4 + k], 0x44);
-            out[field[k] + 4] = _mm512_maskz_shuffle_f64x2(all, u[k], u[4 + k], 0xEE);
-        }
-    }
-    static N sqrt(N x) { return _mm512_maskz_sqrt_pd(__mmask8(0xFF), x); }
-    // Eight scalar loads and three inserts, not vgatherdpd: on this machine's AMD Zen 5 the hardware gather of the
-    // pressure factor alone made the whole row about 25 % slower (docs/performance.md).
-    static N gather(const double* base, const std::uint32_t* idx) {
-        __m128d q[4];
-        for (int k = 0; k < 4; ++k)
-            q[k] = _mm_loadh_pd(_mm_load_sd(base + idx[2 * k]), base + idx[2 * k + 1]);
-        const __m256d lo = _mm256_insertf128_pd(_mm256_zextpd128_pd256(q[0]), q[1], 1);
-        const __m256d hi = _mm256_insertf128_pd(_mm256_zextpd128_pd256(q[2]), q[3], 1);
-        return _mm512_maskz_insertf64x4(__mmask8(0xFF), _mm512_castpd256_pd512(lo), hi, 1);
-    }
-};
-template <>
-struct Isa<float> {
-    static constexpr int W = 16;
-    static constexpr bool packed = true;
-    typedef float N __attribute__((vector_size(64)));
-    // out[f][l] = base[8 idx[l] + f]: the 32-byte records of 16 particles, record l and l + 8 in the two halves of one
-    // register, then the 8 x 8 transpose of both halves at once (unpack, in-lane shuffle, 2-source permute: 24
-    // shuffles for 16 neighbours, 2 per neighbour against 3 in double).
-    [[gnu::always_inline]] static void loadTransposed(const float* base, const std::uint32_t* idx, N (&out)[8]) {
-        const __mmask16 all = 0xFFFF;
-        __m512 r[8], t[8], u[8];
-        for (int k = 0; k < 8; ++k)
-            r[k] = _mm512_maskz_insertf32x8(all, _mm512_castps256_ps512(_mm256_load_ps(base + 8 * std::size_t(idx[k]))),
-                                            _mm256_load_ps(base + 8 * std::size_t(idx[k + 8])), 1);
-        for (int k = 0; k < 4; ++k) { // t[2k]: fields (0, 1 | 4, 5) of rows 2k, 2k+1; t[2k+1]: fields (2, 3 | 6, 7)
-            t[2 * k] = _mm512_maskz_unpacklo_ps(all, r[2 * k], r[2 * k + 1]);
-            t[2 * k + 1] = _mm512_maskz_unpackhi_ps(all, r[2 * k], r[2 * k + 1]);
-        }
-        for (int k = 0; k < 2; ++k) { // u[4k + f]: field f (| f + 4) of rows 4k .. 4k+3
-            u[4 * k] = _mm512_maskz_shuffle_ps(all, t[4 * k], t[4 * k + 2], 0x44);
-            u[4 * k + 1] = _mm512_maskz_shuffle_ps(all, t[4 * k], t[4 * k + 2], 0xEE);
-            u[4 * k + 2] = _mm512_maskz_shuffle_ps(all, t[4 * k + 1], t[4 * k + 3], 0x44);
-            u[4 * k + 3] = _mm512_maskz_shuffle_ps(all, t[4 * k + 1], t[4 * k + 3], 0xEE);
-        }
-        const __m512i lo = _mm512_setr_epi32(0, 1, 2, 3, 16, 17, 18, 19, 8, 9, 10, 11, 24, 25, 26, 27);
-        const __m512i hi = _mm512_setr_epi32(4, 5, 6, 7, 20, 21, 22, 23, 12, 13, 14, 15, 28, 29, 30, 31);
-        for (int f = 0; f < 4; ++f) {
-            out[f] = _mm512_permutex2var_ps(u[f], lo, u[4 + f]);
-            out[f + 4] = _mm512_permutex2var_ps(u[f], hi, u[4 + f]);
-        }
-    }
-    static N sqrt(N x) { return _mm512_maskz_sqrt_ps(__mmask16(0xFFFF), x); }
-    static N gather(const float* base, const std::uint32_t* idx) { // scalar loads, as for double (8 % faster)
-        __m128 q[4];
-        for (int k = 0; k < 4; ++k) {
-            const std::uint32_t* j = idx + 4 * k;
-            q[k] = _mm_setr_ps(base[j[0]], base[j[1]], base[j[2]], base[j[3]]);
-        }
-        const __m256 lo = _mm256_insertf128_ps(_mm256_castps128_ps256(q[0]), q[1], 1);
-        const __m256 hi = _mm256_insertf128_ps(_mm256_castps128_ps256(q[2]), q[3], 1);
-        return _mm512_castpd_ps(_mm512_maskz_insertf64x4(__mmask8(0xFF), _mm512_castpd256_pd512(_mm256_castps_pd(lo)),
-                                                         _mm256_castps_pd(hi), 1));
-    }
-};
 #include "core/parallel.hpp"
+#include "core/simd_isa_avx512.inc"
 #include "physics/water/continuity_momentum_rows.inc"
 } // namespace avx512
 #pragma GCC pop_options
 
 namespace {
-
-std::atomic<bool>& portableForced() {
-    static std::atomic<bool> forced = [] {
-        const char* v = std::getenv("SPH_PAIR_ISA");
-        return v && std::string(v) == "portable";
-    }();
-    return forced;
-}
-
-bool useAvx512() {
-    static const bool cpu = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-                            __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw");
-    return cpu && !portableForced().load(std::memory_order_relaxed);
-}
 
 template <class Real>
 bool allEqual(const Real* x, std::size_t n) {
@@ -172,16 +52,12 @@ bool allEqual(const Real* x, std::size_t n) {
 
 template <int Dim, class Real>
 ContinuityMomentumRow<Dim, Real> continuityMomentumRow(KernelType k, const ContinuityMomentumArgs<Dim, Real>& a) {
-    if (useAvx512()) return avx512::pick<Dim, Real>(k, a);
+    if (avx512PairKernels()) return avx512::pick<Dim, Real>(k, a);
     return portable::pick<Dim, Real>(k, a);
 }
 
-void forcePortablePairKernel(bool on) {
-    portableForced().store(on, std::memory_order_relaxed);
-}
-
 bool fastPathPacksNeighbours() {
-    return useAvx512();
+    return avx512PairKernels();
 }
 
 bool fastContinuityMomentum(const ContinuityDensity&, const Momentum& m, KernelType k, HSymmetrisation s) {
@@ -225,7 +101,7 @@ ContinuityMomentumArgs<Dim, Real> fastArgs(const ContinuityDensity& c, const Mom
     });
     a.q = q;
     if constexpr (std::is_same_v<Real, double>) {
-        if (useAvx512()) {
+        if (avx512PairKernels()) {
             AlignedVector<Real>& packed = packedBuffer<Real>();
             if (packed.size() < 8 * p.size()) packed.resize(8 * p.size());
             Real* w = packed.data();

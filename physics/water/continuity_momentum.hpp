@@ -30,6 +30,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/simd_isa.hpp" // forcePortablePairKernel
 #include "physics/common/density.hpp"
 #include "physics/common/momentum.hpp"
 #include "physics/common/real_power.hpp"
@@ -87,9 +88,6 @@ using ContinuityMomentumRow = void (*)(const ContinuityMomentumArgs<Dim, Real>&,
 /// SPH_PAIR_ISA = portable forces the portable one).
 template <int Dim, class Real>
 ContinuityMomentumRow<Dim, Real> continuityMomentumRow(KernelType k, const ContinuityMomentumArgs<Dim, Real>& a);
-
-/// @brief Forces the portable row kernel even where AVX-512 is available (tests compare the two this way).
-void forcePortablePairKernel(bool on);
 
 /// @brief Whether the fast path handles this combination.
 bool fastContinuityMomentum(const ContinuityDensity& c, const Momentum& m, KernelType k, HSymmetrisation s);

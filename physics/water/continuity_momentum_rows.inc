@@ -3,28 +3,7 @@
 // 512-bit vector type N (GCC vector extension), its lane count W, sqrt(N) and gather(base, idx).
 // No include guard: included once per namespace.
 
-/// One register of lanes (8 doubles or 16 floats) with the arithmetic of the kernel and the passes.
-template <class Real>
-struct Vec {
-    using N = typename Isa<Real>::N;
-    N v;
-    Vec() = default;
-    Vec(N x) : v(x) {}
-    explicit Vec(Real s) {
-        for (int l = 0; l < Isa<Real>::W; ++l)
-            v[l] = s;
-    }
-    friend Vec operator+(Vec a, Vec b) { return Vec(a.v + b.v); }
-    friend Vec operator-(Vec a, Vec b) { return Vec(a.v - b.v); }
-    friend Vec operator*(Vec a, Vec b) { return Vec(a.v * b.v); }
-    friend Vec operator/(Vec a, Vec b) { return Vec(a.v / b.v); }
-    friend Vec operator-(Vec a) { return Vec(-a.v); }
-};
-
-template <class Real>
-inline Vec<Real> vsel(decltype(Vec<Real>{}.v < Vec<Real>{}.v) m, Vec<Real> a, Vec<Real> b) {
-    return Vec<Real>(m ? a.v : b.v);
-}
+#include "core/simd_lanes.inc" // Vec<Real>, Mask<Real>, vsel
 
 /// Lane l of x where idx[l] < bound, else 0 (the indices widened to N's lane width for the mask: exact).
 template <class Real>

@@ -1,0 +1,96 @@
+// The gas passes on SIMD lanes over particles (physics/gas/gas_lanes.hpp: grad-h density and the gas force): the
+// AVX-512 build and the portable one must give the same bits, since each lane computes its particle's row in the scalar
+// order and the lanes' operations are the IEEE ones. Checked where the lanes differ most from a plain loop: rows of
+// different lengths in one block (a jittered cloud with open edges, a tube with walls), particle counts that leave the
+// last block part empty, a periodic axis, every formulation and the conduction term. (On a CPU without AVX-512 both
+// runs take the portable build and the comparison is trivially equal: the test says so.)
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "core/simd_isa.hpp"
+#include "engine/simulation.hpp"
+#include "tests/support/gas_tube.hpp"
+#include "tests/support/lattice.hpp"
+
+using namespace sph;
+
+namespace {
+
+// Every field of every particle after `steps` steps of the setup, on the build asked for.
+template <int Dim, class Make>
+std::vector<std::vector<double>> run(Make make, int steps, bool portable) {
+    forcePortablePairKernel(portable);
+    Simulation<Dim> sim(make());
+    for (int k = 0; k < steps; ++k)
+        sim.step();
+    forcePortablePairKernel(false);
+    std::vector<std::vector<double>> out;
+    const auto& p = sim.particles();
+    for (const auto& name : p.fieldNames())
+        for (int c = 0; c < componentCount(p.kind(name), Dim); ++c)
+            out.emplace_back(p.data(name, c), p.data(name, c) + p.size());
+    return out;
+}
+
+template <int Dim, class Make>
+void expectSameBitsOnBothBuilds(Make make, int steps) {
+    forcePortablePairKernel(false);
+    const bool wide = avx512PairKernels();
+    const auto a = run<Dim>(make, steps, false), b = run<Dim>(make, steps, true);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t f = 0; f < a.size(); ++f) {
+        ASSERT_EQ(a[f].size(), b[f].size());
+        EXPECT_EQ(std::memcmp(a[f].data(), b[f].data(), a[f].size() * sizeof(double)), 0) << "column " << f;
+    }
+    if (!wide) std::printf("[ note ] no AVX-512 on this CPU: both runs took the portable build\n");
+}
+
+// A 2-D gas cloud: a 21 x 21 lattice jittered by 0.3 dx (441 particles: the last block holds one), periodic in x and
+// open in y, a shear and a compression in v, grad-h density, the ideal-gas EOS, the switch and the gas force.
+SimulationSetup<2> cloud(GasFormulation formulation, double conductivity) {
+    const int n = 21;
+    const double dx = 1.0 / n, gamma = 1.4;
+    SimulationSetup<2> s;
+    s.particles = test::lattice2d(n, n, dx, 1.0, 1.2, 0.3);
+    auto& p = s.particles;
+    p.addField("internal_energy", FieldKind::Scalar);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const double x = p.data("position", 0)[i], y = p.data("position", 1)[i];
+        p.data("internal_energy")[i] = (1 + 0.5 * y) / (gamma * (gamma - 1));
+        p.data("velocity", 0)[i] = 0.2 * (y - 0.5);
+        p.data("velocity", 1)[i] = -0.3 * (y - 0.5) + 0.05 * x;
+    }
+    s.box = Box<2>::make({-0.5 * dx, -1.0}, {1.0 - 0.5 * dx, 2.0}, {true, false});
+    GasForce force;
+    force.alphaFromSwitch = true;
+    force.formulation = formulation;
+    force.gamma = gamma;
+    force.conductivity = conductivity;
+    s.passes = {GradhDensity{}, EquationOfState{EosType::IdealGas, gamma}, ViscositySwitch{}, force};
+    s.timestep.mode = TimeStepMode::Adaptive;
+    s.integrator = IntegratorType::VelocityVerlet;
+    return s;
+}
+
+} // namespace
+
+TEST(GasLanes, SodTubeGivesTheSameBitsOnEveryInstructionSet) {
+    // 37 x 9 = 333 moving particles (the last block part empty) and the walls; rows shorter at the walls and across
+    // the contact (8:1 in spacing).
+    test::GasScheme scheme;
+    scheme.viscositySwitch = true;
+    expectSameBitsOnBothBuilds<1>([&] { return test::sodGas(37, scheme); }, 60);
+    scheme.conductivity = 1.0; // the conduction term (velocity signal)
+    expectSameBitsOnBothBuilds<1>([&] { return test::sodGas(37, scheme); }, 60);
+}
+
+TEST(GasLanes, JitteredCloudGivesTheSameBitsOnEveryInstructionSet) {
+    expectSameBitsOnBothBuilds<2>([] { return cloud(GasFormulation::DensityEnergy, 0); }, 8);
+    expectSameBitsOnBothBuilds<2>([] { return cloud(GasFormulation::DensityEnergy, 1.0); }, 8);
+    expectSameBitsOnBothBuilds<2>([] { return cloud(GasFormulation::PressureEnergy, 0); }, 8);
+    expectSameBitsOnBothBuilds<2>([] { return cloud(GasFormulation::PressureEnergy, 1.0); }, 8);
+}
