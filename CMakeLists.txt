@@ -40,7 +40,7 @@ target_compile_options(sph PRIVATE -fno-math-errno -fno-trapping-math)
 file(GLOB SPH_SEARCH_SOURCES CONFIGURE_DEPENDS search/*.cpp)
 set_source_files_properties(${SPH_SEARCH_SOURCES} PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # The vectorised rows (water and gas) give the same bits on every instruction set they are compiled for: no FMA.
-set_source_files_properties(physics/water/continuity_momentum.cpp physics/gas/gas_lanes.cpp
+set_source_files_properties(physics/water/continuity_momentum.cpp physics/gas/gas_lanes.cpp physics/common/pair_lanes.cpp
     PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 if(SPH_NATIVE)
     target_compile_options(sph PUBLIC -march=native)

@@ -2,7 +2,9 @@
 
 #include <cstring>
 
+#include "core/parallel.hpp"
 #include "physics/common/force_bodies.hpp"
+#include "physics/common/pair_lanes.hpp"
 #include "physics/describe.hpp"
 
 namespace sph {
@@ -23,6 +25,18 @@ void SummationDensity::run(const PassContext<Dim, Real>& ctx) const {
     const Real* __restrict m = p.data(field::mass);
     const Real* __restrict h = p.data(field::smoothing_length);
     Real* __restrict rho = p.data(field::density);
+    if (ctx.hsym != HSymmetrisation::AveragedKernel) { // on SIMD lanes over particles: the same bits (pair_lanes.hpp)
+        SummationLaneArgs<Dim, Real> args;
+        args.in = laneInput(ctx, Rows::All);
+        args.m = m;
+        args.rho = rho;
+        const auto block = summationBlock<Dim, Real>(ctx.kernel);
+        parallelForDynamicWith(
+            0, (args.in.rows + kPairLanes - 1) / kPairLanes, [] { return PairLaneScratch{}; },
+            [&](std::int64_t b, PairLaneScratch& scratch) { block(args, b * kPairLanes, scratch); }, true,
+            256 / kPairLanes);
+        return;
+    }
     visitKernel<Dim>(ctx.kernel, [&](auto kernel) {
         using K = decltype(kernel);
         struct Body {

@@ -3,7 +3,9 @@
 #include <array>
 #include <cstddef>
 
+#include "core/parallel.hpp"
 #include "physics/common/force_bodies.hpp"
+#include "physics/common/pair_lanes.hpp"
 
 namespace sph {
 namespace {
@@ -62,6 +64,29 @@ template <bool Symmetric, int Dim, class Real>
 void runTextbook(const Momentum& mom, const PressureFactors<Real>& factors, const PassContext<Dim, Real>& ctx) {
     auto& pm = ctx.particles;
     const auto& p = std::as_const(pm);
+    if (ctx.hsym != HSymmetrisation::AveragedKernel) { // on SIMD lanes over particles: the same bits (pair_lanes.hpp)
+        TextbookLaneArgs<Dim, Real> args;
+        args.in = laneInput(ctx, Rows::Moving);
+        args.v = p.vector(field::velocity);
+        args.m = p.data(field::mass);
+        args.rho = p.data(field::density);
+        args.q = factors.q.data();
+        args.w = factors.w.data();
+        args.c = p.data(field::sound_speed);
+        args.acc = pm.vector(field::acceleration);
+        args.de = pm.data(field::internal_energy_rate);
+        for (int d = 0; d < Dim; ++d)
+            args.g[static_cast<std::size_t>(d)] = Real(mom.bodyForce[static_cast<std::size_t>(d)]);
+        args.alpha = mom.artificialViscosity->alpha;
+        args.beta = mom.artificialViscosity->beta;
+        args.eta = mom.artificialViscosity->eta;
+        const auto block = textbookBlock<Dim, Real>(ctx.kernel, Symmetric);
+        parallelForDynamicWith(
+            0, (args.in.rows + kPairLanes - 1) / kPairLanes, [] { return PairLaneScratch{}; },
+            [&](std::int64_t b, PairLaneScratch& scratch) { block(args, b * kPairLanes, scratch); }, true,
+            256 / kPairLanes);
+        return;
+    }
     TextbookBody<Dim, Real, Symmetric> body{};
     body.m = p.data(field::mass);
     body.rho = p.data(field::density);

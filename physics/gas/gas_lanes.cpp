@@ -17,16 +17,26 @@ namespace sph {
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace portable {
+// In this order: each uses the ones before it.
 #include "core/simd_isa_portable.inc"
+
 #include "core/simd_lanes.inc"
+
+#include "physics/lane_block.inc"
+
 #include "physics/gas/gas_lanes.inc"
 } // namespace portable
 
 #pragma GCC push_options
 #pragma GCC target("avx512f,avx512vl,avx512dq,avx512bw")
 namespace avx512 {
+// In this order: each uses the ones before it.
 #include "core/simd_isa_avx512.inc"
+
 #include "core/simd_lanes.inc"
+
+#include "physics/lane_block.inc"
+
 #include "physics/gas/gas_lanes.inc"
 } // namespace avx512
 #pragma GCC pop_options

@@ -1,4 +1,5 @@
-// The gas passes on SIMD lanes over particles (physics/gas/gas_lanes.hpp: grad-h density and the gas force): the
+// The pair passes on SIMD lanes over particles (physics/gas/gas_lanes.hpp: grad-h density and the gas force;
+// physics/common/pair_lanes.hpp: summation density and the textbook momentum + energy): the
 // AVX-512 build and the portable one must give the same bits, since each lane computes its particle's row in the scalar
 // order and the lanes' operations are the IEEE ones. Checked where the lanes differ most from a plain loop: rows of
 // different lengths in one block (a jittered cloud with open edges, a tube with walls), particle counts that leave the
@@ -13,8 +14,10 @@
 
 #include "core/simd_isa.hpp"
 #include "engine/simulation.hpp"
+#include "scenes/scene.hpp"
 #include "tests/support/gas_tube.hpp"
 #include "tests/support/lattice.hpp"
+#include "tests/support/scene_files.hpp"
 
 using namespace sph;
 
@@ -93,4 +96,19 @@ TEST(GasLanes, JitteredCloudGivesTheSameBitsOnEveryInstructionSet) {
     expectSameBitsOnBothBuilds<2>([] { return cloud(GasFormulation::DensityEnergy, 1.0); }, 8);
     expectSameBitsOnBothBuilds<2>([] { return cloud(GasFormulation::PressureEnergy, 0); }, 8);
     expectSameBitsOnBothBuilds<2>([] { return cloud(GasFormulation::PressureEnergy, 1.0); }, 8);
+}
+
+// The textbook scheme (summation density, momentum + energy with Monaghan's viscosity: physics/common/pair_lanes.hpp)
+// on the shipped Sedov blast at 16^3 (4096 particles, h varying by the blast), in both pressure forms and with two h
+// rules.
+TEST(PairLanes, SedovBlastGivesTheSameBitsOnEveryInstructionSet) {
+    for (const std::vector<std::string>& extra : std::vector<std::vector<std::string>>{
+             {},
+             {"kernel.h_symmetrisation=\"harmonic_mean\""},
+             {"passes.3.form=\"average\"", "passes.4.form=\"average\"", "kernel.h_symmetrisation=\"max\""}}) {
+        std::vector<std::string> sets = {"particles.0.spacing=0.0625", "particles.0.energy_deposit.radius=0.12"};
+        sets.insert(sets.end(), extra.begin(), extra.end());
+        const Scene scene = loadScene(sceneFile("sedov_3d"), sets);
+        expectSameBitsOnBothBuilds<3>([&] { return buildSetup<3>(scene); }, 10);
+    }
 }
