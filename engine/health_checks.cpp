@@ -42,10 +42,10 @@ bool allFinite(const Real* __restrict x, std::size_t lo, std::size_t hi) {
 
 // For the particles [begin, end): v2 = |v|^2 and, where `limit`, dt and kind = the particle's own stable step, the
 // smallest of the time-step policy's limits (integrators/time_step.hpp; the same expressions in the same order) with
-// the first kind on ties (1 CFL, 2 force, 3 viscous), else infinity and 0. Absent fields come as arrays of zeros (a =
-// 0: no force limit; c = 0: the speed alone), the viscous limit only where `viscous`. Written without branches: it
-// vectorises.
-template <int Dim, class Real>
+// the first kind on ties (1 CFL, 2 force, 3 viscous), else infinity and 0; written to out[i - begin]. Without an
+// acceleration field no force limit, without a sound speed the speed alone, the viscous limit only where `viscous`.
+// Written without branches: it vectorises.
+template <int Dim, class Real, bool HasA, bool HasC>
 void speedsAndLimits(std::size_t begin, std::size_t end, bool limit, const TimeStepPolicy& ts, double mu, bool viscous,
                      const std::array<const Real*, Dim>& v, const std::array<const Real*, Dim>& a,
                      const Real* __restrict h, const Real* __restrict c, const Real* __restrict rho,
@@ -55,11 +55,10 @@ void speedsAndLimits(std::size_t begin, std::size_t end, bool limit, const TimeS
         double v2 = 0, a2 = 0;
         for (int d = 0; d < Dim; ++d) {
             v2 += double(v[d][i]) * v[d][i];
-            a2 += double(a[d][i]) * a[d][i];
+            if constexpr (HasA) a2 += double(a[d][i]) * a[d][i];
         }
-        v2Out[i] = v2;
         const double hi = h[i];
-        const double speed = double(c[i]) + std::sqrt(v2);
+        const double speed = (HasC ? double(c[i]) : 0.0) + std::sqrt(v2);
         const double cfl = ts.cfl * hi / speed, force = ts.force * std::sqrt(hi / std::sqrt(a2));
         const double visc = ts.viscous * double(rho[i]) * hi * hi / mu;
         double best = inf, kind = 0;
@@ -69,8 +68,9 @@ void speedsAndLimits(std::size_t begin, std::size_t end, bool limit, const TimeS
         best = byForce ? force : best, kind = byForce ? 2 : kind;
         const bool byViscosity = limit & viscous & (visc < best);
         best = byViscosity ? visc : best, kind = byViscosity ? 3 : kind;
-        dtOut[i] = best;
-        kindOut[i] = kind;
+        v2Out[i - begin] = v2;
+        dtOut[i - begin] = best;
+        kindOut[i - begin] = kind;
     }
 }
 
@@ -129,22 +129,29 @@ typename Simulation<Dim, Real>::Scan Simulation<Dim, Real>::scan(bool withLimit)
     const int threads = omp_get_max_threads();
     const bool parallel = static_cast<std::int64_t>(n) >= kParallelChecks;
     std::vector<Partial> parts(static_cast<std::size_t>(threads));
-    // Three loops, the first two vectorised: the finiteness of every column and each particle's squared speed and own
-    // stable step (into scratch arrays), block by block; then the sums and extrema in index order. The same operations
-    // in the same order as one loop over the particles (the last loop has that loop's static schedule), so the same
-    // bits.
-    static thread_local std::vector<double> scratch;
-    static thread_local std::vector<Real> zeros;
-    if (scratch.size() < 3 * n) scratch.resize(3 * n);
-    if (zeros.size() < n) zeros.resize(n);
-    double* V2 = scratch.data();
-    double* DT = V2 + n;
-    double* KIND = DT + n;
-    const Real* Z = zeros.data(); // (the calling thread's buffers: the region's threads use these pointers)
-    std::array<const Real*, Dim> az;
-    az.fill(Z);
+    // Two loops: the finiteness of every column, block by block (vectorised); then the sums and extrema in index order
+    // under the static schedule of one loop over the particles (so the same partition and the same bits as that loop),
+    // each thread filling the squared speeds and stable steps of its next kLazy particles at a time (vectorised) as
+    // it reaches them: its iterations are contiguous and increasing.
     const auto nn = static_cast<std::int64_t>(n);
     constexpr std::int64_t kBlock = 2048;
+    constexpr std::size_t kLazy = 256;
+    const bool viscous = mu > 0 && rho;
+    const Real* rhoOrH = rho ? rho : h; // (read only where viscous)
+    auto limits = [&](std::size_t begin, std::size_t end, bool limit, double* v2, double* dt, double* kind) {
+        if (hasA && c)
+            speedsAndLimits<Dim, Real, true, true>(begin, end, limit, ts, mu, viscous, v, a, h, c, rhoOrH, v2, dt,
+                                                   kind);
+        else if (hasA)
+            speedsAndLimits<Dim, Real, true, false>(begin, end, limit, ts, mu, viscous, v, a, h, h, rhoOrH, v2, dt,
+                                                    kind);
+        else if (c)
+            speedsAndLimits<Dim, Real, false, true>(begin, end, limit, ts, mu, viscous, v, a, h, c, rhoOrH, v2, dt,
+                                                    kind);
+        else
+            speedsAndLimits<Dim, Real, false, false>(begin, end, limit, ts, mu, viscous, v, a, h, h, rhoOrH, v2, dt,
+                                                     kind);
+    };
     parallelRegion(
         [&] {
             Partial q;
@@ -152,29 +159,34 @@ typename Simulation<Dim, Real>::Scan Simulation<Dim, Real>::scan(bool withLimit)
             for (std::int64_t b = 0; b < (nn + kBlock - 1) / kBlock; ++b) {
                 const auto lo = static_cast<std::size_t>(b * kBlock);
                 const auto hi = static_cast<std::size_t>(std::min(nn, (b + 1) * kBlock));
-                if (q.bad == none) // else an earlier block of this thread has its lowest
-                    for (std::size_t f = 0; f < ncol; ++f)
-                        if (!allFinite(columns[f], lo, hi))
-                            for (std::size_t i = lo; i < hi; ++i)
-                                if (!std::isfinite(columns[f][i])) {
-                                    q.bad = std::min(q.bad, i);
-                                    break;
-                                }
-                // Moving particles limit the step; fixed boundary particles do not.
-                const std::size_t mid = std::clamp(moving, lo, hi);
-                speedsAndLimits<Dim, Real>(lo, mid, withLimit, ts, mu, mu > 0 && rho, v, hasA ? a : az, h, c ? c : Z,
-                                           rho ? rho : Z, V2, DT, KIND);
-                speedsAndLimits<Dim, Real>(mid, hi, false, ts, mu, false, v, hasA ? a : az, h, c ? c : Z, rho ? rho : Z,
-                                           V2, DT, KIND);
+                if (q.bad != none) continue; // an earlier block of this thread has its lowest
+                for (std::size_t f = 0; f < ncol; ++f)
+                    if (!allFinite(columns[f], lo, hi))
+                        for (std::size_t i = lo; i < hi; ++i)
+                            if (!std::isfinite(columns[f][i])) {
+                                q.bad = std::min(q.bad, i);
+                                break;
+                            }
             }
+            double V2[kLazy], DT[kLazy], KIND[kLazy];
+            std::size_t base = 0, top = 0; // the particles [base, top) whose limits are at hand
 #pragma omp for schedule(static)
             for (std::int64_t ii = 0; ii < nn; ++ii) {
                 const auto i = static_cast<std::size_t>(ii);
-                q.kinetic += 0.5 * double(m[i]) * V2[i];
+                if (i >= top) {
+                    base = i;
+                    top = std::min(n, i + kLazy);
+                    // Moving particles limit the step; fixed boundary particles do not.
+                    const std::size_t mid = std::clamp(moving, base, top);
+                    limits(base, mid, withLimit, V2, DT, KIND);
+                    limits(mid, top, false, V2 + (mid - base), DT + (mid - base), KIND + (mid - base));
+                }
+                const std::size_t k = i - base;
+                q.kinetic += 0.5 * double(m[i]) * V2[k];
                 if (e) q.internal += double(m[i]) * e[i];
                 if (c) q.acoustic += 0.5 * double(m[i]) * double(c[i]) * c[i];
-                if (V2[i] > q.v2max) q.v2max = V2[i], q.fastest = i;
-                if (DT[i] < q.dt) q.dt = DT[i], q.limiting = i, q.kind = static_cast<int>(KIND[i]);
+                if (V2[k] > q.v2max) q.v2max = V2[k], q.fastest = i;
+                if (DT[k] < q.dt) q.dt = DT[k], q.limiting = i, q.kind = static_cast<int>(KIND[k]);
             }
             parts[static_cast<std::size_t>(omp_get_thread_num())] = q;
         },
