@@ -40,8 +40,10 @@ target_compile_options(sph PRIVATE -fno-math-errno -fno-trapping-math)
 file(GLOB SPH_SEARCH_SOURCES CONFIGURE_DEPENDS search/*.cpp)
 set_source_files_properties(${SPH_SEARCH_SOURCES} PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # The vectorised rows (water and gas) give the same bits on every instruction set they are compiled for: no FMA.
+# -Wno-psabi: the kernels' always-inlined functions take and return 64-byte lanes outside the AVX-512 pragma; GCC notes
+# the ABI such a call would have, though no call is ever made.
 set_source_files_properties(physics/water/continuity_momentum.cpp physics/gas/gas_lanes.cpp physics/common/pair_lanes.cpp
-    PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+    PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")
 if(SPH_NATIVE)
     target_compile_options(sph PUBLIC -march=native)
 endif()

@@ -37,15 +37,21 @@ struct Isa<double> {
             out[field[k] + 4] = _mm512_maskz_shuffle_f64x2(all, u[k], u[4 + k], 0xEE);
         }
     }
-    static N sqrt(N x) { return _mm512_maskz_sqrt_pd(__mmask8(0xFF), x); }
+    [[gnu::always_inline]] static N sqrt(N x) { return _mm512_maskz_sqrt_pd(__mmask8(0xFF), x); }
+    // minOf / maxOf in one instruction: vminpd(x, y) is x < y ? x : y and vmaxpd(x, y) is x > y ? x : y (the second
+    // operand on NaN and on equal zeros), so min(b, a) is b < a ? b : a (std::min(a, b)) and max(b, a) is
+    // a < b ? b : a (std::max(a, b)).
+    // (The maskz forms with every lane set, as above.)
+    [[gnu::always_inline]] static N min(N a, N b) { return _mm512_maskz_min_pd(__mmask8(0xFF), b, a); }
+    [[gnu::always_inline]] static N max(N a, N b) { return _mm512_maskz_max_pd(__mmask8(0xFF), b, a); }
     /// Whether any lane of a comparison's result is set.
-    static bool any(decltype(N{} < N{}) m) {
+    [[gnu::always_inline]] static bool any(decltype(N{} < N{}) m) {
         const __m512i b = reinterpret_cast<__m512i>(m);
         return _mm512_test_epi64_mask(b, b) != 0;
     }
     // Eight scalar loads and three inserts, not vgatherdpd: on this machine's AMD Zen 5 the hardware gather of the
     // pressure factor alone made the whole row about 25 % slower (docs/performance.md).
-    static N gather(const double* base, const std::uint32_t* idx) {
+    [[gnu::always_inline]] static N gather(const double* base, const std::uint32_t* idx) {
         __m128d q[4];
         for (int k = 0; k < 4; ++k)
             q[k] = _mm_loadh_pd(_mm_load_sd(base + idx[2 * k]), base + idx[2 * k + 1]);
@@ -85,12 +91,15 @@ struct Isa<float> {
             out[f + 4] = _mm512_permutex2var_ps(u[f], hi, u[4 + f]);
         }
     }
-    static N sqrt(N x) { return _mm512_maskz_sqrt_ps(__mmask16(0xFFFF), x); }
-    static bool any(decltype(N{} < N{}) m) {
+    [[gnu::always_inline]] static N sqrt(N x) { return _mm512_maskz_sqrt_ps(__mmask16(0xFFFF), x); }
+    [[gnu::always_inline]] static N min(N a, N b) { return _mm512_maskz_min_ps(__mmask16(0xFFFF), b, a); }
+    [[gnu::always_inline]] static N max(N a, N b) { return _mm512_maskz_max_ps(__mmask16(0xFFFF), b, a); }
+    [[gnu::always_inline]] static bool any(decltype(N{} < N{}) m) {
         const __m512i b = reinterpret_cast<__m512i>(m);
         return _mm512_test_epi32_mask(b, b) != 0;
     }
-    static N gather(const float* base, const std::uint32_t* idx) { // scalar loads, as for double (8 % faster)
+    // Scalar loads, as for double (8 % faster).
+    [[gnu::always_inline]] static N gather(const float* base, const std::uint32_t* idx) {
         __m128 q[4];
         for (int k = 0; k < 4; ++k) {
             const std::uint32_t* j = idx + 4 * k;

@@ -3,7 +3,10 @@
 // physics/gas/gas_lanes.cpp) after that namespace's Isa<Real>: the 64-byte GCC vector type N, its lane count W,
 // sqrt(N) and gather(base, idx). Every operation is the IEEE operation lane by lane, so with FMA contraction off a
 // lane computes the same bits as the scalar expression it mirrors. ifElse, minOf, maxOf and expOf are the lane forms of
-// kernels/lane_ops.hpp: the kernels' shape() then runs on lanes unchanged.
+// kernels/lane_ops.hpp: the kernels' shape() then runs on lanes unchanged. The functions the kernels call (operators,
+// comparisons, ifElse, minOf, maxOf, expOf) are plain inline: the kernels are compiled outside the target pragma, and
+// GCC refuses to force an AVX-512 function into them; the rest are always inlined, so no 64-byte vector is returned
+// from a call (GCC's -Wpsabi note on the changed ABI).
 // No include guard: included once per namespace.
 
 template <class Real>
@@ -15,7 +18,7 @@ struct Mask {
     using M = decltype(typename Isa<Real>::N{} < typename Isa<Real>::N{});
     M m;
     bool lane(int l) const { return m[l] != 0; }
-    bool any() const { return Isa<Real>::any(m); }
+    [[gnu::always_inline]] bool any() const { return Isa<Real>::any(m); }
 };
 
 // The operators are namespace-scope templates, not friends defined in the class: GCC 12 compiles such friends without
@@ -45,12 +48,12 @@ struct Vec {
             v[l] = s;
     }
     /// W consecutive values from p (any alignment).
-    static Vec load(const Real* p) {
+    [[gnu::always_inline]] static Vec load(const Real* p) {
         Vec r;
         std::memcpy(&r.v, p, sizeof r.v);
         return r;
     }
-    void store(Real* p) const { std::memcpy(p, &v, sizeof v); }
+    [[gnu::always_inline]] void store(Real* p) const { std::memcpy(p, &v, sizeof v); }
     Real operator[](int l) const { return v[l]; }
 };
 
@@ -118,23 +121,23 @@ inline Vec<Real> ifElse(Mask<Real> c, Vec<Real> a, Vec<Real> b) {
 }
 
 template <class Real>
-inline Vec<Real> minOf(Vec<Real> a, Vec<Real> b) {
-    return ifElse(b < a, b, a);
+inline Vec<Real> minOf(Vec<Real> a, Vec<Real> b) { // b < a ? b : a
+    return Vec<Real>(Isa<Real>::min(a.v, b.v));
 }
 
 template <class Real>
-inline Vec<Real> maxOf(Vec<Real> a, Vec<Real> b) {
-    return ifElse(a < b, b, a);
+inline Vec<Real> maxOf(Vec<Real> a, Vec<Real> b) { // a < b ? b : a
+    return Vec<Real>(Isa<Real>::max(a.v, b.v));
 }
 
 /// |x|, the sign bit cleared (std::abs).
 template <class Real>
-inline Vec<Real> absOf(Vec<Real> x) {
+[[gnu::always_inline]] inline Vec<Real> absOf(Vec<Real> x) {
     return ifElse(x < Vec<Real>(Real(0)), -x, x) + Vec<Real>(Real(0)); // -0 + 0 = +0, as std::abs(-0)
 }
 
 template <class Real>
-inline Vec<Real> sqrtOf(Vec<Real> x) {
+[[gnu::always_inline]] inline Vec<Real> sqrtOf(Vec<Real> x) {
     return Vec<Real>(Isa<Real>::sqrt(x.v));
 }
 
@@ -149,12 +152,12 @@ inline Vec<Real> expOf(Vec<Real> x) {
 
 /// copysign(1, x) for x != 0 (the unit vector of a 1-D pair).
 template <class Real>
-inline Vec<Real> signOf(Vec<Real> x) {
+[[gnu::always_inline]] inline Vec<Real> signOf(Vec<Real> x) {
     return ifElse(x < Vec<Real>(Real(0)), Vec<Real>(Real(-1)), Vec<Real>(Real(1)));
 }
 
 /// The lanes of base[idx[l]].
 template <class Real>
-inline Vec<Real> gatherOf(const Real* base, const std::uint32_t* idx) {
+[[gnu::always_inline]] inline Vec<Real> gatherOf(const Real* base, const std::uint32_t* idx) {
     return Vec<Real>(Isa<Real>::gather(base, idx));
 }

@@ -71,6 +71,6 @@ SPH_PAIR_LANES(2)
 SPH_PAIR_LANES(3)
 #undef SPH_PAIR_LANES
 
-#pragma GCC diagnostic pop
-
 } // namespace sph
+
+#pragma GCC diagnostic pop // after the namespace: GCC checks the ABI of the instantiated templates at the end of it

@@ -79,6 +79,6 @@ SPH_GAS_LANES(2)
 SPH_GAS_LANES(3)
 #undef SPH_GAS_LANES
 
-#pragma GCC diagnostic pop
-
 } // namespace sph
+
+#pragma GCC diagnostic pop // after the namespace: GCC checks the ABI of the instantiated templates at the end of it
