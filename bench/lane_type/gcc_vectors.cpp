@@ -1,6 +1,6 @@
 // The lane type's choice (issue 18): the grad-h density sum sum_j m_j W, sum_j m_j (3 W + r dW/dr) of the cubic spline
-// in 3-D over 4096 distances, 8 at a time on AVX-512, with sph's GCC-vector lanes (core/simd_lanes.inc, the kernel's own
-// shape(), compiled under #pragma GCC target as the library does) against xsimd 8 (xsimd_kernel.cpp, the same
+// in 3-D over 4096 distances, 8 at a time on AVX-512, with sph's GCC-vector lanes (core/simd_lanes.inc, the kernel's
+// own shape(), compiled under #pragma GCC target as the library does) against xsimd 8 (xsimd_kernel.cpp, the same
 // arithmetic; xsimd needs its own translation unit compiled with -mavx512*). Not part of the build: run.sh compiles and
 // runs it. ns per pair, 3 repetitions.
 #include <immintrin.h>

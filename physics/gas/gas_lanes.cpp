@@ -11,35 +11,9 @@
 
 namespace sph {
 
-// The 64-byte vectors never cross a call boundary of this file (everything is inlined into the block functions), so
-// GCC's note that passing them changes the ABI without AVX-512 does not apply.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"
-
-namespace portable {
-// In this order: each uses the ones before it.
-#include "core/simd_isa_portable.inc"
-
-#include "core/simd_lanes.inc"
-
-#include "physics/lane_block.inc"
-
-#include "physics/gas/gas_lanes.inc"
-} // namespace portable
-
-#pragma GCC push_options
-#pragma GCC target("avx512f,avx512vl,avx512dq,avx512bw")
-namespace avx512 {
-// In this order: each uses the ones before it.
-#include "core/simd_isa_avx512.inc"
-
-#include "core/simd_lanes.inc"
-
-#include "physics/lane_block.inc"
-
-#include "physics/gas/gas_lanes.inc"
-} // namespace avx512
-#pragma GCC pop_options
+#define SPH_LANES_SOURCE "physics/gas/gas_lanes.inc"
+#include "physics/lane_builds.inc"
+#undef SPH_LANES_SOURCE
 
 template <int Dim, class Real>
 GradhBlock<Dim, Real> gradhBlock(KernelType k) {
@@ -79,6 +53,6 @@ SPH_GAS_LANES(2)
 SPH_GAS_LANES(3)
 #undef SPH_GAS_LANES
 
-} // namespace sph
+#pragma GCC diagnostic pop // (pushed in lane_builds.inc)
 
-#pragma GCC diagnostic pop // after the namespace: GCC checks the ABI of the instantiated templates at the end of it
+} // namespace sph
