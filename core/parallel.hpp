@@ -31,7 +31,16 @@ void parallelFor(std::int64_t begin, std::int64_t end, Body&& body, bool paralle
         body(i);
 }
 
-/// As parallelFor with `schedule(dynamic, 256)`: for rows of uneven cost (pair loops).
+/// Iterations handed out at a time by the dynamic loops: `largest`, or fewer where a loop of `count` would give each
+/// thread fewer than 16 chunks (a 2,000-particle scene's 8 chunks of 256 rows left one of 2 threads idle for a quarter
+/// of each pair loop), but not fewer than `smallest`. Any chunk gives the same results: each iteration writes only its
+/// own rows.
+inline int dynamicChunk(std::int64_t count, int largest = 256, int smallest = 16) {
+    const std::int64_t perThread = count / (16 * static_cast<std::int64_t>(omp_get_max_threads()));
+    return static_cast<int>(perThread < smallest ? smallest : perThread > largest ? largest : perThread);
+}
+
+/// As parallelFor with `schedule(dynamic, dynamicChunk(end - begin))`: for rows of uneven cost (pair loops).
 template <class Body>
 void parallelForDynamic(std::int64_t begin, std::int64_t end, Body&& body, bool parallel = true) {
     if (!parallel || oneThreadHere()) {
@@ -39,14 +48,15 @@ void parallelForDynamic(std::int64_t begin, std::int64_t end, Body&& body, bool 
             body(i);
         return;
     }
-#pragma omp parallel for schedule(dynamic, 256)
+    const int chunk = dynamicChunk(end - begin);
+#pragma omp parallel for schedule(dynamic, chunk)
     for (std::int64_t i = begin; i < end; ++i)
         body(i);
 }
 
 /// As parallelForDynamic with per-thread scratch space: body(i, scratch), the scratch made by make() once on each
-/// thread that runs part of the loop (so a row's buffers are allocated once per thread, not once per row); `chunk`
-/// iterations at a time (blocks of several particles take fewer).
+/// thread that runs part of the loop (so a row's buffers are allocated once per thread, not once per row); at most
+/// `chunk` iterations at a time (blocks of several particles take fewer), as dynamicChunk says.
 template <class Make, class Body>
 void parallelForDynamicWith(std::int64_t begin, std::int64_t end, Make&& make, Body&& body, bool parallel = true,
                             int chunk = 256) {
@@ -56,10 +66,11 @@ void parallelForDynamicWith(std::int64_t begin, std::int64_t end, Make&& make, B
             body(i, scratch);
         return;
     }
+    const int slice = dynamicChunk(end - begin, chunk, chunk / 16 > 1 ? chunk / 16 : 1);
 #pragma omp parallel
     {
         auto scratch = make();
-#pragma omp for schedule(dynamic, chunk)
+#pragma omp for schedule(dynamic, slice)
         for (std::int64_t i = begin; i < end; ++i)
             body(i, scratch);
     }

@@ -15,6 +15,14 @@ std::atomic<bool>& portableForced() {
     return forced;
 }
 
+std::atomic<bool>& scalarForced() {
+    static std::atomic<bool> forced = [] {
+        const char* v = std::getenv("SPH_PAIR_ISA");
+        return v && std::string(v) == "scalar";
+    }();
+    return forced;
+}
+
 } // namespace
 
 bool avx512PairKernels() {
@@ -25,6 +33,14 @@ bool avx512PairKernels() {
 
 void forcePortablePairKernel(bool on) {
     portableForced().store(on, std::memory_order_relaxed);
+}
+
+bool scalarPairLoops() {
+    return scalarForced().load(std::memory_order_relaxed);
+}
+
+void forceScalarPairLoops(bool on) {
+    scalarForced().store(on, std::memory_order_relaxed);
 }
 
 } // namespace sph

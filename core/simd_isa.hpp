@@ -13,4 +13,12 @@ bool avx512PairKernels();
 /// @brief Forces the portable build even where AVX-512 is available (tests compare the two this way).
 void forcePortablePairKernel(bool on);
 
+/// @brief Whether the passes that have a version on SIMD lanes over particles (physics/common/pair_lanes.hpp,
+/// physics/water/transport_velocity_lanes.hpp) run their scalar loop instead: the environment variable
+/// SPH_PAIR_ISA = scalar or forceScalarPairLoops(true). The lanes give the scalar loop's bits; tests check it this way.
+bool scalarPairLoops();
+
+/// @brief Forces the scalar loops of the passes that have lanes (scalarPairLoops).
+void forceScalarPairLoops(bool on);
+
 } // namespace sph

@@ -217,11 +217,12 @@ std::size_t SortedCellSearch<Dim, Real>::visitRows(RowVisitor visit, void* conte
     const ScanQuery<Dim, Real> base = baseQuery(ListKind::Full);
     const auto n = static_cast<std::int64_t>(n_);
     std::size_t pairs = 0;
+    const int chunk = dynamicChunk(static_cast<std::int64_t>(std::min<std::size_t>(n_, rowLimit)));
     parallelRegion([&] {
         RowBuffer buf;
         CellCache cache;
         std::size_t mine = 0;
-#pragma omp for schedule(dynamic, 256)
+#pragma omp for schedule(dynamic, chunk)
         for (std::int64_t ss = 0; ss < n; ++ss) {
             const auto s = static_cast<std::size_t>(ss);
             const std::size_t i = identity_ ? s : order_[s];

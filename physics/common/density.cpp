@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "core/parallel.hpp"
+#include "core/simd_isa.hpp"
 #include "physics/common/force_bodies.hpp"
 #include "physics/common/pair_lanes.hpp"
 #include "physics/describe.hpp"
@@ -25,16 +26,12 @@ void SummationDensity::run(const PassContext<Dim, Real>& ctx) const {
     const Real* __restrict m = p.data(field::mass);
     const Real* __restrict h = p.data(field::smoothing_length);
     Real* __restrict rho = p.data(field::density);
-    if (ctx.hsym != HSymmetrisation::AveragedKernel) { // on SIMD lanes over particles: the same bits (pair_lanes.hpp)
+    if (ctx.hsym != HSymmetrisation::AveragedKernel && !scalarPairLoops()) { // on SIMD lanes: the same bits
         SummationLaneArgs<Dim, Real> args;
         args.in = laneInput(ctx, Rows::All);
         args.m = m;
         args.rho = rho;
-        const auto block = summationBlock<Dim, Real>(ctx.kernel);
-        parallelForDynamicWith(
-            0, (args.in.rows + kPairLanes - 1) / kPairLanes, [] { return PairLaneScratch{}; },
-            [&](std::int64_t b, PairLaneScratch& scratch) { block(args, b * kPairLanes, scratch); }, true,
-            256 / kPairLanes);
+        runLaneBlocks(args, summationBlock<Dim, Real>(ctx.kernel));
         return;
     }
     visitKernel<Dim>(ctx.kernel, [&](auto kernel) {

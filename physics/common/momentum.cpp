@@ -1,6 +1,8 @@
 #include "physics/common/momentum.hpp"
 
+#include "core/simd_isa.hpp"
 #include "physics/common/force_bodies.hpp"
+#include "physics/common/pair_lanes.hpp"
 #include "physics/describe.hpp"
 
 namespace sph {
@@ -39,6 +41,32 @@ void Momentum::run(const PassContext<Dim, Real>& ctx) const {
     auto& p = ctx.particles;
     const PressureFactors<Real> factors(p, form);
     auto body = makeMomentumBody(*this, p, factors);
+    const bool lanes = !correctedGradient && (viscosity == 0 || viscousForm == ViscousForm::Morris) &&
+                       ctx.hsym != HSymmetrisation::AveragedKernel && !scalarPairLoops();
+    if (lanes) { // on SIMD lanes over particles, MomentumBody's expressions: the same bits (pair_lanes.hpp)
+        MomentumLaneArgs<Dim, Real> args;
+        args.in = laneInput(ctx, Rows::Moving); // fixed particles do not accelerate
+        args.v = body.v;
+        args.vv = body.vv;
+        args.m = body.m;
+        args.rho = body.rho;
+        args.q = body.q;
+        args.w = body.w;
+        args.c = body.c;
+        args.acc = body.acc;
+        for (int d = 0; d < Dim; ++d)
+            args.g[static_cast<std::size_t>(d)] = body.g[d];
+        args.symmetric = body.symmetric;
+        args.av = body.av;
+        args.morris = body.viscous && body.morris;
+        args.alpha = body.pi.alpha;
+        args.beta = body.pi.beta;
+        args.eta = body.pi.eta;
+        args.mu = body.mu;
+        args.eta2 = body.eta2;
+        runLaneBlocks(args, momentumBlock<Dim, Real>(ctx.kernel));
+        return;
+    }
     runPairPass(ctx, body, Rows::Moving); // fixed particles do not accelerate
 }
 

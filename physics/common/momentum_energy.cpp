@@ -4,6 +4,7 @@
 #include <cstddef>
 
 #include "core/parallel.hpp"
+#include "core/simd_isa.hpp"
 #include "physics/common/force_bodies.hpp"
 #include "physics/common/pair_lanes.hpp"
 
@@ -64,7 +65,7 @@ template <bool Symmetric, int Dim, class Real>
 void runTextbook(const Momentum& mom, const PressureFactors<Real>& factors, const PassContext<Dim, Real>& ctx) {
     auto& pm = ctx.particles;
     const auto& p = std::as_const(pm);
-    if (ctx.hsym != HSymmetrisation::AveragedKernel) { // on SIMD lanes over particles: the same bits (pair_lanes.hpp)
+    if (ctx.hsym != HSymmetrisation::AveragedKernel && !scalarPairLoops()) { // on SIMD lanes: the same bits
         TextbookLaneArgs<Dim, Real> args;
         args.in = laneInput(ctx, Rows::Moving);
         args.v = p.vector(field::velocity);
@@ -80,11 +81,7 @@ void runTextbook(const Momentum& mom, const PressureFactors<Real>& factors, cons
         args.alpha = mom.artificialViscosity->alpha;
         args.beta = mom.artificialViscosity->beta;
         args.eta = mom.artificialViscosity->eta;
-        const auto block = textbookBlock<Dim, Real>(ctx.kernel, Symmetric);
-        parallelForDynamicWith(
-            0, (args.in.rows + kPairLanes - 1) / kPairLanes, [] { return PairLaneScratch{}; },
-            [&](std::int64_t b, PairLaneScratch& scratch) { block(args, b * kPairLanes, scratch); }, true,
-            256 / kPairLanes);
+        runLaneBlocks(args, textbookBlock<Dim, Real>(ctx.kernel, Symmetric));
         return;
     }
     TextbookBody<Dim, Real, Symmetric> body{};

@@ -37,9 +37,19 @@ TextbookBlock<Dim, Real> textbookBlock(KernelType k, bool symmetric) {
     });
 }
 
+template <int Dim, class Real>
+MomentumBlock<Dim, Real> momentumBlock(KernelType k) {
+    const bool wide = avx512PairKernels();
+    return visitKernel<Dim>(k, [=](auto kernel) -> MomentumBlock<Dim, Real> {
+        using K = decltype(kernel);
+        return wide ? &avx512::momentumBlockT<K, Dim, Real> : &portable::momentumBlockT<K, Dim, Real>;
+    });
+}
+
 #define SPH_PAIR_LANES(D)                                                                                              \
     template SummationBlock<D, double> summationBlock<D, double>(KernelType);                                          \
-    template TextbookBlock<D, double> textbookBlock<D, double>(KernelType, bool);
+    template TextbookBlock<D, double> textbookBlock<D, double>(KernelType, bool);                                      \
+    template MomentumBlock<D, double> momentumBlock<D, double>(KernelType);
 SPH_PAIR_LANES(1)
 SPH_PAIR_LANES(2)
 SPH_PAIR_LANES(3)

@@ -1,12 +1,12 @@
 #pragma once
 /// @file
-/// @brief Summation density and the textbook momentum + energy walk (momentum_energy.cpp) on SIMD lanes over
-/// particles: blocks of 8 consecutive particles (the doubles of one 512-bit register), each lane walking its own row in
-/// the row's order (pair_lanes.inc, compiled for AVX-512 and for any x86-64 by pair_lanes.cpp, chosen at run time by
-/// core/simd_isa.hpp). A lane computes exactly what runPairLoop (pair_loop.hpp) computes for its row, the pair geometry
-/// and the body's expressions in their order, so the same bits, for every kernel and every h rule but the averaged
-/// kernel (which keeps the scalar loop). Rows shorter than the block's longest are padded with the particle itself,
-/// masked out.
+/// @brief Summation density, the textbook momentum + energy walk (momentum_energy.cpp) and the momentum pass on SIMD
+/// lanes over particles: blocks of 8 consecutive particles (the doubles of one 512-bit register), each lane walking its
+/// own row in the row's order (pair_lanes.inc, compiled for AVX-512 and for any x86-64 by pair_lanes.cpp, chosen at run
+/// time by core/simd_isa.hpp). A lane computes exactly what runPairLoop (pair_loop.hpp) computes for its row, the pair
+/// geometry and the body's expressions in their order, so the same bits, for every kernel and every h rule but the
+/// averaged kernel (which keeps the scalar loop). Rows shorter than the block's longest are padded with the particle
+/// itself, masked out.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -15,6 +15,7 @@
 
 #include "core/box.hpp"
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "kernels/kernel.hpp"
 #include "physics/pair_loop.hpp"
 #include "physics/pass_context.hpp"
@@ -93,5 +94,36 @@ using TextbookBlock = void (*)(const TextbookLaneArgs<Dim, Real>&, std::int64_t 
 /// symmetric: P_ij = q_i + q_j (else (q_i + q_j) w_i w_j).
 template <int Dim, class Real>
 TextbookBlock<Dim, Real> textbookBlock(KernelType k, bool symmetric);
+
+/// The momentum pass alone (momentum.cpp's MomentumBody, force_bodies.hpp) without the corrected gradient or the
+/// strain-rate viscosity: the pressure term (symmetric: P_ij = q_i + q_j, else (q_i + q_j) w_i w_j), Monaghan's Pi_ij
+/// with (alpha, beta, eta) when av, and Morris's viscous term with mu, eta2 and the neighbours' velocity vv when
+/// morris; the body force g.
+template <int Dim, class Real>
+struct MomentumLaneArgs {
+    PairLaneInput<Dim, Real> in;
+    std::array<const Real*, Dim> v{}, vv{};
+    const Real *m = nullptr, *rho = nullptr, *q = nullptr, *w = nullptr, *c = nullptr;
+    std::array<Real*, Dim> acc{};
+    std::array<Real, Dim> g{};
+    bool symmetric = true, av = false, morris = false;
+    double alpha = 0, beta = 0, eta = 0;
+    Real mu = 0, eta2 = 0;
+};
+
+template <int Dim, class Real>
+using MomentumBlock = void (*)(const MomentumLaneArgs<Dim, Real>&, std::int64_t first, PairLaneScratch&);
+
+template <int Dim, class Real>
+MomentumBlock<Dim, Real> momentumBlock(KernelType k);
+
+/// Runs a block function over the rows [0, in.rows) of its arguments, blocks handed out dynamically.
+template <class Args, class Block>
+void runLaneBlocks(const Args& args, Block block) {
+    parallelForDynamicWith(
+        0, (args.in.rows + kPairLanes - 1) / kPairLanes, [] { return PairLaneScratch{}; },
+        [&](std::int64_t b, PairLaneScratch& scratch) { block(args, b * kPairLanes, scratch); }, true,
+        256 / kPairLanes);
+}
 
 } // namespace sph

@@ -1,47 +1,10 @@
-// Summation density and the textbook momentum + energy on blocks of kPairLanes particles (pair_lanes.hpp), written
-// once and included into one namespace per instruction set by pair_lanes.cpp, after that namespace's Isa<Real>,
-// core/simd_lanes.inc and physics/lane_block.inc. Each expression is runPairLoop's (pair_loop.hpp) or the body's, in
-// their order, on lanes; the padding of a short row is kept out of the sums by a select.
-// No include guard: included once per namespace.
+// Summation density, the textbook momentum + energy and the momentum pass on blocks of kPairLanes particles
+// (pair_lanes.hpp), written once and included into one namespace per instruction set by pair_lanes.cpp, after that
+// namespace's Isa<Real>, core/simd_lanes.inc and physics/lane_block.inc. Each expression is runPairLoop's
+// (pair_loop.hpp) or the body's, in their order, on lanes; the padding of a short row is kept out of the sums by a
+// select. No include guard: included once per namespace.
 
-/// symmetricH (pair_loop.hpp) on lanes: the same expression for each rule.
-template <class Real>
-inline Vec<Real> symmetricHOf(HSymmetrisation s, Vec<Real> hi, Vec<Real> hj) {
-    switch (s) {
-    case HSymmetrisation::HarmonicMean:
-        return Vec<Real>(Real(2)) * hi * hj / (hi + hj);
-    case HSymmetrisation::Min:
-        return ifElse(hi < hj, hi, hj);
-    case HSymmetrisation::Max:
-        return ifElse(hi > hj, hi, hj);
-    case HSymmetrisation::None:
-        return hi;
-    default:
-        return Vec<Real>(Real(0.5)) * (hi + hj);
-    }
-}
-
-/// runPairLoop's pair geometry of neighbours jj of the block's particles at xi (h_i = hi): dx, r^2, W_ij, grad_i W_ij.
-template <class K, int Dim, class Real>
-struct PairGeometryLanes {
-    Vec<Real> dx[Dim], r2, w, gradW[Dim], hij;
-    [[gnu::always_inline]] PairGeometryLanes(const PairLaneInput<Dim, Real>& in, const Vec<Real> (&xi)[Dim],
-                                             Vec<Real> hi, const std::uint32_t* jj) {
-        const Vec<Real> zero(Real(0));
-        r2 = zero;
-        for (int d = 0; d < Dim; ++d) {
-            dx[d] = minimumImageOf(in.box, xi[d] - gatherOf(in.x[d], jj), d);
-            r2 += dx[d] * dx[d];
-        }
-        const Vec<Real> r = sqrtOf(r2);
-        hij = symmetricHOf(in.hsym, hi, gatherOf(in.h, jj));
-        Vec<Real> dwdr;
-        K::evaluate(r, hij, w, dwdr);
-        const Vec<Real> f = ifElse(r > zero, dwdr / r, zero);
-        for (int d = 0; d < Dim; ++d)
-            gradW[d] = f * dx[d];
-    }
-};
+#include "physics/pair_geometry_lanes.inc" // symmetricHOf, PairGeometryLanes
 
 template <class K, int Dim, class Real>
 void summationBlockT(const SummationLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneScratch& s) {
@@ -122,5 +85,62 @@ void textbookBlockT(const TextbookLaneArgs<Dim, Real>& a, std::int64_t first, Pa
         for (int d = 0; d < Dim; ++d)
             a.acc[d][i] = acc[d][l] + a.g[static_cast<std::size_t>(d)];
         a.de[i] = de[l];
+    }
+}
+
+template <class K, int Dim, class Real>
+void momentumBlockT(const MomentumLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneScratch& s) {
+    using V = Vec<Real>;
+    constexpr int W = Isa<Real>::W;
+    const NeighbourList& list = *a.in.list;
+    const LaneBlock<Real> b(list, first, a.in.rows);
+    fit(s.j, b.longest * W);
+    const V length = b.layOut(list, s.j.data());
+    const V zero(Real(0)), half(Real(0.5)), alpha(Real(a.alpha)), beta(Real(a.beta)), eta(Real(a.eta));
+    const V twoMu(Real(2) * a.mu), eta2(a.eta2);
+    const bool velocity = a.av || a.morris;
+    V xi[Dim], vi[Dim], acc[Dim];
+    for (int d = 0; d < Dim; ++d) {
+        xi[d] = b.gather(a.in.x[d]);
+        vi[d] = velocity ? b.gather(a.v[d]) : zero;
+        acc[d] = zero;
+    }
+    const V hi = b.gather(a.in.h), qi = b.gather(a.q);
+    const V wi = a.symmetric ? zero : b.gather(a.w), ci = a.av ? b.gather(a.c) : zero;
+    const V rhoi = velocity ? b.gather(a.rho) : zero;
+    for (std::size_t k = 0; k < b.longest; ++k) {
+        const std::uint32_t* jj = s.j.data() + k * W;
+        const Mask<Real> inRow = V(Real(k)) < length;
+        const PairGeometryLanes<K, Dim, Real> g(a.in, xi, hi, jj);
+        const V qj = gatherOf(a.q, jj), mj = gatherOf(a.m, jj);
+        V P = a.symmetric ? qi + qj : (qi + qj) * (wi * gatherOf(a.w, jj));
+        const V rhoj = velocity ? gatherOf(a.rho, jj) : zero;
+        if (a.av) { // Monaghan's Pi_ij (artificial_viscosity.hpp): 0 unless approaching
+            V vdotx = zero;
+            for (int d = 0; d < Dim; ++d)
+                vdotx += (vi[d] - gatherOf(a.v[d], jj)) * g.dx[d];
+            const V e = eta * g.hij;
+            const V denom = g.r2 + e * e;
+            const V hv = g.hij * vdotx;
+            const V cbar = half * (ci + gatherOf(a.c, jj));
+            const V rhobar = half * (rhoi + rhoj);
+            P += ifElse(vdotx < zero, (-alpha * cbar * hv * denom + beta * hv * hv) / (denom * denom * rhobar), zero);
+        }
+        for (int d = 0; d < Dim; ++d)
+            acc[d] = ifElse(inRow, acc[d] - mj * P * g.gradW[d], acc[d]);
+        if (a.morris) { // MomentumBody::morrisCoefficient: 2 mu / (rho_i rho_j) x.grad W / (r^2 + eta2 h^2)
+            V xdotg = zero;
+            for (int d = 0; d < Dim; ++d)
+                xdotg += g.dx[d] * g.gradW[d];
+            const V denom = g.r2 + eta2 * g.hij * g.hij;
+            const V coeff = twoMu / (rhoi * rhoj) * ifElse(denom > zero, xdotg / denom, zero);
+            for (int d = 0; d < Dim; ++d)
+                acc[d] = ifElse(inRow, acc[d] + mj * coeff * (vi[d] - gatherOf(a.vv[d], jj)), acc[d]);
+        }
+    }
+    for (int l = 0; l < b.lanes; ++l) {
+        const std::size_t i = b.i[l];
+        for (int d = 0; d < Dim; ++d)
+            a.acc[d][i] = acc[d][l] + a.g[static_cast<std::size_t>(d)];
     }
 }

@@ -4,7 +4,9 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/simd_isa.hpp"
 #include "physics/describe.hpp"
+#include "physics/water/transport_velocity_lanes.hpp"
 
 namespace sph {
 
@@ -36,6 +38,8 @@ template <int Dim, class Real>
 void TransportVelocity::run(const PassContext<Dim, Real>& ctx) const {
     auto& p = ctx.particles;
     const auto& cp = std::as_const(p);
+    // On SIMD lanes over particles, the bodies' expressions below: the same bits (transport_velocity_lanes.hpp).
+    const bool lanes = ctx.hsym != HSymmetrisation::AveragedKernel && !scalarPairLoops();
     struct Acc {
         Real sum[Dim];
     };
@@ -58,7 +62,17 @@ void TransportVelocity::run(const PassContext<Dim, Real>& ctx) const {
         }
     } body{cp.data(field::mass), cp.data(field::density), p.vector(field::transport_acceleration),
            Real(backgroundPressure)};
-    runPairPass(ctx, body, Rows::Moving);
+    if (lanes) {
+        BackgroundPressureLaneArgs<Dim, Real> args;
+        args.in = laneInput(ctx, Rows::Moving);
+        args.m = body.m;
+        args.rho = body.rho;
+        args.ab = body.out;
+        args.pb = body.pb;
+        runLaneBlocks(args, backgroundPressureBlock<Dim, Real>(ctx.kernel));
+    } else {
+        runPairPass(ctx, body, Rows::Moving);
+    }
     if (!extraStress || !(ctx.stepDt > 0)) return;
 
     // The extra stress: A_i = rho_i v_i (v~_i - v_i), v~ - v = dt/2 a_b (zero at the fixed wall particles, whose a_b
@@ -92,6 +106,19 @@ void TransportVelocity::run(const PassContext<Dim, Real>& ctx) const {
              p.vector(field::acceleration),
              Real(0.5 * ctx.stepDt),
              ctx.movingCount()};
+    if (lanes) {
+        ExtraStressLaneArgs<Dim, Real> args;
+        args.in = laneInput(ctx, Rows::Moving);
+        args.m = stress.m;
+        args.rho = stress.rho;
+        args.v = stress.v;
+        args.ab = stress.ab;
+        args.acc = stress.acc;
+        args.halfDt = stress.halfDt;
+        args.moving = stress.moving;
+        runLaneBlocks(args, extraStressBlock<Dim, Real>(ctx.kernel));
+        return;
+    }
     runPairPass(ctx, stress, Rows::Moving);
 }
 

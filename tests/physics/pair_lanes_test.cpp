@@ -23,20 +23,40 @@ using namespace sph;
 
 namespace {
 
-// Every field of every particle after `steps` steps of the setup, on the build asked for.
+// Every field of every particle after `steps` steps of the setup, on the build asked for, or with the scalar loops of
+// the passes that have lanes.
 template <int Dim, class Make>
-std::vector<std::vector<double>> run(Make make, int steps, bool portable) {
+std::vector<std::vector<double>> run(Make make, int steps, bool portable, bool scalar = false) {
     forcePortablePairKernel(portable);
+    forceScalarPairLoops(scalar);
     Simulation<Dim> sim(make());
     for (int k = 0; k < steps; ++k)
         sim.step();
     forcePortablePairKernel(false);
+    forceScalarPairLoops(false);
     std::vector<std::vector<double>> out;
     const auto& p = sim.particles();
     for (const auto& name : p.fieldNames())
         for (int c = 0; c < componentCount(p.kind(name), Dim); ++c)
             out.emplace_back(p.data(name, c), p.data(name, c) + p.size());
     return out;
+}
+
+template <int Dim>
+void expectSameColumns(const std::vector<std::vector<double>>& a, const std::vector<std::vector<double>>& b) {
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t f = 0; f < a.size(); ++f) {
+        ASSERT_EQ(a[f].size(), b[f].size());
+        EXPECT_EQ(std::memcmp(a[f].data(), b[f].data(), a[f].size() * sizeof(double)), 0) << "column " << f;
+    }
+}
+
+// The lanes on both builds against the scalar loops they replace.
+template <int Dim, class Make>
+void expectTheScalarLoopsBits(Make make, int steps) {
+    const auto scalar = run<Dim>(make, steps, false, true);
+    expectSameColumns<Dim>(run<Dim>(make, steps, false), scalar);
+    expectSameColumns<Dim>(run<Dim>(make, steps, true), scalar);
 }
 
 template <int Dim, class Make>
@@ -110,5 +130,30 @@ TEST(PairLanes, SedovBlastGivesTheSameBitsOnEveryInstructionSet) {
         sets.insert(sets.end(), extra.begin(), extra.end());
         const Scene scene = loadScene(sceneFile("sedov_3d"), sets);
         expectSameBitsOnBothBuilds<3>([&] { return buildSetup<3>(scene); }, 10);
+    }
+}
+
+// The momentum pass alone and the transport velocity on lanes (physics/common/pair_lanes.hpp,
+// physics/water/transport_velocity_lanes.hpp) against their scalar loops, bit for bit, on both builds: the cavity
+// (Morris viscosity with the no-slip walls' viscous_velocity, the background pressure and the extra stress, rows cut
+// by four walls), the periodic Taylor-Green vortex with Morris viscosity, and with Monaghan's viscosity, the average
+// pressure form and three h rules.
+TEST(PairLanes, MomentumAndTransportVelocityGiveTheScalarLoopsBits) {
+    for (const char* name : {"cavity_re100", "cavity_re100_edac"}) {
+        const std::vector<std::string> sets = {"particles.0.spacing=0.05", "particles.1.spacing=0.05"};
+        const Scene scene = loadScene(sceneFile(name), sets);
+        expectTheScalarLoopsBits<2>([&] { return buildSetup<2>(scene); }, 20);
+    }
+    for (const std::vector<std::string>& extra : std::vector<std::vector<std::string>>{
+             {},
+             {"passes.2.artificial_viscosity.alpha=0.1", "passes.2.artificial_viscosity.beta=0.2",
+              "kernel.h_symmetrisation=\"harmonic_mean\""},
+             {"passes.2.form=\"average\"", "passes.2.artificial_viscosity.alpha=0.1",
+              "kernel.h_symmetrisation=\"min\""},
+             {"kernel.type=\"wendland_c4\"", "kernel.h_symmetrisation=\"max\""}}) {
+        std::vector<std::string> sets = {"particles.0.spacing=0.05"};
+        sets.insert(sets.end(), extra.begin(), extra.end());
+        const Scene scene = loadScene(sceneFile("taylor_green_wcsph"), sets);
+        expectTheScalarLoopsBits<2>([&] { return buildSetup<2>(scene); }, 20);
     }
 }
