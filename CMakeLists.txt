@@ -43,7 +43,7 @@ set_source_files_properties(${SPH_SEARCH_SOURCES} PROPERTIES COMPILE_OPTIONS -ff
 # -Wno-psabi: the kernels' always-inlined functions take and return 64-byte lanes outside the AVX-512 pragma; GCC notes
 # the ABI such a call would have, though no call is ever made.
 set_source_files_properties(physics/water/continuity_momentum.cpp physics/gas/gas_lanes.cpp physics/common/pair_lanes.cpp
-    physics/water/transport_velocity_lanes.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")
+    physics/water/water_lanes.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")
 if(SPH_NATIVE)
     target_compile_options(sph PUBLIC -march=native)
 endif()

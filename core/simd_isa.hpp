@@ -14,7 +14,7 @@ bool avx512PairKernels();
 void forcePortablePairKernel(bool on);
 
 /// @brief Whether the passes that have a version on SIMD lanes over particles (physics/common/pair_lanes.hpp,
-/// physics/water/transport_velocity_lanes.hpp) run their scalar loop instead: the environment variable
+/// physics/water/water_lanes.hpp) run their scalar loop instead: the environment variable
 /// SPH_PAIR_ISA = scalar or forceScalarPairLoops(true). The lanes give the scalar loop's bits; tests check it this way.
 bool scalarPairLoops();
 

@@ -1,5 +1,5 @@
 // runPairLoop's pair geometry (pair_loop.hpp) on SIMD lanes over particles, for the pair sources on lanes
-// (physics/common/pair_lanes.inc, physics/water/transport_velocity_lanes.inc): included by each of them, in one
+// (physics/common/pair_lanes.inc, physics/water/water_lanes.inc): included by each of them, in one
 // namespace per instruction set, after that namespace's Isa<Real>, core/simd_lanes.inc and physics/lane_block.inc.
 // No include guard: included once per namespace.
 

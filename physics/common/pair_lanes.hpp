@@ -3,10 +3,10 @@
 /// @brief Summation density, the textbook momentum + energy walk (momentum_energy.cpp) and the momentum pass on SIMD
 /// lanes over particles: blocks of 8 consecutive particles (the doubles of one 512-bit register), each lane walking its
 /// own row in the row's order (pair_lanes.inc, compiled for AVX-512 and for any x86-64 by pair_lanes.cpp, chosen at run
-/// time by core/simd_isa.hpp). A lane computes exactly what runPairLoop (pair_loop.hpp) computes for its row, the pair
-/// geometry and the body's expressions in their order, so the same bits, for every kernel and every h rule but the
-/// averaged kernel (which keeps the scalar loop). Rows shorter than the block's longest are padded with the particle
-/// itself, masked out.
+/// time by core/simd_isa.hpp). A lane computes exactly what runPairLoop
+/// (pair_loop.hpp) computes for its row, the pair geometry and the body's expressions in their order, so the same bits,
+/// for every kernel and every h rule but the averaged kernel (which keeps the scalar loop). Rows shorter than the
+/// block's longest are padded with the particle itself, masked out.
 #include <array>
 #include <cstdint>
 #include <string>

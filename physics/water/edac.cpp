@@ -1,10 +1,13 @@
 #include "physics/water/edac.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "core/error.hpp"
+#include "core/simd_isa.hpp"
 #include "physics/describe.hpp"
+#include "physics/water/water_lanes.hpp"
 
 namespace sph {
 
@@ -62,7 +65,22 @@ void Edac::run(const PassContext<Dim, Real>& ctx) const {
     } body{cp.data(field::mass),       cp.data(field::density),         cp.data(field::pressure),
            cp.vector(field::velocity), p.data(field::pressure_rate),    Real(c0 * c0),
            Real(alpha * c0 / 8),       cp.data(field::smoothing_length)};
-    runPairPass(ctx, body, Rows::Moving);
+    if (ctx.hsym != HSymmetrisation::AveragedKernel && !scalarPairLoops()) { // the row sums on lanes: the same bits
+        EdacLaneArgs<Dim, Real> args;
+        args.in = laneInput(ctx, Rows::Moving);
+        args.m = body.m;
+        args.rho = body.rho;
+        args.p = body.pressure;
+        args.v = body.v;
+        static_assert(sizeof(Acc) == kEdacSums * sizeof(Real));
+        runLaneSums<kEdacSums>(args, edacBlock<Dim, Real>(ctx.kernel), [&](std::size_t i, const Real* sums) {
+            Acc a;
+            std::memcpy(&a, sums, sizeof a);
+            body.end(i, a);
+        });
+    } else {
+        runPairPass(ctx, body, Rows::Moving);
+    }
     Real* c = p.data(field::sound_speed);
     for (std::size_t i = 0; i < p.size(); ++i)
         c[i] = Real(c0);

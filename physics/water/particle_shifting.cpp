@@ -1,10 +1,13 @@
 #include "physics/water/particle_shifting.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "core/error.hpp"
+#include "core/simd_isa.hpp"
 #include "physics/describe.hpp"
+#include "physics/water/water_lanes.hpp"
 
 namespace sph {
 
@@ -106,6 +109,22 @@ void ParticleShifting::run(const PassContext<Dim, Real>& ctx) const {
                Real(spacing),
                freeSurface,
                Real(surfaceThreshold > 0 ? surfaceThreshold : Dim - 0.5)};
+        if (ctx.hsym != HSymmetrisation::AveragedKernel && !scalarPairLoops()) { // row sums on lanes: the same bits
+            ShiftingLaneArgs<Dim, Real> args;
+            args.in = laneInput(ctx, Rows::Moving); // the fixed wall particles do not drift
+            args.m = body.m;
+            args.rho = body.rho;
+            args.v = body.v;
+            args.dp = body.dp;
+            static_assert(sizeof(Acc) == kShiftingSums<Dim> * sizeof(Real));
+            runLaneSums<kShiftingSums<Dim>>(args, shiftingBlock<Dim, Real>(ctx.kernel),
+                                            [&](std::size_t i, const Real* sums) {
+                                                Acc a;
+                                                std::memcpy(&a, sums, sizeof a);
+                                                body.end(i, a);
+                                            });
+            return;
+        }
         auto in = ctx.pairInput();
         in.rows = ctx.movingCount(); // the fixed wall particles do not drift
         runPairLoop<K>(ctx.hsym, in, body);

@@ -6,7 +6,7 @@
 #include "core/error.hpp"
 #include "core/simd_isa.hpp"
 #include "physics/describe.hpp"
-#include "physics/water/transport_velocity_lanes.hpp"
+#include "physics/water/water_lanes.hpp"
 
 namespace sph {
 
@@ -38,7 +38,7 @@ template <int Dim, class Real>
 void TransportVelocity::run(const PassContext<Dim, Real>& ctx) const {
     auto& p = ctx.particles;
     const auto& cp = std::as_const(p);
-    // On SIMD lanes over particles, the bodies' expressions below: the same bits (transport_velocity_lanes.hpp).
+    // On SIMD lanes over particles, the bodies' expressions below: the same bits (water_lanes.hpp).
     const bool lanes = ctx.hsym != HSymmetrisation::AveragedKernel && !scalarPairLoops();
     struct Acc {
         Real sum[Dim];

@@ -134,12 +134,12 @@ TEST(PairLanes, SedovBlastGivesTheSameBitsOnEveryInstructionSet) {
 }
 
 // The momentum pass alone and the transport velocity on lanes (physics/common/pair_lanes.hpp,
-// physics/water/transport_velocity_lanes.hpp) against their scalar loops, bit for bit, on both builds: the cavity
+// physics/water/water_lanes.hpp) against their scalar loops, bit for bit, on both builds: the cavity
 // (Morris viscosity with the no-slip walls' viscous_velocity, the background pressure and the extra stress, rows cut
 // by four walls), the periodic Taylor-Green vortex with Morris viscosity, and with Monaghan's viscosity, the average
 // pressure form and three h rules.
 TEST(PairLanes, MomentumAndTransportVelocityGiveTheScalarLoopsBits) {
-    for (const char* name : {"cavity_re100", "cavity_re100_edac"}) {
+    for (const char* name : {"cavity_re100", "cavity_re100_edac"}) { // the second with edac
         const std::vector<std::string> sets = {"particles.0.spacing=0.05", "particles.1.spacing=0.05"};
         const Scene scene = loadScene(sceneFile(name), sets);
         expectTheScalarLoopsBits<2>([&] { return buildSetup<2>(scene); }, 20);
@@ -154,6 +154,17 @@ TEST(PairLanes, MomentumAndTransportVelocityGiveTheScalarLoopsBits) {
         std::vector<std::string> sets = {"particles.0.spacing=0.05"};
         sets.insert(sets.end(), extra.begin(), extra.end());
         const Scene scene = loadScene(sceneFile("taylor_green_wcsph"), sets);
+        expectTheScalarLoopsBits<2>([&] { return buildSetup<2>(scene); }, 20);
+    }
+}
+
+// particle_shifting's row sums on lanes (physics/water/water_lanes.hpp) against its scalar loop: the shipped scene with
+// and without the free-surface treatment.
+TEST(PairLanes, ParticleShiftingGivesTheScalarLoopsBits) {
+    for (const char* surface : {"false", "true"}) {
+        const std::vector<std::string> sets = {"particles.0.spacing=0.05", "passes.3.spacing=0.05",
+                                               std::string("passes.3.free_surface=") + surface};
+        const Scene scene = loadScene(sceneFile("taylor_green_shifting"), sets);
         expectTheScalarLoopsBits<2>([&] { return buildSetup<2>(scene); }, 20);
     }
 }

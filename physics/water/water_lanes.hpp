@@ -1,0 +1,97 @@
+#pragma once
+/// @file
+/// @brief The water passes' walks on SIMD lanes over particles, as physics/common/pair_lanes.hpp does for the momentum
+/// pass: transport_velocity's two (the background-pressure acceleration and the extra stress A), edac's and
+/// particle_shifting's row sums. Each lane walks its own row in the row's order with the scalar bodies' expressions,
+/// so the same bits, on the AVX-512 and the portable build (water_lanes.inc, compiled twice by water_lanes.cpp).
+/// edac and particle_shifting get their rows' sums back, in the order of their scalar accumulators, and finish each
+/// particle with their scalar code.
+#include <array>
+#include <cstdint>
+#include <type_traits>
+
+#include "physics/common/pair_lanes.hpp"
+
+namespace sph {
+
+/// a_b,i = -p_b / m_i sum_j (V_i^2 + V_j^2) grad W_ij, V = m / rho, into ab.
+template <int Dim, class Real>
+struct BackgroundPressureLaneArgs {
+    PairLaneInput<Dim, Real> in;
+    const Real *m = nullptr, *rho = nullptr;
+    std::array<Real*, Dim> ab{};
+    Real pb = 0;
+};
+
+/// a_i += 1/m_i sum_j (V_i^2 + V_j^2)/2 (A_i + A_j) . grad W_ij with A_k = rho_k v_k (dt/2 a_b,k)^T for the moving
+/// particles (k < moving) and 0 for the fixed walls.
+template <int Dim, class Real>
+struct ExtraStressLaneArgs {
+    PairLaneInput<Dim, Real> in;
+    const Real *m = nullptr, *rho = nullptr;
+    std::array<const Real*, Dim> v{}, ab{};
+    std::array<Real*, Dim> acc{};
+    Real halfDt = 0;
+    std::size_t moving = 0;
+};
+
+/// The row sums of edac (edac.cpp): sums[l][0] = sum_j V_j (v_i - v_j) . grad W, sums[l][1] = sum_j 2 V_j (p_i - p_j)
+/// x . grad W / (r^2 + 0.01 h^2), for lane l of the block.
+template <int Dim, class Real>
+struct EdacLaneArgs {
+    PairLaneInput<Dim, Real> in;
+    const Real *m = nullptr, *rho = nullptr, *p = nullptr;
+    std::array<const Real*, Dim> v{};
+};
+inline constexpr int kEdacSums = 2;
+
+/// The row sums of particle_shifting (particle_shifting.cpp): du[Dim], gradV[Dim][Dim], gradC[Dim], divR, in that
+/// order, for lane l of the block; dp the lattice spacing of the kernel ratio W(r) / W(dp).
+template <int Dim, class Real>
+struct ShiftingLaneArgs {
+    PairLaneInput<Dim, Real> in;
+    const Real *m = nullptr, *rho = nullptr;
+    std::array<const Real*, Dim> v{};
+    Real dp = 0;
+};
+template <int Dim>
+inline constexpr int kShiftingSums = Dim + Dim* Dim + Dim + 1;
+
+template <int Dim, class Real>
+using EdacBlock = void (*)(const EdacLaneArgs<Dim, Real>&, std::int64_t, PairLaneScratch&, Real (*sums)[kEdacSums]);
+template <int Dim, class Real>
+using ShiftingBlock = void (*)(const ShiftingLaneArgs<Dim, Real>&, std::int64_t, PairLaneScratch&,
+                               Real (*sums)[kShiftingSums<Dim>]);
+template <int Dim, class Real>
+EdacBlock<Dim, Real> edacBlock(KernelType k);
+template <int Dim, class Real>
+ShiftingBlock<Dim, Real> shiftingBlock(KernelType k);
+
+/// Runs a block function that returns its rows' sums over the rows [0, in.rows), then finish(i, sums of row i) for
+/// each row, blocks handed out dynamically.
+template <int Sums, class Args, class Block, class Finish>
+void runLaneSums(const Args& args, Block block, Finish&& finish) {
+    using Real = std::remove_cvref_t<decltype(*args.m)>;
+    parallelForDynamicWith(
+        0, (args.in.rows + kPairLanes - 1) / kPairLanes, [] { return PairLaneScratch{}; },
+        [&](std::int64_t b, PairLaneScratch& scratch) {
+            Real sums[kPairLanes][Sums];
+            block(args, b * kPairLanes, scratch, sums);
+            const std::int64_t first = b * kPairLanes;
+            for (std::int64_t l = 0; l < kPairLanes && first + l < args.in.rows; ++l)
+                finish(static_cast<std::size_t>(first + l), sums[l]);
+        },
+        true, 256 / kPairLanes);
+}
+
+template <int Dim, class Real>
+using BackgroundPressureBlock = void (*)(const BackgroundPressureLaneArgs<Dim, Real>&, std::int64_t, PairLaneScratch&);
+template <int Dim, class Real>
+using ExtraStressBlock = void (*)(const ExtraStressLaneArgs<Dim, Real>&, std::int64_t, PairLaneScratch&);
+
+template <int Dim, class Real>
+BackgroundPressureBlock<Dim, Real> backgroundPressureBlock(KernelType k);
+template <int Dim, class Real>
+ExtraStressBlock<Dim, Real> extraStressBlock(KernelType k);
+
+} // namespace sph
