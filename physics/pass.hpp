@@ -18,6 +18,7 @@
 #include "physics/common/smoothing_length.hpp"
 #include "physics/common/strain_rate.hpp"
 #include "physics/corrections/gradient_correction.hpp"
+#include "physics/corrections/moment_correction.hpp"
 #include "physics/corrections/reconstructed_density.hpp"
 #include "physics/corrections/xsph.hpp"
 #include "physics/gas/gas_force.hpp"
@@ -41,7 +42,7 @@ using Pass = std::variant<SummationDensity, NormalisedDensity, ContinuityDensity
                           GradientCorrection, StrainRate, Momentum, Energy, SmoothingLengthUpdate, ElasticStress,
                           StressMomentum, Xsph, ParticleShifting, GradhDensity, GasForce, ViscositySwitch, WallPressure,
                           DensityDiffusion, RepulsiveWall, SmoothedPressure, TransportVelocity, Edac, GodunovForce,
-                          EulerianAdvection, ShellNeighbours>;
+                          EulerianAdvection, ShellNeighbours, MomentCorrection>;
 
 inline std::string_view passName(const Pass& pass) {
     return std::visit([](const auto& p) { return std::decay_t<decltype(p)>::name; }, pass);
