@@ -113,6 +113,11 @@ if(SPH_BUILD_APPS)
         add_test(NAME lecture_variants COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/lecture_compare.py
                  --sph $<TARGET_FILE:sph_app> --check)
         set_tests_properties(lecture_variants PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_WAIT_POLICY=PASSIVE")
+        # The corrections compared (tools/lecture_corrections.py, docs/lecture.md): every form and spacing still builds.
+        add_test(NAME lecture_corrections_variants COMMAND /usr/bin/python3
+                 ${CMAKE_CURRENT_SOURCE_DIR}/tools/lecture_corrections.py --sph $<TARGET_FILE:sph_app> --check)
+        set_tests_properties(lecture_corrections_variants PROPERTIES ENVIRONMENT
+                             "OMP_NUM_THREADS=2;OMP_WAIT_POLICY=PASSIVE")
     endif()
 endif()
 
