@@ -46,7 +46,7 @@ FORMS = [  # (label, --set overrides)
     ("MLSPH k = 2", ["passes.0.form=mls", "passes.0.order=2"]),
 ]
 PER_SIDE = (20, 40, 80)  # particles across the unit square
-H_FACTOR = 1.6  # the scene's smoothing_length_factor; the kernel support is 2h
+H_FACTOR = 1.7  # the scene's smoothing_length_factor; the kernel support is 2h
 SHORT = 1e-8  # end time: 10 steps of 1e-9
 
 
@@ -153,7 +153,7 @@ def main():
         ax.grid(alpha=0.3, which="both")
     handles, labels = axes[0].get_legend_handles_labels()
     fig.legend(handles, labels, fontsize=8, loc="center right")
-    fig.suptitle("v_x = sin(2 pi (x + y)) / sqrt(2) on a jittered unit square with free edges (h = 1.6 dx)")
+    fig.suptitle("v_x = sin(2 pi (x + y)) / sqrt(2) on a jittered unit square with free edges (h = 1.7 dx)")
     fig.tight_layout(rect=(0, 0, 0.79, 1))
     png = os.path.join(figures, "lecture_corrections.png")
     fig.savefig(png, dpi=100)
