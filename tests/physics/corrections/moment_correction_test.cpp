@@ -291,27 +291,61 @@ TEST(MomentCorrection, ASingularNeighbourhoodIsAClearError) {
 
 TEST(MomentCorrection, OneAndTwoThreadsGiveTheSameBits) {
     const int saved = omp_get_max_threads();
-    auto runWith = [](int threads) {
+    auto runWith = [](int threads, MomentCorrection m) {
         omp_set_num_threads(threads);
         SimulationSetup<2> s;
         s.particles = cloud<2>(40, 1.0 / 40, 1.6, 0.2);
         for (std::size_t i = 0; i < s.particles.size(); ++i)
             s.particles.data("pressure")[i] = waveField().f(positionOf(s.particles, i));
-        MomentCorrection m = moment(2);
         m.source = MomentField::Pressure;
         s.passes = {m};
         s.serialBelowPairs = 0; // every thread, however small the cloud
         const Simulation<2> sim(std::move(s));
         return sim.particles();
     };
-    const auto a = runWith(1), b = runWith(2);
+    for (const MomentCorrection& m : {moment(2), mls(2)}) {
+        const auto a = runWith(1, m), b = runWith(2, m);
+        for (const auto& [name, c] :
+             {std::pair{"field_estimate", 0}, std::pair{"field_gradient", 0}, std::pair{"field_gradient", 1}}) {
+            const auto x = a.component(name, c), y = b.component(name, c);
+            ASSERT_EQ(x.size(), y.size());
+            for (std::size_t i = 0; i < x.size(); ++i)
+                ASSERT_EQ(x[i], y[i]) << m.describe() << ": " << name << "[" << c << "] of particle " << i;
+        }
+    }
     omp_set_num_threads(saved);
-    for (const auto& [name, c] :
-         {std::pair{"field_estimate", 0}, std::pair{"field_gradient", 0}, std::pair{"field_gradient", 1}}) {
-        const auto x = a.component(name, c), y = b.component(name, c);
-        ASSERT_EQ(x.size(), y.size());
-        for (std::size_t i = 0; i < x.size(); ++i)
-            ASSERT_EQ(x[i], y[i]) << name << "[" << c << "] of particle " << i;
+}
+
+// field = "velocity_y" reads the velocity's second component (a linear flow: exact), and a component the scene
+// does not have is refused by name.
+TEST(MomentCorrection, ReadsTheVelocityComponentItIsGiven) {
+    SimulationSetup<2> s;
+    s.particles = cloud<2>(12, 1.0 / 12, 1.6, 0.2);
+    for (std::size_t i = 0; i < s.particles.size(); ++i) {
+        const auto x = positionOf(s.particles, i);
+        s.particles.data("velocity", 0)[i] = 5.0; // not the field asked for
+        s.particles.data("velocity", 1)[i] = 0.3 - 0.9 * x[0] + 0.4 * x[1];
+    }
+    MomentCorrection m = moment(1);
+    m.source = MomentField::VelocityY;
+    s.passes = {m};
+    const Simulation<2> sim(s);
+    const auto& out = sim.particles();
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const auto x = positionOf(out, i);
+        ASSERT_NEAR(out.data("field_estimate")[i], 0.3 - 0.9 * x[0] + 0.4 * x[1], kRoundOff) << i;
+        ASSERT_NEAR(out.data("field_gradient", 0)[i], -0.9, kRoundOff) << i;
+        ASSERT_NEAR(out.data("field_gradient", 1)[i], 0.4, kRoundOff) << i;
+    }
+    m.source = MomentField::VelocityZ;
+    s.passes = {m};
+    try {
+        Simulation<2> bad(std::move(s));
+        FAIL() << "expected InvalidArgument";
+    } catch (const InvalidArgument& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("velocity_z"), std::string::npos) << what;
+        EXPECT_NE(what.find("use velocity_x or velocity_y"), std::string::npos) << what;
     }
 }
 
