@@ -13,8 +13,9 @@ namespace sph {
 
 namespace {
 
-// Below this reciprocal condition number of M_i (or B_i; of order 1e-1 in the bulk, with the offsets scaled by h) the
-// solution carries fewer than about six correct digits in double: the neighbours do not span the space.
+// Below this reciprocal condition number of M_i (or B_i) the solution carries fewer than about six correct digits in
+// double: the neighbours do not span the space. With the offsets scaled by h it is resolution-independent: measured
+// 0.04 to 1 (k = 1) and 1.3e-3 to 0.3 (k = 2) on jittered clouds with free corners, h = 1.6 dx.
 constexpr double kMinRcond = 1e-10;
 
 struct Source {

@@ -1,9 +1,10 @@
 #pragma once
 /// @file
 /// @brief A scalar field's value and gradient at every particle, by the moment method of order k = 1 or 2 (the
-/// reproducing-kernel particle method of Liu, Jun & Zhang 1995; G.R. Liu & M.B. Liu 2003, sec. 2.4 and 3.2: the
-/// kernel reconstructed so that the discrete moments reproduce every polynomial of degree k), or by the forms it
-/// corrects, for comparison on the same field.
+/// reproducing-kernel particle method of Liu, Jun & Zhang 1995: the kernel reconstructed so that the discrete
+/// moments reproduce every polynomial of degree k; the lecture's "Inconsistencies (1)-(4)", the Liu method and
+/// RKPM, in RKPM's form: the correcting polynomial multiplies W, so W~ keeps W's support, where the slides' Liu
+/// method takes the polynomial itself as the kernel), or by the forms it corrects, for comparison on the same field.
 ///
 /// With V_j = m_j / rho_j, W_ij = W(|x_i - x_j|, h_ij) and the scaled offset u_j = (x_j - x_i) / h_i, the basis
 /// P(u) = [1, u_1..u_d] (k = 1), plus the monomials u_a u_b, a <= b (k = 2), and the moment matrix
