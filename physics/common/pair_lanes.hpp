@@ -31,7 +31,7 @@ struct PairLaneScratch {
     std::vector<std::uint32_t> j;
 };
 
-/// What both walks read: the list, the geometry and the h rule; the rows [0, rows) are computed.
+/// What the walks read: the list, the geometry and the h rule; the rows [first, rows) are computed.
 template <int Dim, class Real>
 struct PairLaneInput {
     const NeighbourList* list = nullptr;
@@ -40,6 +40,7 @@ struct PairLaneInput {
     const Real* h = nullptr;
     HSymmetrisation hsym = HSymmetrisation::ArithmeticMean;
     std::int64_t rows = 0;
+    std::int64_t first = 0;
 };
 
 /// The input of a pass context's walk over `rows`, with runPairLoop's checks of the list.
@@ -117,12 +118,12 @@ using MomentumBlock = void (*)(const MomentumLaneArgs<Dim, Real>&, std::int64_t 
 template <int Dim, class Real>
 MomentumBlock<Dim, Real> momentumBlock(KernelType k);
 
-/// Runs a block function over the rows [0, in.rows) of its arguments, blocks handed out dynamically.
+/// Runs a block function over the rows [in.first, in.rows) of its arguments, blocks handed out dynamically.
 template <class Args, class Block>
 void runLaneBlocks(const Args& args, Block block) {
     parallelForDynamicWith(
-        0, (args.in.rows + kPairLanes - 1) / kPairLanes, [] { return PairLaneScratch{}; },
-        [&](std::int64_t b, PairLaneScratch& scratch) { block(args, b * kPairLanes, scratch); }, true,
+        0, (args.in.rows - args.in.first + kPairLanes - 1) / kPairLanes, [] { return PairLaneScratch{}; },
+        [&](std::int64_t b, PairLaneScratch& scratch) { block(args, args.in.first + b * kPairLanes, scratch); }, true,
         256 / kPairLanes);
 }
 

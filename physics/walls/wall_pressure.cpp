@@ -5,7 +5,9 @@
 #include <cstdint>
 
 #include "core/parallel.hpp"
+#include "core/simd_isa.hpp"
 #include "physics/describe.hpp"
+#include "physics/water/water_lanes.hpp"
 
 namespace sph {
 
@@ -65,6 +67,43 @@ void WallPressure::run(const PassContext<Dim, Real>& ctx) const {
     const Real B = c0 * c0 * rho0 / gamma;
     const bool allowTension = tension;
     const std::int64_t first = static_cast<std::int64_t>(nf), last = static_cast<std::int64_t>(n);
+    // A wall particle's pressure, density, sound speed and (viscous) velocity from its row's sums over the fluid.
+    auto finish = [&](std::size_t w, Real sumW, Real sumP, Real minP, const Real* sumV, const Real* sumRhoX) {
+        Real pw = 0;
+        if (sumW > 0) {
+            Real hydro = 0;
+            for (int d = 0; d < Dim; ++d)
+                hydro += g[d] * sumRhoX[d];
+            pw = (sumP + hydro) / sumW;
+        }
+        // A wall pushes but never pulls, unless asked: p_w >= 0 (the extrapolated hydrostatic term goes negative
+        // above a free surface), and p_w >= -p_f for every fluid neighbour f, so that the pair's pressure term
+        // p_f / rho_f^2 + p_w / rho_w^2 is not negative (a film under tension would otherwise stick to the wall and
+        // be drawn into it). With tension allowed, a tension beyond -0.99 B (rho_w -> 0) is held there.
+        pw = allowTension ? std::max(pw, Real(-0.99) * B) : std::max(pw, -minP);
+        const Real ratio = std::pow(pw / B + 1, 1 / gamma);
+        pr[w] = pw;
+        rho[w] = rho0 * ratio;
+        c[w] = c0 * std::pow(ratio, Real(0.5) * (gamma - 1));
+        if (viscous)
+            for (int d = 0; d < Dim; ++d) {
+                const Real mean = sumW > 0 ? sumV[d] / sumW : v[d][w];
+                vv[d][w] = slip == WallSlip::NoSlip ? 2 * v[d][w] - mean : mean;
+            }
+    };
+    if (hsym != HSymmetrisation::AveragedKernel && !scalarPairLoops()) { // the row sums on lanes: the same bits
+        WallPressureLaneArgs<Dim, Real> args;
+        args.in = laneInput(ctx, Rows::All);
+        args.in.first = first;
+        args.rho = rho;
+        args.p = pr;
+        args.v = v;
+        args.fluid = nf;
+        runLaneSums<kWallPressureSums<Dim>>(
+            args, wallPressureBlock<Dim, Real>(ctx.kernel),
+            [&](std::size_t w, const Real* s) { finish(w, s[0], s[1], s[2], s + 3, s + 3 + Dim); });
+        return;
+    }
     visitKernel<Dim>(ctx.kernel, [&](auto kernel) {
         using K = decltype(kernel);
         // Each wall particle reads only fluid particles and writes only itself: rows are independent.
@@ -96,27 +135,7 @@ void WallPressure::run(const PassContext<Dim, Real>& ctx) const {
                     sumRhoX[d] += rho[f] * dx[d] * W;
                 }
             }
-            Real pw = 0;
-            if (sumW > 0) {
-                Real hydro = 0;
-                for (int d = 0; d < Dim; ++d)
-                    hydro += g[d] * sumRhoX[d];
-                pw = (sumP + hydro) / sumW;
-            }
-            // A wall pushes but never pulls, unless asked: p_w >= 0 (the extrapolated hydrostatic term goes negative
-            // above a free surface), and p_w >= -p_f for every fluid neighbour f, so that the pair's pressure term
-            // p_f / rho_f^2 + p_w / rho_w^2 is not negative (a film under tension would otherwise stick to the wall and
-            // be drawn into it). With tension allowed, a tension beyond -0.99 B (rho_w -> 0) is held there.
-            pw = allowTension ? std::max(pw, Real(-0.99) * B) : std::max(pw, -minP);
-            const Real ratio = std::pow(pw / B + 1, 1 / gamma);
-            pr[w] = pw;
-            rho[w] = rho0 * ratio;
-            c[w] = c0 * std::pow(ratio, Real(0.5) * (gamma - 1));
-            if (viscous)
-                for (int d = 0; d < Dim; ++d) {
-                    const Real mean = sumW > 0 ? sumV[d] / sumW : v[d][w];
-                    vv[d][w] = slip == WallSlip::NoSlip ? 2 * v[d][w] - mean : mean;
-                }
+            finish(w, sumW, sumP, minP, sumV, sumRhoX);
         });
     });
 }

@@ -1,10 +1,13 @@
 #include "physics/water/eulerian.hpp"
 
 #include <algorithm>
+#include <cstring>
 
+#include "core/simd_isa.hpp"
 #include "physics/corrections/gradient_correction.hpp"
 #include "physics/describe.hpp"
 #include "physics/water/edac.hpp"
+#include "physics/water/water_lanes.hpp"
 
 namespace sph {
 
@@ -29,7 +32,7 @@ std::vector<FieldUse> EulerianAdvection::fields() const {
 namespace {
 
 // The advected scalars beside the velocity: density always, then pressure (edac) and internal energy when integrated.
-constexpr int kMaxScalars = 3;
+constexpr int kMaxScalars = kEulerianScalars; // density, pressure, internal energy (water_lanes.hpp)
 
 template <int Dim, class Real>
 struct AdvectionBody {
@@ -112,6 +115,23 @@ void EulerianAdvection::run(const PassContext<Dim, Real>& ctx) const {
     if (correctedGradient)
         for (int k = 0; k < Dim * Dim; ++k)
             body.L[static_cast<std::size_t>(k)] = cp.data(field::gradient_correction, k);
+    if (ctx.hsym != HSymmetrisation::AveragedKernel && !scalarPairLoops()) { // the row sums on lanes: the same bits
+        EulerianLaneArgs<Dim, Real> args;
+        args.in = laneInput(ctx, Rows::Moving);
+        args.m = body.m;
+        args.rho = body.rho;
+        args.v = body.v;
+        args.f = body.f;
+        args.scalars = body.scalars;
+        using Acc = typename AdvectionBody<Dim, Real>::Acc;
+        static_assert(sizeof(Acc) == kEulerianSums<Dim> * sizeof(Real));
+        runLaneSums<kEulerianSums<Dim>>(args, eulerianBlock<Dim, Real>(ctx.kernel), [&](std::size_t i, const Real* s) {
+            Acc a;
+            std::memcpy(&a, s, sizeof a);
+            body.end(i, a);
+        });
+        return;
+    }
     runPairPass(ctx, body, Rows::Moving);
 }
 

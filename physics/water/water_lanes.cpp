@@ -51,11 +51,31 @@ ShiftingBlock<Dim, Real> shiftingBlock(KernelType k) {
     });
 }
 
+template <int Dim, class Real>
+EulerianBlock<Dim, Real> eulerianBlock(KernelType k) {
+    const bool wide = avx512PairKernels();
+    return visitKernel<Dim>(k, [wide](auto kernel) -> EulerianBlock<Dim, Real> {
+        using K = decltype(kernel);
+        return wide ? &avx512::eulerianBlockT<K, Dim, Real> : &portable::eulerianBlockT<K, Dim, Real>;
+    });
+}
+
+template <int Dim, class Real>
+WallPressureBlock<Dim, Real> wallPressureBlock(KernelType k) {
+    const bool wide = avx512PairKernels();
+    return visitKernel<Dim>(k, [wide](auto kernel) -> WallPressureBlock<Dim, Real> {
+        using K = decltype(kernel);
+        return wide ? &avx512::wallPressureBlockT<K, Dim, Real> : &portable::wallPressureBlockT<K, Dim, Real>;
+    });
+}
+
 #define SPH_WATER_LANES(D)                                                                                             \
     template BackgroundPressureBlock<D, double> backgroundPressureBlock<D, double>(KernelType);                        \
     template ExtraStressBlock<D, double> extraStressBlock<D, double>(KernelType);                                      \
     template EdacBlock<D, double> edacBlock<D, double>(KernelType);                                                    \
-    template ShiftingBlock<D, double> shiftingBlock<D, double>(KernelType);
+    template ShiftingBlock<D, double> shiftingBlock<D, double>(KernelType);                                            \
+    template EulerianBlock<D, double> eulerianBlock<D, double>(KernelType);                                            \
+    template WallPressureBlock<D, double> wallPressureBlock<D, double>(KernelType);
 SPH_WATER_LANES(1)
 SPH_WATER_LANES(2)
 SPH_WATER_LANES(3)

@@ -1,11 +1,11 @@
 #pragma once
 /// @file
 /// @brief The water passes' walks on SIMD lanes over particles, as physics/common/pair_lanes.hpp does for the momentum
-/// pass: transport_velocity's two (the background-pressure acceleration and the extra stress A), edac's and
-/// particle_shifting's row sums. Each lane walks its own row in the row's order with the scalar bodies' expressions,
-/// so the same bits, on the AVX-512 and the portable build (water_lanes.inc, compiled twice by water_lanes.cpp).
-/// edac and particle_shifting get their rows' sums back, in the order of their scalar accumulators, and finish each
-/// particle with their scalar code.
+/// pass: transport_velocity's two (the background-pressure acceleration and the extra stress A), the row sums of
+/// edac, particle_shifting and eulerian, and those of the dummy walls' wall_pressure. Each lane walks its own row in
+/// the row's order with the scalar bodies' expressions, so the same bits, on the AVX-512 and the portable build
+/// (water_lanes.inc, compiled twice by water_lanes.cpp). The passes with row sums get them back, in the order of their
+/// scalar accumulators, and finish each particle with their scalar code.
 #include <array>
 #include <cstdint>
 #include <type_traits>
@@ -67,17 +67,54 @@ EdacBlock<Dim, Real> edacBlock(KernelType k);
 template <int Dim, class Real>
 ShiftingBlock<Dim, Real> shiftingBlock(KernelType k);
 
-/// Runs a block function that returns its rows' sums over the rows [0, in.rows), then finish(i, sums of row i) for
-/// each row, blocks handed out dynamically.
+/// The row sums of eulerian (eulerian.cpp): gv[Dim][Dim] = sum_j V_j (v^c_j - v^c_i) grad^b W_ij at [c][b], then
+/// gs[s][Dim] = sum_j V_j (f_s,j - f_s,i) grad W_ij for the advected scalars f[0 .. scalars) (the rest 0).
+inline constexpr int kEulerianScalars = 3;
+template <int Dim, class Real>
+struct EulerianLaneArgs {
+    PairLaneInput<Dim, Real> in;
+    const Real *m = nullptr, *rho = nullptr;
+    std::array<const Real*, Dim> v{};
+    std::array<const Real*, kEulerianScalars> f{};
+    int scalars = 0;
+};
+template <int Dim>
+inline constexpr int kEulerianSums = Dim* Dim + kEulerianScalars* Dim;
+
+/// The row sums of wall_pressure (physics/walls/wall_pressure.cpp) over a wall particle's fluid neighbours
+/// (j < fluid): sum W, sum p W, min(0, p_j), sum v W [Dim], sum rho x_wj W [Dim], in that order.
+template <int Dim, class Real>
+struct WallPressureLaneArgs {
+    PairLaneInput<Dim, Real> in;
+    const Real *rho = nullptr, *p = nullptr;
+    std::array<const Real*, Dim> v{};
+    std::size_t fluid = 0;
+};
+template <int Dim>
+inline constexpr int kWallPressureSums = 3 + 2 * Dim;
+
+template <int Dim, class Real>
+using EulerianBlock = void (*)(const EulerianLaneArgs<Dim, Real>&, std::int64_t, PairLaneScratch&,
+                               Real (*sums)[kEulerianSums<Dim>]);
+template <int Dim, class Real>
+using WallPressureBlock = void (*)(const WallPressureLaneArgs<Dim, Real>&, std::int64_t, PairLaneScratch&,
+                                   Real (*sums)[kWallPressureSums<Dim>]);
+template <int Dim, class Real>
+EulerianBlock<Dim, Real> eulerianBlock(KernelType k);
+template <int Dim, class Real>
+WallPressureBlock<Dim, Real> wallPressureBlock(KernelType k);
+
+/// Runs a block function that returns its rows' sums over the rows [in.first, in.rows), then finish(i, sums of row
+/// i) for each row, blocks handed out dynamically.
 template <int Sums, class Args, class Block, class Finish>
 void runLaneSums(const Args& args, Block block, Finish&& finish) {
-    using Real = std::remove_cvref_t<decltype(*args.m)>;
+    using Real = std::remove_cvref_t<decltype(*args.in.h)>;
     parallelForDynamicWith(
-        0, (args.in.rows + kPairLanes - 1) / kPairLanes, [] { return PairLaneScratch{}; },
+        0, (args.in.rows - args.in.first + kPairLanes - 1) / kPairLanes, [] { return PairLaneScratch{}; },
         [&](std::int64_t b, PairLaneScratch& scratch) {
             Real sums[kPairLanes][Sums];
-            block(args, b * kPairLanes, scratch, sums);
-            const std::int64_t first = b * kPairLanes;
+            const std::int64_t first = args.in.first + b * kPairLanes;
+            block(args, first, scratch, sums);
             for (std::int64_t l = 0; l < kPairLanes && first + l < args.in.rows; ++l)
                 finish(static_cast<std::size_t>(first + l), sums[l]);
         },

@@ -1,6 +1,7 @@
 // The water passes' walks on blocks of kPairLanes particles (water_lanes.hpp), written once and included into one
 // namespace per instruction set by water_lanes.cpp (physics/lane_builds.inc). The expressions are those of the scalar
-// bodies (transport_velocity.cpp's Body and StressBody, edac.cpp's, particle_shifting.cpp's), in their order.
+// bodies (transport_velocity.cpp's Body and StressBody, edac.cpp's, particle_shifting.cpp's, eulerian.cpp's,
+// wall_pressure.cpp's row), in their order.
 // No include guard: included once per namespace.
 
 #include "physics/pair_geometry_lanes.inc" // symmetricHOf, PairGeometryLanes
@@ -177,5 +178,110 @@ void shiftingBlockT(const ShiftingLaneArgs<Dim, Real>& a, std::int64_t first, Pa
         for (int d = 0; d < Dim; ++d)
             *out++ = gradC[d][l];
         *out = divR[l];
+    }
+}
+
+template <class K, int Dim, class Real>
+void eulerianBlockT(const EulerianLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneScratch& s,
+                    Real (*sums)[kEulerianSums<Dim>]) {
+    using V = Vec<Real>;
+    constexpr int W = Isa<Real>::W;
+    const NeighbourList& list = *a.in.list;
+    const LaneBlock<Real> b(list, first, a.in.rows);
+    fit(s.j, b.longest * W);
+    const V length = b.layOut(list, s.j.data());
+    const V zero(Real(0));
+    V xi[Dim], vi[Dim], gv[Dim][Dim], fi[kEulerianScalars], gs[kEulerianScalars][Dim];
+    for (int d = 0; d < Dim; ++d) {
+        xi[d] = b.gather(a.in.x[d]);
+        vi[d] = b.gather(a.v[d]);
+        for (int c = 0; c < Dim; ++c)
+            gv[d][c] = zero;
+    }
+    for (int q = 0; q < kEulerianScalars; ++q) {
+        fi[q] = q < a.scalars ? b.gather(a.f[static_cast<std::size_t>(q)]) : zero;
+        for (int d = 0; d < Dim; ++d)
+            gs[q][d] = zero;
+    }
+    const V hi = b.gather(a.in.h);
+    for (std::size_t k = 0; k < b.longest; ++k) {
+        const std::uint32_t* jj = s.j.data() + k * W;
+        const Mask<Real> inRow = V(Real(k)) < length;
+        const PairGeometryLanes<K, Dim, Real> g(a.in, xi, hi, jj);
+        const V vol = gatherOf(a.m, jj) / gatherOf(a.rho, jj);
+        for (int c = 0; c < Dim; ++c) {
+            const V dv = vol * (gatherOf(a.v[c], jj) - vi[c]);
+            for (int d = 0; d < Dim; ++d)
+                gv[c][d] = ifElse(inRow, gv[c][d] + dv * g.gradW[d], gv[c][d]);
+        }
+        for (int q = 0; q < a.scalars; ++q) {
+            const V df = vol * (gatherOf(a.f[static_cast<std::size_t>(q)], jj) - fi[q]);
+            for (int d = 0; d < Dim; ++d)
+                gs[q][d] = ifElse(inRow, gs[q][d] + df * g.gradW[d], gs[q][d]);
+        }
+    }
+    for (int l = 0; l < b.lanes; ++l) {
+        Real* out = sums[l];
+        for (int c = 0; c < Dim; ++c)
+            for (int d = 0; d < Dim; ++d)
+                *out++ = gv[c][d][l];
+        for (int q = 0; q < kEulerianScalars; ++q)
+            for (int d = 0; d < Dim; ++d)
+                *out++ = gs[q][d][l];
+    }
+}
+
+template <class K, int Dim, class Real>
+void wallPressureBlockT(const WallPressureLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneScratch& s,
+                        Real (*sums)[kWallPressureSums<Dim>]) {
+    using V = Vec<Real>;
+    constexpr int W = Isa<Real>::W;
+    const NeighbourList& list = *a.in.list;
+    const LaneBlock<Real> b(list, first, a.in.rows);
+    fit(s.j, b.longest * W);
+    // Each row laid out with its fluid neighbours only, in the row's order (the scalar loop skips the others): a wall
+    // particle deep in the wall has none, and its lane costs nothing.
+    std::uint32_t* J = s.j.data();
+    V length;
+    std::size_t longest = 0;
+    for (int l = 0; l < W; ++l) {
+        std::size_t n = 0;
+        for (const std::uint32_t j : list.neighbours(b.i[l]))
+            if (j < a.fluid) J[n++ * W + static_cast<std::size_t>(l)] = j;
+        length.v[l] = Real(n);
+        longest = std::max(longest, n);
+    }
+    for (int l = 0; l < W; ++l) // the padding: the particle itself, kept out of the sums
+        for (auto k = static_cast<std::size_t>(length.v[l]); k < longest; ++k)
+            J[k * W + static_cast<std::size_t>(l)] = b.i32[l];
+    const V zero(Real(0));
+    V xi[Dim], sumV[Dim], sumRhoX[Dim], sumW = zero, sumP = zero, minP = zero;
+    for (int d = 0; d < Dim; ++d) {
+        xi[d] = b.gather(a.in.x[d]);
+        sumV[d] = sumRhoX[d] = zero;
+    }
+    const V hi = b.gather(a.in.h);
+    for (std::size_t k = 0; k < longest; ++k) {
+        const std::uint32_t* jj = J + k * W;
+        const Mask<Real> use = V(Real(k)) < length;
+        const PairGeometryLanes<K, Dim, Real> g(a.in, xi, hi, jj);
+        const V pj = gatherOf(a.p, jj), rhoj = gatherOf(a.rho, jj);
+        sumW = ifElse(use, sumW + g.w, sumW);
+        sumP = ifElse(use, sumP + pj * g.w, sumP);
+        minP = ifElse(use & (pj < minP), pj, minP); // std::min(minP, p_j)
+        for (int d = 0; d < Dim; ++d) {
+            sumV[d] = ifElse(use, sumV[d] + gatherOf(a.v[d], jj) * g.w, sumV[d]);
+            sumRhoX[d] = ifElse(use, sumRhoX[d] + rhoj * g.dx[d] * g.w, sumRhoX[d]);
+        }
+    }
+    for (int l = 0; l < b.lanes; ++l) {
+        Real* out = sums[l];
+        *out++ = sumW[l];
+        *out++ = sumP[l];
+        *out++ = minP[l];
+        for (int d = 0; d < Dim; ++d)
+            *out++ = sumV[d][l];
+        for (int d = 0; d < Dim; ++d)
+            *out++ = sumRhoX[d][l];
     }
 }

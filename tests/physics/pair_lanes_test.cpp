@@ -168,3 +168,24 @@ TEST(PairLanes, ParticleShiftingGivesTheScalarLoopsBits) {
         expectTheScalarLoopsBits<2>([&] { return buildSetup<2>(scene); }, 20);
     }
 }
+
+// wall_pressure's and eulerian's row sums on lanes (physics/water/water_lanes.hpp) against their scalar loops: the
+// dam break's dummy walls (free slip; the rows of the walls only, from the first wall particle on), the Eulerian
+// cavity (no-slip walls with the viscous velocity, and the convective pass) and the periodic Eulerian Taylor-Green
+// vortex.
+TEST(PairLanes, WallPressureAndEulerianGiveTheScalarLoopsBits) {
+    {
+        const Scene scene = loadScene(sceneFile("dam_break_2d"), {}); // as shipped: 2,120 particles
+        expectTheScalarLoopsBits<2>([&] { return buildSetup<2>(scene); }, 30);
+    }
+    {
+        const std::vector<std::string> sets = {"particles.0.spacing=0.05", "particles.1.spacing=0.05"};
+        const Scene scene = loadScene(sceneFile("cavity_re100_eulerian"), sets);
+        expectTheScalarLoopsBits<2>([&] { return buildSetup<2>(scene); }, 20);
+    }
+    {
+        const std::vector<std::string> sets = {"particles.0.spacing=0.05"};
+        const Scene scene = loadScene(sceneFile("taylor_green"), sets);
+        expectTheScalarLoopsBits<2>([&] { return buildSetup<2>(scene); }, 20);
+    }
+}
