@@ -11,6 +11,10 @@
 /// - form "cspm" (Chen, Beraun & Carney 1999, the corrective smoothed particle method's first derivative):
 ///   L_i = diag(1 / B_i^{aa}); each derivative normalised by its own denominator, exact for a linear field along an
 ///   axis, cheaper and never singular where a particle has neighbours on both sides of an axis.
+/// - Johnson & Beissel's (1996) normalised smoothing function is form "cspm": the same per-axis scalar 1 / B_i^aa
+///   (moment_correction.hpp, form "johnson_beissel", shows the bits agree), so it has no form of its own here.
+///   Krongauz & Belytschko's (1997) pseudo-derivative of the Shepard functions carries a term -phi_j grad S_i / S_i
+///   that is not a matrix times grad W_ij, so it does not fit the pair form below; on the raw kernel it is "kernel".
 /// The pass writes L_i to the tensor field `gradient_correction` (row-major); passes with `corrected_gradient` read
 /// it. A particle whose B_i is singular (too few or collinear neighbours) is an InvalidState naming it.
 #include <array>

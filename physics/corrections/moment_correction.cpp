@@ -143,13 +143,16 @@ struct MomentBody {
     }
 };
 
-/// The forms the moment method corrects: plain SPH, CSPM and the kernel-gradient correction.
+/// The forms the moment method corrects: plain SPH, CSPM (= Johnson-Beissel's derivatives), the kernel-gradient
+/// correction and Krongauz-Belytschko's pseudo-derivatives (moment_correction.hpp).
 template <class K, int Dim, class Real>
 struct ReferenceBody {
     struct Acc {
-        double s, sv;        // sum_j V_j f_j W_ij, sum_j V_j W_ij
+        double s, sv;        // sum_j V_j f_j W_ij, S_i = sum_j V_j W_ij
         double g[Dim];       // sum_j V_j (f_j - f_i) grad_i W_ij
         double B[Dim * Dim]; // sum_j V_j (x_j - x_i)^b d_a W_ij, row a
+        double gS[Dim];      // grad S_i = sum_j V_j grad_i W_ij
+        double d[Dim];       // sum_j V_j W_ij (x_j - x_i) = S_i x (the Shepard centroid offset)
     };
     const Real* m;
     const Real* rho;
@@ -166,6 +169,8 @@ struct ReferenceBody {
         a.sv += v * double(g.w);
         for (int x = 0; x < Dim; ++x) {
             a.g[x] += v * df * double(g.gradW[x]);
+            a.gS[x] += v * double(g.gradW[x]);
+            a.d[x] -= v * double(g.w) * double(g.dx[x]);
             for (int y = 0; y < Dim; ++y)
                 a.B[x * Dim + y] -= v * double(g.gradW[x]) * double(g.dx[y]); // (x_j - x_i) = -dx
         }
@@ -178,21 +183,26 @@ struct ReferenceBody {
         for (int x = 0; x < Dim; ++x)
             g(x) = a.g[x];
         rcond[i] = 1;
-        if (form == MomentForm::Sph) {
-            value[i] = Real(a.s);
-        } else if (form == MomentForm::Cspm) {
-            value[i] = Real(a.s / a.sv);
+        const double shepard = a.s / a.sv;
+        value[i] = Real(form == MomentForm::Sph || form == MomentForm::JohnsonBeissel ? a.s : shepard);
+        if (form == MomentForm::Cspm || form == MomentForm::JohnsonBeissel) {
             for (int x = 0; x < Dim; ++x) {
                 const double bxx = a.B[x * Dim + x]; // 1 in the bulk, positive wherever a neighbour is off the axis
                 rcond[i] = std::min(rcond[i], bxx);
                 g(x) = bxx > 0 ? g(x) / bxx : 0;
             }
-        } else {
-            value[i] = Real(a.s / a.sv);
+        } else if (form != MomentForm::Sph) {
             Eigen::Matrix<double, Dim, Dim> B;
             for (int x = 0; x < Dim; ++x)
                 for (int y = 0; y < Dim; ++y)
                     B(x, y) = a.B[x * Dim + y];
+            if (form == MomentForm::KrongauzBelytschko) { // B - grad S d^T / S, and g - grad S (f~ - f_i)
+                for (int x = 0; x < Dim; ++x) {
+                    g(x) -= a.gS[x] * (shepard - double(f[i]));
+                    for (int y = 0; y < Dim; ++y)
+                        B(x, y) -= a.gS[x] * a.d[y] / a.sv;
+                }
+            }
             const Eigen::PartialPivLU<Eigen::Matrix<double, Dim, Dim>> lu(B);
             rcond[i] = lu.rcond();
             if (rcond[i] > kMinRcond) g = lu.solve(g).eval();
@@ -269,7 +279,9 @@ void MomentCorrection::run(const PassContext<Dim, Real>& ctx) const {
                          "spread in every direction around it; raise the smoothing length" +
                          (order == 2 ? " or use order = 1" : "")
                    : std::string("they do not span ") + std::to_string(Dim) + "-D space (" +
-                         (form == MomentForm::Cspm ? "a diagonal moment is " : "reciprocal condition number ") +
+                         (form == MomentForm::Cspm || form == MomentForm::JohnsonBeissel
+                              ? "a diagonal moment is "
+                              : "reciprocal condition number ") +
                          formatNumber(rcond[i], 2) + "); raise the smoothing length";
         throw InvalidState("moment_correction: particle id " + std::to_string(p.ids()[i]) + " with " +
                            std::to_string(row) + " neighbours: " + what);

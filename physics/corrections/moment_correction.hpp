@@ -28,6 +28,24 @@
 /// and the weights moving with x:
 ///   grad f_i = a_i[1..d] / h_i + sum_j V_j (c_i . P(u_j)) (f_j - P(u_j) . a_i) grad_i W_ij,   c_i = M_i^-1 e_0,
 /// (from d(M^-1) = -M^-1 (dM) M^-1); exact for the same polynomials, a gradient of the interpolant itself.
+/// Two more corrections the lecture names ("Inconsistencies (1)", with NSPH and MLSPH), as we read their papers:
+/// - "johnson_beissel" (Johnson & Beissel 1996, IJNME 39, the normalised smoothing function for the strain rates):
+///   each derivative of the kernel normalised by its own scalar so that sum_j V_j (x_j - x_i)^a d_a W~_ij = 1 for
+///   each axis a (no sum), the difference form grad^a f_i = sum_j V_j (f_j - f_i) d_a W_ij / B_i^aa: exact for
+///   f = x_a along each axis, not the cross derivatives B_i^ba / B_i^bb (b != a) of a jittered or truncated support.
+///   This is CSPM's first derivative (Chen et al. derived the same denominator from a Taylor series in 1999): it
+///   shares cspm's code and bits. JB normalise only the derivatives, so the value is plain SPH's sum_j V_j f_j W_ij.
+/// - "krongauz_belytschko" (Krongauz & Belytschko 1997, CMAME 146, consistent pseudo-derivatives): derivatives that
+///   are not those of the approximation but meet its consistency conditions sum_j G_j = 0, sum_j G_j x_j^T = I.
+///   The approximation corrected is the zeroth-order consistent one, the Shepard functions
+///   phi_j = V_j W_ij / S_i (S_i = sum_j V_j W_ij), and G_j = A_i^-1 grad phi_j with A_i = sum_j grad phi_j (x_j -
+///   x_i)^T. Since grad phi_j = (V_j grad W_ij - phi_j grad S_i) / S_i, with grad S_i = sum_j V_j grad_i W_ij and
+///   the Shepard centroid offset d_i = sum_j phi_j (x_j - x_i):
+///     grad f_i = (B_i - grad S_i d_i^T)^-1 (sum_j V_j (f_j - f_i) grad_i W_ij - grad S_i (f~_i - f_i)),
+///   a rank-one update of Bonet & Lok's B_i (the same as their mixed kernel-and-gradient correction), exact for
+///   every linear field; the value is the Shepard f~_i. Built on the raw kernel in the difference form instead
+///   (which meets sum_j G_j = 0 by itself), A_i would be B_i and the pseudo-derivative form "kernel" exactly; the
+///   two agree wherever grad S_i = 0 (the interior of a regular lattice), and differ at edges and in disorder.
 ///
 /// The pass writes `field_estimate` (scalar) and `field_gradient` (vector) and changes nothing else: the field it
 /// reads may be one the integrator advances (density, velocity), which a rate evaluation must not overwrite;
@@ -41,7 +59,7 @@
 
 namespace sph {
 
-enum class MomentForm { Moment, Sph, Cspm, Kernel, Mls };
+enum class MomentForm { Moment, Sph, Cspm, Kernel, Mls, JohnsonBeissel, KrongauzBelytschko };
 
 /// @brief The scalar a moment_correction pass reads: a scalar field, or one component of the velocity.
 enum class MomentField { Density, Pressure, InternalEnergy, VelocityX, VelocityY, VelocityZ };
@@ -72,7 +90,8 @@ struct MomentCorrection {
 };
 
 /// The scene's names of the forms and fields, in the enums' order.
-inline constexpr std::string_view kMomentFormNames[] = {"moment", "sph", "cspm", "kernel", "mls"};
+inline constexpr std::string_view kMomentFormNames[] = {
+    "moment", "sph", "cspm", "kernel", "mls", "johnson_beissel", "krongauz_belytschko"};
 inline constexpr std::string_view kMomentFieldNames[] = {"density",    "pressure",   "internal_energy",
                                                          "velocity_x", "velocity_y", "velocity_z"};
 

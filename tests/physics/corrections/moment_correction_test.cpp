@@ -2,7 +2,9 @@
 // edges and corners it reproduces every polynomial of degree k and its gradient to round-off, where plain SPH, CSPM
 // and the kernel-gradient correction do not; for a smooth field its errors fall at the orders the fit leaves,
 // O(h^(k+1)) for the value and O(h^k) for the gradient; a particle whose neighbours cannot carry the fit is a clear
-// error; and the results do not depend on the thread count.
+// error; and the results do not depend on the thread count. Johnson & Beissel's (1996) normalised derivatives meet
+// their normalisation along each axis and not the cross derivatives (they are CSPM's, bit for bit), Krongauz &
+// Belytschko's (1997) pseudo-derivatives every linear gradient, and equal Bonet & Lok's B^-1 where grad S_i = 0.
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -219,6 +221,118 @@ void expectQuadraticExact() {
     EXPECT_GT(kernel.gradient, 1e-3) << Dim << "-D";
 }
 
+// The pass's output on a cloud carrying the field as its pressure.
+template <int Dim>
+Particles<Dim> estimatesOf(Particles<Dim> p, const Field<Dim>& field, MomentCorrection pass) {
+    for (std::size_t i = 0; i < p.size(); ++i)
+        p.data("pressure")[i] = field.f(positionOf(p, i));
+    pass.source = MomentField::Pressure;
+    SimulationSetup<Dim> s;
+    s.particles = std::move(p);
+    s.passes = {pass};
+    const Simulation<Dim> sim(std::move(s));
+    return sim.particles();
+}
+
+// f = x_a: its gradient is the unit vector e_a.
+template <int Dim>
+Field<Dim> axisField(int a) {
+    return {[a](const Point<Dim>& x) { return x[static_cast<std::size_t>(a)]; },
+            [a](const Point<Dim>&) {
+                Point<Dim> g{};
+                g[static_cast<std::size_t>(a)] = 1;
+                return g;
+            }};
+}
+
+template <int Dim>
+void expectJohnsonBeisselNormalisation() {
+    double own = 0, cross = 0; // the largest |d_a x_a - 1| and |d_b x_a| (b != a) over particles and axes
+    for (int a = 0; a < Dim; ++a) {
+        const auto jb = estimatesOf(testCloud<Dim>(), axisField<Dim>(a), reference(MomentForm::JohnsonBeissel));
+        const auto cspm = estimatesOf(testCloud<Dim>(), axisField<Dim>(a), reference(MomentForm::Cspm));
+        const auto sph = estimatesOf(testCloud<Dim>(), axisField<Dim>(a), reference(MomentForm::Sph));
+        for (std::size_t i = 0; i < jb.size(); ++i) {
+            // sum_j V_j (x_j - x_i)^a d_a W~_ij = 1: the derivative of x_a along a is exact by construction
+            own = std::max(own, std::abs(jb.data("field_gradient", a)[i] - 1));
+            for (int b = 0; b < Dim; ++b) {
+                if (b != a) cross = std::max(cross, std::abs(jb.data("field_gradient", b)[i]));
+                ASSERT_EQ(jb.data("field_gradient", b)[i], cspm.data("field_gradient", b)[i]) << Dim << "-D " << i;
+            }
+            ASSERT_EQ(jb.data("field_estimate")[i], sph.data("field_estimate")[i]) << Dim << "-D " << i;
+        }
+    }
+    EXPECT_LT(own, kRoundOff) << Dim << "-D";
+    // Measured (2-D, 3-D): 0.50, 0.51 (the normalisation itself: 4e-16): B_i^ba / B_i^bb, the cross moment of the
+    // jitter and of a truncated support (at a corner the neighbours lie in one quadrant), which the scalar
+    // normalisation leaves.
+    if constexpr (Dim > 1) {
+        EXPECT_GT(cross, 0.1) << Dim << "-D";
+    }
+    const auto linear = errorsOf(testCloud<Dim>(), linearField<Dim>(), reference(MomentForm::JohnsonBeissel), 1, 1.3);
+    if constexpr (Dim == 1) {
+        EXPECT_LT(linear.gradient, kRoundOff); // one axis, no cross derivative: every linear field
+    } else {
+        EXPECT_GT(linear.gradient, 1e-2) << Dim << "-D"; // a general linear field is not: measured 0.50, 0.67
+    }
+}
+
+TEST(MomentCorrection, JohnsonBeisselNormalisesEachAxisExactlyButNotTheCrossDerivatives) {
+    expectJohnsonBeisselNormalisation<1>();
+    expectJohnsonBeisselNormalisation<2>();
+    expectJohnsonBeisselNormalisation<3>();
+}
+
+template <int Dim>
+void expectKrongauzBelytschkoConsistent() {
+    const auto kb = reference(MomentForm::KrongauzBelytschko);
+    const auto linear = errorsOf(testCloud<Dim>(), linearField<Dim>(), kb, 1, 1.3);
+    const auto quadratic = errorsOf(testCloud<Dim>(), quadraticField<Dim>(), kb, 1, 3);
+    const auto shepard = errorsOf(testCloud<Dim>(), linearField<Dim>(), reference(MomentForm::Kernel), 1, 1.3);
+    EXPECT_LT(linear.gradient, kRoundOff) << Dim << "-D";  // sum_j G_j = 0 and sum_j G_j x_j^T = I
+    EXPECT_EQ(linear.value, shepard.value) << Dim << "-D"; // the value is the Shepard average, only zeroth order
+    EXPECT_GT(linear.value, 3e-3) << Dim << "-D";
+    // Measured (1-D, 2-D, 3-D): linear gradient 4.6e-15, 8.8e-15, 1.1e-14; value 1.6e-2, 6.2e-2, 0.16; a quadratic
+    // field's gradient 1.3e-2, 5.3e-2, 0.14 (the kernel-gradient correction's: 1.2e-2, 5.1e-2, 0.13).
+    EXPECT_GT(quadratic.gradient, 1e-3) << Dim << "-D"; // first-order consistent only
+}
+
+// Where grad S_i = 0 (a particle of a regular lattice whose support is whole), A_i = B_i and the pseudo-derivative
+// is Bonet & Lok's B_i^-1 to round-off; at the edges grad S_i != 0 and the two differ on a curved field.
+template <int Dim>
+void expectKrongauzBelytschkoIsBonetLokWhereGradSVanishes() {
+    const int n = Dim == 1 ? 40 : Dim == 2 ? 16 : 9;
+    const double dx = 1.0 / n, support = 2 * 1.6 * dx;
+    const auto lattice = cloud<Dim>(n, dx, 1.6, 0.0);
+    const auto kb = estimatesOf(lattice, quadraticField<Dim>(), reference(MomentForm::KrongauzBelytschko));
+    const auto bl = estimatesOf(lattice, quadraticField<Dim>(), reference(MomentForm::Kernel));
+    double inside = 0, edge = 0;
+    int interior = 0;
+    for (std::size_t i = 0; i < kb.size(); ++i) {
+        const auto x = positionOf(kb, i);
+        bool whole = true;
+        for (double c : x)
+            whole = whole && c > support && c < 1 - support;
+        if (whole) ++interior;
+        double& worst = whole ? inside : edge;
+        for (int d = 0; d < Dim; ++d)
+            worst = std::max(worst, std::abs(kb.data("field_gradient", d)[i] - bl.data("field_gradient", d)[i]));
+    }
+    ASSERT_GT(interior, 0) << Dim << "-D";
+    EXPECT_LT(inside, kRoundOff) << Dim << "-D";
+    // Measured (1-D, 2-D, 3-D): 0 inside (34, 100, 27 particles); 2.9e-3, 5.0e-2, 0.12 at the edges.
+    EXPECT_GT(edge, 1e-3) << Dim << "-D";
+}
+
+TEST(MomentCorrection, KrongauzBelytschkoReproducesEveryLinearGradientAndIsBonetLokWhereGradSIsZero) {
+    expectKrongauzBelytschkoConsistent<1>();
+    expectKrongauzBelytschkoConsistent<2>();
+    expectKrongauzBelytschkoConsistent<3>();
+    expectKrongauzBelytschkoIsBonetLokWhereGradSVanishes<1>();
+    expectKrongauzBelytschkoIsBonetLokWhereGradSVanishes<2>();
+    expectKrongauzBelytschkoIsBonetLokWhereGradSVanishes<3>();
+}
+
 TEST(MomentCorrection, OrderTwoReproducesEveryQuadraticFieldAndItsGradientWhereOrderOneDoesNot) {
     expectQuadraticExact<1>();
     expectQuadraticExact<2>();
@@ -287,6 +401,20 @@ TEST(MomentCorrection, ASingularNeighbourhoodIsAClearError) {
             EXPECT_NE(what.find("raise the smoothing length"), std::string::npos) << what;
         }
     }
+    for (MomentForm form : {MomentForm::JohnsonBeissel, MomentForm::KrongauzBelytschko}) {
+        SimulationSetup<2> s;
+        s.particles = p;
+        s.passes = {reference(form)};
+        try {
+            Simulation<2> sim(std::move(s));
+            FAIL() << "expected InvalidState for " << reference(form).describe();
+        } catch (const InvalidState& e) {
+            const std::string what = e.what();
+            EXPECT_NE(what.find("moment_correction: particle id"), std::string::npos) << what;
+            EXPECT_NE(what.find("do not span 2-D space"), std::string::npos) << what;
+            EXPECT_NE(what.find("raise the smoothing length"), std::string::npos) << what;
+        }
+    }
 }
 
 TEST(MomentCorrection, OneAndTwoThreadsGiveTheSameBits) {
@@ -303,7 +431,8 @@ TEST(MomentCorrection, OneAndTwoThreadsGiveTheSameBits) {
         const Simulation<2> sim(std::move(s));
         return sim.particles();
     };
-    for (const MomentCorrection& m : {moment(2), mls(2)}) {
+    for (const MomentCorrection& m :
+         {moment(2), mls(2), reference(MomentForm::JohnsonBeissel), reference(MomentForm::KrongauzBelytschko)}) {
         const auto a = runWith(1, m), b = runWith(2, m);
         for (const auto& [name, c] :
              {std::pair{"field_estimate", 0}, std::pair{"field_gradient", 0}, std::pair{"field_gradient", 1}}) {
