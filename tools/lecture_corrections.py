@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""The lecture's consistency corrections side by side: plain SPH, CSPM, the kernel-gradient correction and the
-moment method (RKPM) and MLSPH of order 1 and 2 on one smooth field with free edges, error against cost.
+"""The lecture's consistency corrections side by side: plain SPH, CSPM, the kernel-gradient correction, Johnson &
+Beissel's normalised derivatives, Krongauz & Belytschko's pseudo-derivatives and the moment method (RKPM) and MLSPH
+of order 1 and 2 on one smooth field with free edges, error against cost.
 
 Usage: /usr/bin/python3 tools/lecture_corrections.py [--sph build/sph] [--out out/lecture_corrections]
                                                       [--figures DIR] [--repeats N] [--check]
@@ -40,6 +41,8 @@ FORMS = [  # (label, --set overrides)
     ("plain SPH", ["passes.0.form=sph"]),
     ("CSPM", ["passes.0.form=cspm"]),
     ("kernel-gradient correction", ["passes.0.form=kernel"]),
+    ("Johnson-Beissel", ["passes.0.form=johnson_beissel"]),
+    ("Krongauz-Belytschko", ["passes.0.form=krongauz_belytschko"]),
     ("moment k = 1", []),
     ("moment k = 2", ["passes.0.order=2"]),
     ("MLSPH k = 1", ["passes.0.form=mls"]),
@@ -53,7 +56,7 @@ SHORT = 1e-8  # end time: 10 steps of 1e-9
 def long_end(n):
     """The timing run's end time: 200 steps at 80 per side, as many particle-steps at fewer (3,200 at 20)."""
     return (10 + 190 * (80 / n) ** 2) * 1e-9
-MARKERS = ("o", "s", "^", "D", "v", "P", "X")
+MARKERS = ("o", "s", "^", "<", ">", "D", "v", "P", "X")
 
 
 def run(sph, sets, out, end_time):
