@@ -152,7 +152,7 @@ struct ReferenceBody {
         double g[Dim];       // sum_j V_j (f_j - f_i) grad_i W_ij
         double B[Dim * Dim]; // sum_j V_j (x_j - x_i)^b d_a W_ij, row a
         double gS[Dim];      // grad S_i = sum_j V_j grad_i W_ij
-        double d[Dim];       // sum_j V_j W_ij (x_j - x_i) = S_i x (the Shepard centroid offset)
+        double d[Dim];       // sum_j V_j W_ij (x_j - x_i) = S_i d_i, d_i the Shepard centroid offset
     };
     const Real* m;
     const Real* rho;
@@ -196,7 +196,7 @@ struct ReferenceBody {
             for (int x = 0; x < Dim; ++x)
                 for (int y = 0; y < Dim; ++y)
                     B(x, y) = a.B[x * Dim + y];
-            if (form == MomentForm::KrongauzBelytschko) { // B - grad S d^T / S, and g - grad S (f~ - f_i)
+            if (form == MomentForm::KrongauzBelytschko) { // B - grad S d^T, g - grad S (f~ - f_i)
                 for (int x = 0; x < Dim; ++x) {
                     g(x) -= a.gS[x] * (shepard - double(f[i]));
                     for (int y = 0; y < Dim; ++y)
