@@ -1,7 +1,6 @@
 #include "physics/water/edac.hpp"
 
 #include <cmath>
-#include <cstring>
 #include <string>
 
 #include "core/error.hpp"
@@ -72,12 +71,7 @@ void Edac::run(const PassContext<Dim, Real>& ctx) const {
         args.rho = body.rho;
         args.p = body.pressure;
         args.v = body.v;
-        static_assert(sizeof(Acc) == kEdacSums * sizeof(Real));
-        runLaneSums<kEdacSums>(args, edacBlock<Dim, Real>(ctx.kernel), [&](std::size_t i, const Real* sums) {
-            Acc a;
-            std::memcpy(&a, sums, sizeof a);
-            body.end(i, a);
-        });
+        runLaneSumsInto<Acc, kEdacSums>(args, edacBlock<Dim, Real>(ctx.kernel), body);
     } else {
         runPairPass(ctx, body, Rows::Moving);
     }

@@ -1,7 +1,6 @@
 #include "physics/water/eulerian.hpp"
 
 #include <algorithm>
-#include <cstring>
 
 #include "core/simd_isa.hpp"
 #include "physics/corrections/gradient_correction.hpp"
@@ -123,13 +122,8 @@ void EulerianAdvection::run(const PassContext<Dim, Real>& ctx) const {
         args.v = body.v;
         args.f = body.f;
         args.scalars = body.scalars;
-        using Acc = typename AdvectionBody<Dim, Real>::Acc;
-        static_assert(sizeof(Acc) == kEulerianSums<Dim> * sizeof(Real));
-        runLaneSums<kEulerianSums<Dim>>(args, eulerianBlock<Dim, Real>(ctx.kernel), [&](std::size_t i, const Real* s) {
-            Acc a;
-            std::memcpy(&a, s, sizeof a);
-            body.end(i, a);
-        });
+        runLaneSumsInto<typename AdvectionBody<Dim, Real>::Acc, kEulerianSums<Dim>>(
+            args, eulerianBlock<Dim, Real>(ctx.kernel), body);
         return;
     }
     runPairPass(ctx, body, Rows::Moving);

@@ -1,7 +1,6 @@
 #include "physics/water/particle_shifting.hpp"
 
 #include <cmath>
-#include <cstring>
 #include <string>
 
 #include "core/error.hpp"
@@ -116,13 +115,7 @@ void ParticleShifting::run(const PassContext<Dim, Real>& ctx) const {
             args.rho = body.rho;
             args.v = body.v;
             args.dp = body.dp;
-            static_assert(sizeof(Acc) == kShiftingSums<Dim> * sizeof(Real));
-            runLaneSums<kShiftingSums<Dim>>(args, shiftingBlock<Dim, Real>(ctx.kernel),
-                                            [&](std::size_t i, const Real* sums) {
-                                                Acc a;
-                                                std::memcpy(&a, sums, sizeof a);
-                                                body.end(i, a);
-                                            });
+            runLaneSumsInto<Acc, kShiftingSums<Dim>>(args, shiftingBlock<Dim, Real>(ctx.kernel), body);
             return;
         }
         auto in = ctx.pairInput();

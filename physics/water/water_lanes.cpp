@@ -14,60 +14,23 @@ namespace sph {
 #include "physics/lane_builds.inc"
 #undef SPH_LANES_SOURCE
 
-template <int Dim, class Real>
-BackgroundPressureBlock<Dim, Real> backgroundPressureBlock(KernelType k) {
-    const bool wide = avx512PairKernels();
-    return visitKernel<Dim>(k, [wide](auto kernel) -> BackgroundPressureBlock<Dim, Real> {
-        using K = decltype(kernel);
-        return wide ? &avx512::backgroundPressureBlockT<K, Dim, Real>
-                    : &portable::backgroundPressureBlockT<K, Dim, Real>;
-    });
-}
-
-template <int Dim, class Real>
-ExtraStressBlock<Dim, Real> extraStressBlock(KernelType k) {
-    const bool wide = avx512PairKernels();
-    return visitKernel<Dim>(k, [wide](auto kernel) -> ExtraStressBlock<Dim, Real> {
-        using K = decltype(kernel);
-        return wide ? &avx512::extraStressBlockT<K, Dim, Real> : &portable::extraStressBlockT<K, Dim, Real>;
-    });
-}
-
-template <int Dim, class Real>
-EdacBlock<Dim, Real> edacBlock(KernelType k) {
-    const bool wide = avx512PairKernels();
-    return visitKernel<Dim>(k, [wide](auto kernel) -> EdacBlock<Dim, Real> {
-        using K = decltype(kernel);
-        return wide ? &avx512::edacBlockT<K, Dim, Real> : &portable::edacBlockT<K, Dim, Real>;
-    });
-}
-
-template <int Dim, class Real>
-ShiftingBlock<Dim, Real> shiftingBlock(KernelType k) {
-    const bool wide = avx512PairKernels();
-    return visitKernel<Dim>(k, [wide](auto kernel) -> ShiftingBlock<Dim, Real> {
-        using K = decltype(kernel);
-        return wide ? &avx512::shiftingBlockT<K, Dim, Real> : &portable::shiftingBlockT<K, Dim, Real>;
-    });
-}
-
-template <int Dim, class Real>
-EulerianBlock<Dim, Real> eulerianBlock(KernelType k) {
-    const bool wide = avx512PairKernels();
-    return visitKernel<Dim>(k, [wide](auto kernel) -> EulerianBlock<Dim, Real> {
-        using K = decltype(kernel);
-        return wide ? &avx512::eulerianBlockT<K, Dim, Real> : &portable::eulerianBlockT<K, Dim, Real>;
-    });
-}
-
-template <int Dim, class Real>
-WallPressureBlock<Dim, Real> wallPressureBlock(KernelType k) {
-    const bool wide = avx512PairKernels();
-    return visitKernel<Dim>(k, [wide](auto kernel) -> WallPressureBlock<Dim, Real> {
-        using K = decltype(kernel);
-        return wide ? &avx512::wallPressureBlockT<K, Dim, Real> : &portable::wallPressureBlockT<K, Dim, Real>;
-    });
-}
+// Each walk's block for a kernel, on the build the CPU runs (core/simd_isa.hpp).
+#define SPH_LANE_PICK(NAME, TYPE)                                                                                      \
+    template <int Dim, class Real>                                                                                     \
+    TYPE<Dim, Real> NAME(KernelType k) {                                                                               \
+        const bool wide = avx512PairKernels();                                                                         \
+        return visitKernel<Dim>(k, [wide](auto kernel) -> TYPE<Dim, Real> {                                            \
+            using K = decltype(kernel);                                                                                \
+            return wide ? &avx512::NAME##T<K, Dim, Real> : &portable::NAME##T<K, Dim, Real>;                           \
+        });                                                                                                            \
+    }
+SPH_LANE_PICK(backgroundPressureBlock, BackgroundPressureBlock)
+SPH_LANE_PICK(extraStressBlock, ExtraStressBlock)
+SPH_LANE_PICK(edacBlock, EdacBlock)
+SPH_LANE_PICK(shiftingBlock, ShiftingBlock)
+SPH_LANE_PICK(eulerianBlock, EulerianBlock)
+SPH_LANE_PICK(wallPressureBlock, WallPressureBlock)
+#undef SPH_LANE_PICK
 
 #define SPH_WATER_LANES(D)                                                                                             \
     template BackgroundPressureBlock<D, double> backgroundPressureBlock<D, double>(KernelType);                        \

@@ -8,6 +8,7 @@
 /// scalar accumulators, and finish each particle with their scalar code.
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 #include "physics/common/pair_lanes.hpp"
@@ -119,6 +120,19 @@ void runLaneSums(const Args& args, Block block, Finish&& finish) {
                 finish(static_cast<std::size_t>(first + l), sums[l]);
         },
         true, 256 / kPairLanes);
+}
+
+/// runLaneSums for a pass whose scalar body keeps its row's sums in an Acc of Reals in the block's order: each row's
+/// sums copied into an Acc and handed to body.end(i, acc), the scalar loop's own finish.
+template <class Acc, int Sums, class Args, class Block, class Body>
+void runLaneSumsInto(const Args& args, Block block, const Body& body) {
+    using Real = std::remove_cvref_t<decltype(*args.in.h)>;
+    static_assert(sizeof(Acc) == Sums * sizeof(Real), "the row sums fill the body's accumulator exactly");
+    runLaneSums<Sums>(args, block, [&](std::size_t i, const Real* sums) {
+        Acc a;
+        std::memcpy(&a, sums, sizeof a);
+        body.end(i, a);
+    });
 }
 
 template <int Dim, class Real>
