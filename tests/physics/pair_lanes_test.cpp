@@ -63,12 +63,7 @@ template <int Dim, class Make>
 void expectSameBitsOnBothBuilds(Make make, int steps) {
     forcePortablePairKernel(false);
     const bool wide = avx512PairKernels();
-    const auto a = run<Dim>(make, steps, false), b = run<Dim>(make, steps, true);
-    ASSERT_EQ(a.size(), b.size());
-    for (std::size_t f = 0; f < a.size(); ++f) {
-        ASSERT_EQ(a[f].size(), b[f].size());
-        EXPECT_EQ(std::memcmp(a[f].data(), b[f].data(), a[f].size() * sizeof(double)), 0) << "column " << f;
-    }
+    expectSameColumns<Dim>(run<Dim>(make, steps, false), run<Dim>(make, steps, true));
     if (!wide) std::printf("[ note ] no AVX-512 on this CPU: both runs took the portable build\n");
 }
 
