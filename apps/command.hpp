@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <cstdlib>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -13,6 +14,7 @@
 #include <type_traits>
 
 #include "apps/progress.hpp"
+#include "core/simd_isa.hpp"
 #include "engine/particle_relaxation.hpp"
 #include "engine/simulation.hpp"
 #include "scenes/scene.hpp"
@@ -43,6 +45,17 @@ inline std::string relaxationLine(const RelaxationReport& r) {
     return fmt("relaxed the particles in %d iteration(s): kernel-sum error (rms of sum_j V_j W_ij - 1) %.3g -> %.3g, "
                "largest shift %.3g h",
                r.steps, r.initialError, r.finalError, r.largestShift);
+}
+
+/// The build of the pair loops that runs, and why: "avx512 (the widest this CPU runs; SPH_PAIR_ISA ...)".
+inline std::string pairLoopsLine() {
+    const PairIsa isa = pairIsa();
+    const char* asked = std::getenv("SPH_PAIR_ISA");
+    if (!asked || !*asked || unknownPairIsaRequest())
+        return fmt("%s (the widest build this CPU runs; SPH_PAIR_ISA = scalar, portable, avx2 or avx512 chooses one)",
+                   pairIsaName(isa));
+    if (std::string_view(asked) == pairIsaName(isa)) return fmt("%s (SPH_PAIR_ISA)", pairIsaName(isa));
+    return fmt("%s (SPH_PAIR_ISA = %s, which this CPU cannot run)", pairIsaName(isa), asked);
 }
 
 /// "name (parameters)": each pass describes its own parameters.

@@ -12,6 +12,7 @@
 #include "apps/command.hpp"
 #include "apps/resource_limits.hpp"
 #include "apps/resources.hpp"
+#include "core/simd_isa.hpp"
 #include "core/text.hpp"
 #include "engine/halo_plan.hpp"
 #include "engine/pipeline_plan.hpp"
@@ -117,6 +118,7 @@ int describeScene(const Scene& scene, const fs::path& file, bool build) {
                     setup.serialBelowPairs);
     else
         std::printf("threads      %d\n", omp_get_max_threads());
+    std::printf("pair loops   %s\n", app::pairLoopsLine().c_str());
     if (!build) return 0;
 
     // --build: the simulation itself.

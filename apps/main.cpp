@@ -29,6 +29,7 @@
 #include "apps/run_command.hpp"
 #include "apps/scene_lookup.hpp"
 #include "core/error.hpp"
+#include "core/simd_isa.hpp"
 #include "scenes/scene.hpp"
 #include "scenes/scene_estimate.hpp"
 
@@ -104,6 +105,10 @@ int main(int argc, char** argv) {
 
     try {
         if (listCmd->parsed()) return app::listScenes();
+        if (const auto bad = unknownPairIsaRequest())
+            throw app::BadInput(std::string("SPH_PAIR_ISA = '") + *bad +
+                                "' names no build of the pair loops: scalar, portable, avx2 or avx512 (or unset it: "
+                                "the widest build this CPU runs)");
         if (threads > 0) omp_set_num_threads(threads);
         const bool isRun = runCmd->parsed();
         const std::string& arg = isRun ? sceneArg : infoScene_;

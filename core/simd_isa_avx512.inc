@@ -1,7 +1,7 @@
 // The 64-byte vector type of the AVX-512 build, included into its namespace by physics/water/continuity_momentum.cpp
 // and physics/gas/gas_lanes.cpp between `#pragma GCC push_options` / `target("avx512f,avx512vl,avx512dq,avx512bw")` and
-// pop_options. Isa<Real> gives N, its lane count W, sqrt, gather, and (packed = true) loadTransposed of 64-byte
-// (double) or 32-byte (float) records.
+// pop_options. Isa<Real> gives N, its comparison result M, its lane count W, select, broadcast, below, sqrt, gather,
+// and (packed = true) loadTransposed of 64-byte (double) or 32-byte (float) records.
 // No include guard: included once per namespace.
 template <class Real>
 struct Isa;
@@ -10,6 +10,17 @@ struct Isa<double> {
     static constexpr int W = 8;
     static constexpr bool packed = true;
     typedef double N __attribute__((vector_size(64)));
+    using M = decltype(N{} < N{});
+    [[gnu::always_inline]] static N select(M m, N a, N b) { return m ? a : b; }
+    [[gnu::always_inline]] static N broadcast(double s) { return N{} + s; }
+    /// The lanes where idx[l] < bound (the indices widened to the lanes' width: exact).
+    [[gnu::always_inline]] static M below(const std::uint32_t* idx, std::uint32_t bound) {
+        typedef std::uint32_t U __attribute__((vector_size(4 * W)));
+        typedef std::uint64_t Wide __attribute__((vector_size(64)));
+        U raw;
+        std::memcpy(&raw, idx, sizeof raw);
+        return __builtin_convertvector(raw, Wide) < (Wide{} + std::uint64_t(bound));
+    }
     // out[f][l] = base[8 idx[l] + f]: the 64-byte records of 8 particles loaded and transposed (unpack, 2-source
     // permute, 128-bit shuffle: 24 shuffles for 8 gathers). Always inlined: as a call, its 8 outputs went through the
     // stack and the row ran 25 % slower.
@@ -65,6 +76,17 @@ struct Isa<float> {
     static constexpr int W = 16;
     static constexpr bool packed = true;
     typedef float N __attribute__((vector_size(64)));
+    using M = decltype(N{} < N{});
+    [[gnu::always_inline]] static N select(M m, N a, N b) { return m ? a : b; }
+    [[gnu::always_inline]] static N broadcast(float s) { return N{} + s; }
+    /// The lanes where idx[l] < bound (the indices widened to the lanes' width: exact).
+    [[gnu::always_inline]] static M below(const std::uint32_t* idx, std::uint32_t bound) {
+        typedef std::uint32_t U __attribute__((vector_size(4 * W)));
+        typedef std::uint32_t Wide __attribute__((vector_size(64)));
+        U raw;
+        std::memcpy(&raw, idx, sizeof raw);
+        return __builtin_convertvector(raw, Wide) < (Wide{} + std::uint32_t(bound));
+    }
     // out[f][l] = base[8 idx[l] + f]: the 32-byte records of 16 particles, record l and l + 8 in the two halves of one
     // register, then the 8 x 8 transpose of both halves at once (unpack, in-lane shuffle, 2-source permute: 24
     // shuffles for 16 neighbours, 2 per neighbour against 3 in double).

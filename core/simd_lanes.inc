@@ -1,13 +1,26 @@
 // One register of lanes (8 doubles or 16 floats) with the arithmetic, comparisons and selects of the vectorised pair
 // kernels, written once and included into one namespace per instruction set (physics/water/continuity_momentum.cpp,
-// physics/gas/gas_lanes.cpp) after that namespace's Isa<Real>: the 64-byte GCC vector type N, its lane count W,
-// sqrt(N) and gather(base, idx). Every operation is the IEEE operation lane by lane, so with FMA contraction off a
-// lane computes the same bits as the scalar expression it mirrors. ifElse, minOf, maxOf and expOf are the lane forms of
-// kernels/lane_ops.hpp: the kernels' shape() then runs on lanes unchanged. The functions the kernels call (operators,
-// comparisons, ifElse, minOf, maxOf, expOf) are plain inline: the kernels are compiled outside the target pragma, and
-// GCC refuses to force an AVX-512 function into them; the rest are always inlined, so no 64-byte vector is returned
-// from a call (GCC's -Wpsabi note on the changed ABI).
-// No include guard: included once per namespace.
+// physics/gas/gas_lanes.cpp) after that namespace's Isa<Real>: the 64-byte lane type N (a GCC vector on AVX-512, native
+// parts elsewhere: core/simd_isa_split.inc) and its comparison result M, the lane count W, select(M, N, N),
+// broadcast, sqrt(N) and gather(base, idx). Every operation is the IEEE operation lane by lane, so with FMA contraction
+// off a lane computes the same bits as the scalar expression it mirrors. ifElse, minOf, maxOf and expOf are the lane
+// forms of kernels/lane_ops.hpp: the kernels' shape() then runs on lanes unchanged. The functions the kernels call
+// (operators, comparisons, ifElse, minOf, maxOf, expOf) are plain inline: the kernels are compiled outside the target
+// pragma, and GCC refuses to force a target function into them; the rest are always inlined. Every block and row
+// function that uses them is [[gnu::flatten]], so every call is inlined there and no lane value is returned from a
+// call: an out-of-line AVX-512 function returning one ends with vzeroupper, which clears its upper lanes (GCC 12; seen
+// when a third build grew the files and the inliner left LaneBlock::gather out of line). No include guard: included
+// once per namespace.
+
+#ifndef SPH_LANE_FUNCTION
+// What each block and row function is declared with. Not under the sanitizers (-O1): flattening them there took GCC 12
+// over 20 minutes for one file; there the lane helpers that are not the kernels' are always inlined instead.
+#if defined(__SANITIZE_ADDRESS__)
+#define SPH_LANE_FUNCTION
+#else
+#define SPH_LANE_FUNCTION [[gnu::flatten]]
+#endif
+#endif
 
 template <class Real>
 struct Vec;
@@ -15,7 +28,7 @@ struct Vec;
 /// The lanes where a comparison held (all bits set) or not (0).
 template <class Real>
 struct Mask {
-    using M = decltype(typename Isa<Real>::N{} < typename Isa<Real>::N{});
+    using M = typename Isa<Real>::M;
     M m;
     bool lane(int l) const { return m[l] != 0; }
     [[gnu::always_inline]] bool any() const { return Isa<Real>::any(m); }
@@ -43,10 +56,7 @@ struct Vec {
     N v;
     Vec() = default;
     Vec(N x) : v(x) {}
-    explicit Vec(Real s) {
-        for (int l = 0; l < Isa<Real>::W; ++l)
-            v[l] = s;
-    }
+    explicit Vec(Real s) : v(Isa<Real>::broadcast(s)) {}
     /// W consecutive values from p (any alignment).
     [[gnu::always_inline]] static Vec load(const Real* p) {
         Vec r;
@@ -55,6 +65,12 @@ struct Vec {
     }
     [[gnu::always_inline]] void store(Real* p) const { std::memcpy(p, &v, sizeof v); }
     Real operator[](int l) const { return v[l]; }
+    void set(int l, Real x) {
+        if constexpr (requires { v.set(l, x); })
+            v.set(l, x);
+        else
+            v[l] = x;
+    }
 };
 
 template <class Real>
@@ -111,13 +127,13 @@ inline Mask<Real> operator==(Vec<Real> a, Vec<Real> b) {
 }
 
 template <class Real>
-inline Vec<Real> vsel(decltype(Vec<Real>{}.v < Vec<Real>{}.v) m, Vec<Real> a, Vec<Real> b) {
-    return Vec<Real>(m ? a.v : b.v);
+inline Vec<Real> vsel(typename Isa<Real>::M m, Vec<Real> a, Vec<Real> b) {
+    return Vec<Real>(Isa<Real>::select(m, a.v, b.v));
 }
 
 template <class Real>
 inline Vec<Real> ifElse(Mask<Real> c, Vec<Real> a, Vec<Real> b) {
-    return Vec<Real>(c.m ? a.v : b.v);
+    return Vec<Real>(Isa<Real>::select(c.m, a.v, b.v));
 }
 
 template <class Real>
@@ -146,7 +162,7 @@ template <class Real>
 inline Vec<Real> expOf(Vec<Real> x) {
     Vec<Real> r;
     for (int l = 0; l < Isa<Real>::W; ++l)
-        r.v[l] = std::exp(x.v[l]);
+        r.set(l, std::exp(x[l]));
     return r;
 }
 
@@ -160,4 +176,13 @@ template <class Real>
 template <class Real>
 [[gnu::always_inline]] inline Vec<Real> gatherOf(const Real* base, const std::uint32_t* idx) {
     return Vec<Real>(Isa<Real>::gather(base, idx));
+}
+
+/// The lanes of Real(idx[l]) (exact below 2^53 in double, 2^24 in float).
+template <class Real>
+[[gnu::always_inline]] inline Vec<Real> lanesOf(const std::uint32_t* idx) {
+    Real t[Isa<Real>::W];
+    for (int l = 0; l < Isa<Real>::W; ++l)
+        t[l] = Real(idx[l]);
+    return Vec<Real>::load(t);
 }

@@ -5,7 +5,7 @@
 
 /// Box::minimumImage on lanes: its two selects.
 template <int Dim, class Real>
-inline Vec<Real> minimumImageOf(const Box<Dim, Real>& box, Vec<Real> dx, int d) {
+[[gnu::always_inline]] inline Vec<Real> minimumImageOf(const Box<Dim, Real>& box, Vec<Real> dx, int d) {
     if (!box.periodic[d]) return dx;
     const Real L = box.hi[d] - box.lo[d];
     const Vec<Real> len(L), half(Real(0.5) * L);
@@ -22,7 +22,7 @@ struct LaneBlock {
     std::uint32_t i32[W];
     int lanes;
     std::size_t longest = 0; // the longest row
-    LaneBlock(const NeighbourList& list, std::int64_t first, std::int64_t n)
+    [[gnu::always_inline]] LaneBlock(const NeighbourList& list, std::int64_t first, std::int64_t n)
         : lanes(static_cast<int>(std::min<std::int64_t>(W, n - first))) {
         for (int l = 0; l < W; ++l) {
             i[l] = static_cast<std::size_t>(first + std::min(l, lanes - 1));
@@ -30,14 +30,14 @@ struct LaneBlock {
             longest = std::max(longest, list.count(i[l]));
         }
     }
-    Vec<Real> gather(const Real* base) const { return gatherOf(base, i32); }
+    [[gnu::always_inline]] Vec<Real> gather(const Real* base) const { return gatherOf(base, i32); }
     /// The rows laid out [k][lane] in J (kmax = longest entries per lane), a short row padded with the particle
     /// itself; returns each lane's row length.
-    Vec<Real> layOut(const NeighbourList& list, std::uint32_t* J) const {
-        Vec<Real> length;
+    [[gnu::always_inline]] Vec<Real> layOut(const NeighbourList& list, std::uint32_t* J) const {
+        Vec<Real> length(Real(0));
         for (int l = 0; l < W; ++l) {
             const auto row = list.neighbours(i[l]);
-            length.v[l] = Real(row.size());
+            length.set(l, Real(row.size()));
             for (std::size_t k = 0; k < longest; ++k)
                 J[k * W + static_cast<std::size_t>(l)] = k < row.size() ? row[k] : i32[l];
         }
@@ -46,6 +46,6 @@ struct LaneBlock {
 };
 
 template <class Real>
-inline void fit(std::vector<Real>& v, std::size_t size) {
+[[gnu::noinline]] void fit(std::vector<Real>& v, std::size_t size) {
     if (v.size() < size) v.resize(size); // only grows: entries [0, size) are written before they are read
 }

@@ -5,7 +5,7 @@
 
 /// symmetricH (pair_loop.hpp) on lanes: the same expression for each rule.
 template <class Real>
-inline Vec<Real> symmetricHOf(HSymmetrisation s, Vec<Real> hi, Vec<Real> hj) {
+[[gnu::always_inline]] inline Vec<Real> symmetricHOf(HSymmetrisation s, Vec<Real> hi, Vec<Real> hj) {
     switch (s) {
     case HSymmetrisation::HarmonicMean:
         return Vec<Real>(Real(2)) * hi * hj / (hi + hj);

@@ -16,33 +16,30 @@ namespace sph {
 
 template <int Dim, class Real>
 SummationBlock<Dim, Real> summationBlock(KernelType k) {
-    static_assert(portable::Isa<Real>::W == kPairLanes && avx512::Isa<Real>::W == kPairLanes);
-    const bool wide = avx512PairKernels();
-    return visitKernel<Dim>(k, [wide](auto kernel) -> SummationBlock<Dim, Real> {
+    static_assert(portable::Isa<Real>::W == kPairLanes);
+    const PairIsa isa = pairIsa();
+    return visitKernel<Dim>(k, [isa](auto kernel) -> SummationBlock<Dim, Real> {
         using K = decltype(kernel);
-        return wide ? &avx512::summationBlockT<K, Dim, Real> : &portable::summationBlockT<K, Dim, Real>;
+        return SPH_LANES_PICK(isa, summationBlockT<K, Dim, Real>);
     });
 }
 
 template <int Dim, class Real>
 TextbookBlock<Dim, Real> textbookBlock(KernelType k, bool symmetric) {
-    const bool wide = avx512PairKernels();
+    const PairIsa isa = pairIsa();
     return visitKernel<Dim>(k, [=](auto kernel) -> TextbookBlock<Dim, Real> {
         using K = decltype(kernel);
-        if (wide)
-            return symmetric ? &avx512::textbookBlockT<K, Dim, Real, true>
-                             : &avx512::textbookBlockT<K, Dim, Real, false>;
-        return symmetric ? &portable::textbookBlockT<K, Dim, Real, true>
-                         : &portable::textbookBlockT<K, Dim, Real, false>;
+        return symmetric ? SPH_LANES_PICK(isa, textbookBlockT<K, Dim, Real, true>)
+                         : SPH_LANES_PICK(isa, textbookBlockT<K, Dim, Real, false>);
     });
 }
 
 template <int Dim, class Real>
 MomentumBlock<Dim, Real> momentumBlock(KernelType k) {
-    const bool wide = avx512PairKernels();
+    const PairIsa isa = pairIsa();
     return visitKernel<Dim>(k, [=](auto kernel) -> MomentumBlock<Dim, Real> {
         using K = decltype(kernel);
-        return wide ? &avx512::momentumBlockT<K, Dim, Real> : &portable::momentumBlockT<K, Dim, Real>;
+        return SPH_LANES_PICK(isa, momentumBlockT<K, Dim, Real>);
     });
 }
 

@@ -7,7 +7,7 @@
 #include "physics/pair_geometry_lanes.inc" // symmetricHOf, PairGeometryLanes
 
 template <class K, int Dim, class Real>
-void summationBlockT(const SummationLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneScratch& s) {
+SPH_LANE_FUNCTION void summationBlockT(const SummationLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneScratch& s) {
     using V = Vec<Real>;
     constexpr int W = Isa<Real>::W;
     const NeighbourList& list = *a.in.list;
@@ -31,7 +31,7 @@ void summationBlockT(const SummationLaneArgs<Dim, Real>& a, std::int64_t first, 
 }
 
 template <class K, int Dim, class Real, bool Symmetric>
-void textbookBlockT(const TextbookLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneScratch& s) {
+SPH_LANE_FUNCTION void textbookBlockT(const TextbookLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneScratch& s) {
     using V = Vec<Real>;
     constexpr int W = Isa<Real>::W;
     const NeighbourList& list = *a.in.list;
@@ -89,7 +89,7 @@ void textbookBlockT(const TextbookLaneArgs<Dim, Real>& a, std::int64_t first, Pa
 }
 
 template <class K, int Dim, class Real>
-void momentumBlockT(const MomentumLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneScratch& s) {
+SPH_LANE_FUNCTION void momentumBlockT(const MomentumLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneScratch& s) {
     using V = Vec<Real>;
     constexpr int W = Isa<Real>::W;
     const NeighbourList& list = *a.in.list;

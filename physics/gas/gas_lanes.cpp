@@ -17,31 +17,24 @@ namespace sph {
 
 template <int Dim, class Real>
 GradhBlock<Dim, Real> gradhBlock(KernelType k) {
-    static_assert(portable::Isa<Real>::W == kGasLanes && avx512::Isa<Real>::W == kGasLanes);
-    const bool wide = avx512PairKernels();
-    return visitKernel<Dim>(k, [wide](auto kernel) -> GradhBlock<Dim, Real> {
+    static_assert(portable::Isa<Real>::W == kGasLanes);
+    const PairIsa isa = pairIsa();
+    return visitKernel<Dim>(k, [isa](auto kernel) -> GradhBlock<Dim, Real> {
         using K = decltype(kernel);
-        return wide ? &avx512::gradhBlockT<K, Dim, Real> : &portable::gradhBlockT<K, Dim, Real>;
+        return SPH_LANES_PICK(isa, gradhBlockT<K, Dim, Real>);
     });
 }
 
 template <int Dim, class Real>
 GasForceBlock<Dim, Real> gasForceBlock(KernelType k, bool pressureEnergy, bool conduction) {
-    const bool wide = avx512PairKernels();
+    const PairIsa isa = pairIsa();
     return visitKernel<Dim>(k, [=](auto kernel) -> GasForceBlock<Dim, Real> {
         using K = decltype(kernel);
-        if (wide) {
-            if (pressureEnergy)
-                return conduction ? &avx512::gasForceBlockT<K, Dim, Real, true, true>
-                                  : &avx512::gasForceBlockT<K, Dim, Real, true, false>;
-            return conduction ? &avx512::gasForceBlockT<K, Dim, Real, false, true>
-                              : &avx512::gasForceBlockT<K, Dim, Real, false, false>;
-        }
         if (pressureEnergy)
-            return conduction ? &portable::gasForceBlockT<K, Dim, Real, true, true>
-                              : &portable::gasForceBlockT<K, Dim, Real, true, false>;
-        return conduction ? &portable::gasForceBlockT<K, Dim, Real, false, true>
-                          : &portable::gasForceBlockT<K, Dim, Real, false, false>;
+            return conduction ? SPH_LANES_PICK(isa, gasForceBlockT<K, Dim, Real, true, true>)
+                              : SPH_LANES_PICK(isa, gasForceBlockT<K, Dim, Real, true, false>);
+        return conduction ? SPH_LANES_PICK(isa, gasForceBlockT<K, Dim, Real, false, true>)
+                          : SPH_LANES_PICK(isa, gasForceBlockT<K, Dim, Real, false, false>);
     });
 }
 

@@ -7,7 +7,8 @@
 // ---- grad-h density ----------------------------------------------------------------------------------------------
 
 template <class K, int Dim, class Real>
-std::int64_t gradhBlockT(const GradhLaneArgs<Dim, Real>& a, std::int64_t first, GasLaneScratch<Real>& s) {
+SPH_LANE_FUNCTION std::int64_t gradhBlockT(const GradhLaneArgs<Dim, Real>& a, std::int64_t first,
+                                           GasLaneScratch<Real>& s) {
     using V = Vec<Real>;
     constexpr int W = Isa<Real>::W;
     const NeighbourList& list = *a.list;
@@ -122,7 +123,8 @@ std::int64_t gradhBlockT(const GradhLaneArgs<Dim, Real>& a, std::int64_t first, 
 // ---- the gas force -----------------------------------------------------------------------------------------------
 
 template <class K, int Dim, class Real, bool PE, bool Conduct>
-void gasForceBlockT(const GasForceLaneArgs<Dim, Real>& a, std::int64_t first, GasLaneScratch<Real>& s) {
+SPH_LANE_FUNCTION void gasForceBlockT(const GasForceLaneArgs<Dim, Real>& a, std::int64_t first,
+                                      GasLaneScratch<Real>& s) {
     using V = Vec<Real>;
     constexpr int W = Isa<Real>::W;
     const NeighbourList& list = *a.list;

@@ -23,9 +23,24 @@ namespace sph {
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace portable {
-#include "core/simd_isa_portable.inc"
+#ifdef SPH_LANES_PORTABLE_ONLY
+#include "core/simd_isa_generic.inc"
+#else
+constexpr int kPartBytes = 16;
+#include "core/simd_isa_split.inc"
+#endif
 #include "physics/water/continuity_momentum_rows.inc"
 } // namespace portable
+
+#ifndef SPH_LANES_PORTABLE_ONLY // (core/simd_isa.hpp)
+#pragma GCC push_options
+#pragma GCC target("avx2")
+namespace avx2 {
+constexpr int kPartBytes = 32;
+#include "core/simd_isa_split.inc"
+#include "physics/water/continuity_momentum_rows.inc"
+} // namespace avx2
+#pragma GCC pop_options
 
 // Everything between push_options and pop_options is compiled for AVX-512 (as in search/candidate_scan.cpp); only the
 // row functions, with plain pointers in and out, are called from outside.
@@ -37,6 +52,7 @@ namespace avx512 {
 #include "physics/water/continuity_momentum_rows.inc"
 } // namespace avx512
 #pragma GCC pop_options
+#endif
 
 namespace {
 
@@ -52,12 +68,21 @@ bool allEqual(const Real* x, std::size_t n) {
 
 template <int Dim, class Real>
 ContinuityMomentumRow<Dim, Real> continuityMomentumRow(KernelType k, const ContinuityMomentumArgs<Dim, Real>& a) {
-    if (avx512PairKernels()) return avx512::pick<Dim, Real>(k, a);
-    return portable::pick<Dim, Real>(k, a);
+#ifndef SPH_LANES_PORTABLE_ONLY
+    switch (pairIsa()) {
+    case PairIsa::Avx512:
+        return avx512::pick<Dim, Real>(k, a);
+    case PairIsa::Avx2:
+        return avx2::pick<Dim, Real>(k, a);
+    default:
+        break;
+    }
+#endif
+    return portable::pick<Dim, Real>(k, a); // Scalar too: the row kernel has no scalar loop
 }
 
 bool fastPathPacksNeighbours() {
-    return avx512PairKernels();
+    return pairIsa() == PairIsa::Avx512;
 }
 
 bool fastContinuityMomentum(const ContinuityDensity&, const Momentum& m, KernelType k, HSymmetrisation s) {
@@ -102,7 +127,7 @@ ContinuityMomentumArgs<Dim, Real> fastArgs(const ContinuityDensity& c, const Mom
     });
     a.q = q;
     if constexpr (std::is_same_v<Real, double>) {
-        if (avx512PairKernels()) {
+        if (fastPathPacksNeighbours()) {
             AlignedVector<Real>& packed = packedBuffer<Real>();
             if (packed.size() < 8 * p.size()) packed.resize(8 * p.size());
             Real* w = packed.data();

@@ -31,7 +31,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/simd_isa.hpp" // forcePortablePairKernel
+#include "core/simd_isa.hpp" // forcePairIsa
 #include "physics/common/density.hpp"
 #include "physics/common/momentum.hpp"
 #include "physics/common/real_power.hpp"
@@ -85,8 +85,8 @@ using ContinuityMomentumRow = void (*)(const ContinuityMomentumArgs<Dim, Real>&,
                                        const std::uint32_t* idx, std::size_t count);
 
 /// @brief The fast row kernel for kernel type k (nullptr for the Gaussian, the one kernel without a closed-form
-/// (1/r) dW/dr of polynomials), for the best ISA the CPU has (AVX-512 or portable; the environment variable
-/// SPH_PAIR_ISA = portable forces the portable one).
+/// (1/r) dW/dr of polynomials), for the build pairIsa() names (AVX-512, AVX2 or portable; the environment variable
+/// SPH_PAIR_ISA chooses one: core/simd_isa.hpp).
 template <int Dim, class Real>
 ContinuityMomentumRow<Dim, Real> continuityMomentumRow(KernelType k, const ContinuityMomentumArgs<Dim, Real>& a);
 
@@ -94,7 +94,7 @@ ContinuityMomentumRow<Dim, Real> continuityMomentumRow(KernelType k, const Conti
 bool fastContinuityMomentum(const ContinuityDensity& c, const Momentum& m, KernelType k, HSymmetrisation s);
 
 /// @brief Whether the fast path packs the neighbours' x, v, rho and c in its own array of 8 values per particle
-/// (ContinuityMomentumArgs::packed: double on AVX-512, unless SPH_PAIR_ISA = portable or forcePortablePairKernel).
+/// (ContinuityMomentumArgs::packed: double on the AVX-512 build).
 bool fastPathPacksNeighbours();
 
 /// @brief Runs a continuity and a momentum pass in one loop over the pairs (the fast path when it applies), and,

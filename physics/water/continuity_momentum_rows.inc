@@ -1,27 +1,20 @@
 // The fast row kernel of continuity + momentum (Wendland C2) (continuity_momentum.hpp), written once and included into
-// one namespace per instruction set by continuity_momentum.cpp. The including namespace provides Isa<Real>: the native
-// 512-bit vector type N (GCC vector extension), its lane count W, sqrt(N) and gather(base, idx).
+// one namespace per instruction set by continuity_momentum.cpp. The including namespace provides Isa<Real>: the 64-byte
+// lane type N (core/simd_lanes.inc), its lane count W, sqrt(N) and gather(base, idx).
 // No include guard: included once per namespace.
 
 #include "core/simd_lanes.inc" // Vec<Real>, Mask<Real>, vsel
 
-/// Lane l of x where idx[l] < bound, else 0 (the indices widened to N's lane width for the mask: exact).
+/// Lane l of x where idx[l] < bound, else 0.
 template <class Real>
-inline Vec<Real> keepBelow(const std::uint32_t* idx, std::uint32_t bound, Vec<Real> x) {
-    constexpr int W = Isa<Real>::W;
-    using I = std::conditional_t<sizeof(Real) == 8, std::uint64_t, std::uint32_t>;
-    typedef std::uint32_t U __attribute__((vector_size(4 * W)));
-    typedef I Wide __attribute__((vector_size(64)));
-    U raw;
-    std::memcpy(&raw, idx, sizeof raw);
-    const Wide wide = __builtin_convertvector(raw, Wide);
-    return Vec<Real>(wide < (Wide{} + I(bound)) ? x.v : Vec<Real>(Real(0)).v);
+[[gnu::always_inline]] inline Vec<Real> keepBelow(const std::uint32_t* idx, std::uint32_t bound, Vec<Real> x) {
+    return Vec<Real>(Isa<Real>::select(Isa<Real>::below(idx, bound), x.v, Vec<Real>(Real(0)).v));
 }
 
 /// (1 - u)^a - 1 by the binomial series of HydrostaticOffset (its coefficients, the same Horner order, so the same
 /// bits as its scalar series()), in lanes.
 template <class Real>
-inline Vec<Real> hydrostaticSeries(const HydrostaticOffset& h, Vec<Real> u) {
+[[gnu::always_inline]] inline Vec<Real> hydrostaticSeries(const HydrostaticOffset& h, Vec<Real> u) {
     Vec<Real> s(Real(h.coeff[HydrostaticOffset::kTerms - 1]));
     for (int k = HydrostaticOffset::kTerms - 2; k >= 0; --k)
         s = Vec<Real>(Real(h.coeff[static_cast<std::size_t>(k)])) + u * s;
@@ -29,7 +22,7 @@ inline Vec<Real> hydrostaticSeries(const HydrostaticOffset& h, Vec<Real> u) {
 }
 
 template <class Real>
-inline Vec<Real> vmax0(Vec<Real> a) {
+[[gnu::always_inline]] inline Vec<Real> vmax0(Vec<Real> a) {
     return vsel<Real>(a.v > Vec<Real>(Real(0)).v, a, Vec<Real>(Real(0)));
 }
 
@@ -42,7 +35,7 @@ inline Vec<Real> vmax0(Vec<Real> a) {
 ///   -120 + q^2 (120 - 50 q)); the outer pieces are divided by q >= 1 (cubic -3/4 (2-q)^2 / q, quintic
 ///   -5 ((3-q)^4 - 6 (2-q)^4) / q with both terms clamped at 0).
 template <class K, int Dim, class Real>
-inline Vec<Real> gradFactor(Vec<Real> q, Vec<Real> normOverH2) {
+[[gnu::always_inline]] inline Vec<Real> gradFactor(Vec<Real> q, Vec<Real> normOverH2) {
     using V = Vec<Real>;
     if constexpr (std::is_same_v<K, CubicSpline<Dim>> || std::is_same_v<K, QuinticSpline<Dim>>) {
         V inner, outer;
@@ -85,8 +78,8 @@ inline Vec<Real> gradFactor(Vec<Real> q, Vec<Real> normOverH2) {
 }
 
 template <class K, int Dim, class Real, bool Av, bool UniformH, bool Periodic, bool Diffusion>
-void continuityMomentumRowT(const ContinuityMomentumArgs<Dim, Real>& a, std::size_t i, const std::uint32_t* idx,
-                            std::size_t count) {
+SPH_LANE_FUNCTION void continuityMomentumRowT(const ContinuityMomentumArgs<Dim, Real>& a, std::size_t i,
+                                              const std::uint32_t* idx, std::size_t count) {
     using V = Vec<Real>;
     constexpr int W = Isa<Real>::W;
     const V zero(Real(0)), half(Real(0.5)), one(Real(1));
@@ -219,12 +212,10 @@ void continuityMomentumRowT(const ContinuityMomentumArgs<Dim, Real>& a, std::siz
                 const V u = uPerGdx * gdx;
                 V off = hydrostaticSeries(*a.offset, u);
                 const auto far = vsel<Real>(u.v < zero.v, -u, u).v > uMax.v;
-                bool anyFar = false;
-                for (int l = 0; l < W; ++l)
-                    anyFar = anyFar || far[l];
-                if (anyFar) // beyond the series' range (never in water at Mach 0.1): the exact form, lane by lane
+                if (Isa<Real>::any(
+                        far)) // beyond the series' range (never in water at Mach 0.1): the exact form, lane by lane
                     for (int l = 0; l < W; ++l)
-                        if (far[l]) off.v[l] = a.offset->exact(u.v[l]);
+                        if (far[l]) off.set(l, a.offset->exact(u[l]));
                 drho = drho - rhoi * off;
             }
             const V xg = -(fr * r2);

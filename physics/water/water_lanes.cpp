@@ -18,10 +18,10 @@ namespace sph {
 #define SPH_LANE_PICK(NAME, TYPE)                                                                                      \
     template <int Dim, class Real>                                                                                     \
     TYPE<Dim, Real> NAME(KernelType k) {                                                                               \
-        const bool wide = avx512PairKernels();                                                                         \
-        return visitKernel<Dim>(k, [wide](auto kernel) -> TYPE<Dim, Real> {                                            \
+        const PairIsa isa = pairIsa();                                                                                 \
+        return visitKernel<Dim>(k, [isa](auto kernel) -> TYPE<Dim, Real> {                                             \
             using K = decltype(kernel);                                                                                \
-            return wide ? &avx512::NAME##T<K, Dim, Real> : &portable::NAME##T<K, Dim, Real>;                           \
+            return SPH_LANES_PICK(isa, NAME##T<K, Dim, Real>);                                                         \
         });                                                                                                            \
     }
 SPH_LANE_PICK(backgroundPressureBlock, BackgroundPressureBlock)

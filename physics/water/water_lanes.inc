@@ -7,7 +7,8 @@
 #include "physics/pair_geometry_lanes.inc" // symmetricHOf, PairGeometryLanes
 
 template <class K, int Dim, class Real>
-void backgroundPressureBlockT(const BackgroundPressureLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneScratch& s) {
+SPH_LANE_FUNCTION void backgroundPressureBlockT(const BackgroundPressureLaneArgs<Dim, Real>& a, std::int64_t first,
+                                                PairLaneScratch& s) {
     using V = Vec<Real>;
     constexpr int W = Isa<Real>::W;
     const NeighbourList& list = *a.in.list;
@@ -40,7 +41,8 @@ void backgroundPressureBlockT(const BackgroundPressureLaneArgs<Dim, Real>& a, st
 }
 
 template <class K, int Dim, class Real>
-void extraStressBlockT(const ExtraStressLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneScratch& s) {
+SPH_LANE_FUNCTION void extraStressBlockT(const ExtraStressLaneArgs<Dim, Real>& a, std::int64_t first,
+                                         PairLaneScratch& s) {
     using V = Vec<Real>;
     constexpr int W = Isa<Real>::W;
     const NeighbourList& list = *a.in.list;
@@ -50,10 +52,7 @@ void extraStressBlockT(const ExtraStressLaneArgs<Dim, Real>& a, std::int64_t fir
     const V zero(Real(0)), half(Real(0.5)), halfDt(a.halfDt), moving(Real(a.moving));
     V xi[Dim], sum[Dim], Ai[Dim][Dim];
     const V rhoi = b.gather(a.rho), mi = b.gather(a.m);
-    V iMoving;
-    for (int l = 0; l < W; ++l)
-        iMoving.v[l] = Real(b.i32[l]);
-    const Mask<Real> iStress = iMoving < moving;
+    const Mask<Real> iStress = lanesOf<Real>(b.i32) < moving;
     for (int d = 0; d < Dim; ++d) {
         xi[d] = b.gather(a.in.x[d]);
         sum[d] = zero;
@@ -70,10 +69,7 @@ void extraStressBlockT(const ExtraStressLaneArgs<Dim, Real>& a, std::int64_t fir
         const V rhoj = gatherOf(a.rho, jj);
         const V vj = gatherOf(a.m, jj) / rhoj;
         const V w = half * (vi * vi + vj * vj);
-        V jIndex;
-        for (int l = 0; l < W; ++l)
-            jIndex.v[l] = Real(jj[l]);
-        const Mask<Real> jStress = jIndex < moving;
+        const Mask<Real> jStress = lanesOf<Real>(jj) < moving;
         V vjx[Dim], abj[Dim];
         for (int d = 0; d < Dim; ++d) {
             vjx[d] = gatherOf(a.v[d], jj);
@@ -93,7 +89,8 @@ void extraStressBlockT(const ExtraStressLaneArgs<Dim, Real>& a, std::int64_t fir
 }
 
 template <class K, int Dim, class Real>
-void edacBlockT(const EdacLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneScratch& s, Real (*sums)[kEdacSums]) {
+SPH_LANE_FUNCTION void edacBlockT(const EdacLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneScratch& s,
+                                  Real (*sums)[kEdacSums]) {
     using V = Vec<Real>;
     constexpr int W = Isa<Real>::W;
     const NeighbourList& list = *a.in.list;
@@ -129,8 +126,8 @@ void edacBlockT(const EdacLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneSc
 }
 
 template <class K, int Dim, class Real>
-void shiftingBlockT(const ShiftingLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneScratch& s,
-                    Real (*sums)[kShiftingSums<Dim>]) {
+SPH_LANE_FUNCTION void shiftingBlockT(const ShiftingLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneScratch& s,
+                                      Real (*sums)[kShiftingSums<Dim>]) {
     using V = Vec<Real>;
     constexpr int W = Isa<Real>::W;
     const NeighbourList& list = *a.in.list;
@@ -182,8 +179,8 @@ void shiftingBlockT(const ShiftingLaneArgs<Dim, Real>& a, std::int64_t first, Pa
 }
 
 template <class K, int Dim, class Real>
-void eulerianBlockT(const EulerianLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneScratch& s,
-                    Real (*sums)[kEulerianSums<Dim>]) {
+SPH_LANE_FUNCTION void eulerianBlockT(const EulerianLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneScratch& s,
+                                      Real (*sums)[kEulerianSums<Dim>]) {
     using V = Vec<Real>;
     constexpr int W = Isa<Real>::W;
     const NeighbourList& list = *a.in.list;
@@ -232,8 +229,8 @@ void eulerianBlockT(const EulerianLaneArgs<Dim, Real>& a, std::int64_t first, Pa
 }
 
 template <class K, int Dim, class Real>
-void wallPressureBlockT(const WallPressureLaneArgs<Dim, Real>& a, std::int64_t first, PairLaneScratch& s,
-                        Real (*sums)[kWallPressureSums<Dim>]) {
+SPH_LANE_FUNCTION void wallPressureBlockT(const WallPressureLaneArgs<Dim, Real>& a, std::int64_t first,
+                                          PairLaneScratch& s, Real (*sums)[kWallPressureSums<Dim>]) {
     using V = Vec<Real>;
     constexpr int W = Isa<Real>::W;
     const NeighbourList& list = *a.in.list;
@@ -242,13 +239,13 @@ void wallPressureBlockT(const WallPressureLaneArgs<Dim, Real>& a, std::int64_t f
     // Each row laid out with its fluid neighbours only, in the row's order (the scalar loop skips the others): a wall
     // particle deep in the wall has none, and its lane costs nothing.
     std::uint32_t* J = s.j.data();
-    V length;
+    V length(Real(0));
     std::size_t longest = 0;
     for (int l = 0; l < W; ++l) {
         std::size_t n = 0;
         for (const std::uint32_t j : list.neighbours(b.i[l]))
             if (j < a.fluid) J[n++ * W + static_cast<std::size_t>(l)] = j;
-        length.v[l] = Real(n);
+        length.set(l, Real(n));
         longest = std::max(longest, n);
     }
     for (int l = 0; l < W; ++l) // the padding: the particle itself, kept out of the sums

@@ -1,10 +1,10 @@
 // The pair passes on SIMD lanes over particles (physics/gas/gas_lanes.hpp: grad-h density and the gas force;
 // physics/common/pair_lanes.hpp: summation density and the textbook momentum + energy): the
-// AVX-512 build and the portable one must give the same bits, since each lane computes its particle's row in the scalar
+// AVX-512, AVX2 and portable builds must give the same bits, since each lane computes its particle's row in the scalar
 // order and the lanes' operations are the IEEE ones. Checked where the lanes differ most from a plain loop: rows of
 // different lengths in one block (a jittered cloud with open edges, a tube with walls), particle counts that leave the
-// last block part empty, a periodic axis, every formulation and the conduction term. (On a CPU without AVX-512 both
-// runs take the portable build and the comparison is trivially equal: the test says so.)
+// last block part empty, a periodic axis, every formulation and the conduction term. (Each build this CPU runs is
+// compared; on a CPU without AVX2 only the portable one runs, and the test says so.)
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -23,23 +23,29 @@ using namespace sph;
 
 namespace {
 
-// Every field of every particle after `steps` steps of the setup, on the build asked for, or with the scalar loops of
-// the passes that have lanes.
+// Every field of every particle after `steps` steps of the setup, on the build asked for (Scalar: the scalar loops of
+// the passes that have lanes).
 template <int Dim, class Make>
-std::vector<std::vector<double>> run(Make make, int steps, bool portable, bool scalar = false) {
-    forcePortablePairKernel(portable);
-    forceScalarPairLoops(scalar);
+std::vector<std::vector<double>> run(Make make, int steps, PairIsa isa) {
+    forcePairIsa(isa);
     Simulation<Dim> sim(make());
     for (int k = 0; k < steps; ++k)
         sim.step();
-    forcePortablePairKernel(false);
-    forceScalarPairLoops(false);
+    forcePairIsa(std::nullopt);
     std::vector<std::vector<double>> out;
     const auto& p = sim.particles();
     for (const auto& name : p.fieldNames())
         for (int c = 0; c < componentCount(p.kind(name), Dim); ++c)
             out.emplace_back(p.data(name, c), p.data(name, c) + p.size());
     return out;
+}
+
+// The builds of the lanes this CPU runs.
+std::vector<PairIsa> laneBuilds() {
+    std::vector<PairIsa> builds{PairIsa::Portable};
+    for (PairIsa isa : {PairIsa::Avx2, PairIsa::Avx512})
+        if (cpuRuns(isa)) builds.push_back(isa);
+    return builds;
 }
 
 template <int Dim>
@@ -51,20 +57,26 @@ void expectSameColumns(const std::vector<std::vector<double>>& a, const std::vec
     }
 }
 
-// The lanes on both builds against the scalar loops they replace.
+// The lanes on every build against the scalar loops they replace.
 template <int Dim, class Make>
 void expectTheScalarLoopsBits(Make make, int steps) {
-    const auto scalar = run<Dim>(make, steps, false, true);
-    expectSameColumns<Dim>(run<Dim>(make, steps, false), scalar);
-    expectSameColumns<Dim>(run<Dim>(make, steps, true), scalar);
+    const auto scalar = run<Dim>(make, steps, PairIsa::Scalar);
+    for (PairIsa isa : laneBuilds()) {
+        SCOPED_TRACE(pairIsaName(isa));
+        expectSameColumns<Dim>(run<Dim>(make, steps, isa), scalar);
+    }
 }
 
+// The passes without a scalar loop (the gas passes): every build against the portable one.
 template <int Dim, class Make>
-void expectSameBitsOnBothBuilds(Make make, int steps) {
-    forcePortablePairKernel(false);
-    const bool wide = avx512PairKernels();
-    expectSameColumns<Dim>(run<Dim>(make, steps, false), run<Dim>(make, steps, true));
-    if (!wide) std::printf("[ note ] no AVX-512 on this CPU: both runs took the portable build\n");
+void expectSameBitsOnEveryBuild(Make make, int steps) {
+    const auto builds = laneBuilds();
+    const auto portable = run<Dim>(make, steps, PairIsa::Portable);
+    for (std::size_t b = 1; b < builds.size(); ++b) {
+        SCOPED_TRACE(pairIsaName(builds[b]));
+        expectSameColumns<Dim>(run<Dim>(make, steps, builds[b]), portable);
+    }
+    if (builds.size() == 1) std::printf("[ note ] no AVX2 on this CPU: only the portable build ran\n");
 }
 
 // A 2-D gas cloud: a 21 x 21 lattice jittered by 0.3 dx (441 particles: the last block holds one), periodic in x and
@@ -101,16 +113,16 @@ TEST(GasLanes, SodTubeGivesTheSameBitsOnEveryInstructionSet) {
     // the contact (8:1 in spacing).
     test::GasScheme scheme;
     scheme.viscositySwitch = true;
-    expectSameBitsOnBothBuilds<1>([&] { return test::sodGas(37, scheme); }, 60);
+    expectSameBitsOnEveryBuild<1>([&] { return test::sodGas(37, scheme); }, 60);
     scheme.conductivity = 1.0; // the conduction term (velocity signal)
-    expectSameBitsOnBothBuilds<1>([&] { return test::sodGas(37, scheme); }, 60);
+    expectSameBitsOnEveryBuild<1>([&] { return test::sodGas(37, scheme); }, 60);
 }
 
 TEST(GasLanes, JitteredCloudGivesTheSameBitsOnEveryInstructionSet) {
-    expectSameBitsOnBothBuilds<2>([] { return cloud(GasFormulation::DensityEnergy, 0); }, 8);
-    expectSameBitsOnBothBuilds<2>([] { return cloud(GasFormulation::DensityEnergy, 1.0); }, 8);
-    expectSameBitsOnBothBuilds<2>([] { return cloud(GasFormulation::PressureEnergy, 0); }, 8);
-    expectSameBitsOnBothBuilds<2>([] { return cloud(GasFormulation::PressureEnergy, 1.0); }, 8);
+    expectSameBitsOnEveryBuild<2>([] { return cloud(GasFormulation::DensityEnergy, 0); }, 8);
+    expectSameBitsOnEveryBuild<2>([] { return cloud(GasFormulation::DensityEnergy, 1.0); }, 8);
+    expectSameBitsOnEveryBuild<2>([] { return cloud(GasFormulation::PressureEnergy, 0); }, 8);
+    expectSameBitsOnEveryBuild<2>([] { return cloud(GasFormulation::PressureEnergy, 1.0); }, 8);
 }
 
 // The textbook scheme (summation density, momentum + energy with Monaghan's viscosity: physics/common/pair_lanes.hpp)
@@ -124,7 +136,7 @@ TEST(PairLanes, SedovBlastGivesTheSameBitsOnEveryInstructionSet) {
         std::vector<std::string> sets = {"particles.0.spacing=0.0625", "particles.0.energy_deposit.radius=0.12"};
         sets.insert(sets.end(), extra.begin(), extra.end());
         const Scene scene = loadScene(sceneFile("sedov_3d"), sets);
-        expectSameBitsOnBothBuilds<3>([&] { return buildSetup<3>(scene); }, 10);
+        expectSameBitsOnEveryBuild<3>([&] { return buildSetup<3>(scene); }, 10);
     }
 }
 

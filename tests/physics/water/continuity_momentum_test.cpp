@@ -242,13 +242,17 @@ void checkVariant(Variant variant, KernelType kernel = KernelType::WendlandC2, D
     State s = makeState(variant, kernel, diffusion, morris);
     const Rates ref = separate(s);
     expectSameBits(fused(s, false), ref);
-    forcePortablePairKernel(false);
+    forcePairIsa(std::nullopt);
     const Rates fast = fused(s, true);
     expectRoundOff(s, fast, ref);
-    forcePortablePairKernel(true);
-    const Rates portable = fused(s, true);
-    forcePortablePairKernel(false);
-    expectSameBits(portable, fast);
+    for (PairIsa isa : {PairIsa::Portable, PairIsa::Avx2}) { // (the default is the widest build the CPU runs)
+        if (!cpuRuns(isa)) continue;
+        SCOPED_TRACE(pairIsaName(isa));
+        forcePairIsa(isa);
+        const Rates other = fused(s, true);
+        forcePairIsa(std::nullopt);
+        expectSameBits(other, fast);
+    }
     // Without a stored list: the rows straight from the search, the same bits.
     {
         const auto ctx = context(s);
@@ -338,7 +342,8 @@ TEST(HydrostaticOffset, SeriesMatchesTheExactPower) {
 }
 
 // The float row kernel (the benchmarks' "float beside it"): on AVX-512 it loads 16 packed 32-byte records and
-// transposes them, on the portable path it gathers field by field; the values are the same, so must be the bits.
+// transposes them, on the portable and AVX2 builds it gathers field by field; the values are the same, so must be the
+// bits (the widest build this CPU runs against the portable one; AVX2 against both in checkVariant).
 // Against double: the inputs are rounded to float (relative eps_f / 2 = 6e-8) and the position differences lose up to
 // max|x| / dx = 4.3 / 0.11 = 40 times that, 2.4e-6 of a term; the float sums add (2 n_i + 10) eps_f with n_i <= 100,
 // 2.5e-5. So 1e-4 M_i per row (M_i as in expectRoundOff), a margin of 4; measured worst in the report.
@@ -346,13 +351,13 @@ TEST(ContinuityMomentum, FloatKernelSameBitsOnEveryPathAndCloseToDouble) {
     State s = makeState(Variant::Uniform);
     const Rates ref = separate(s); // also leaves p and c of the equation of state in the store
     const std::size_t n = s.p.size();
-    forcePortablePairKernel(false);
+    forcePairIsa(std::nullopt);
     bench::FloatContinuityMomentum fast(s.p, s.momentum);
     fast.run(s.list, n);
-    forcePortablePairKernel(true);
+    forcePairIsa(PairIsa::Portable);
     bench::FloatContinuityMomentum portable(s.p, s.momentum);
     portable.run(s.list, n);
-    forcePortablePairKernel(false);
+    forcePairIsa(std::nullopt);
     const Magnitudes mag = magnitudes(s);
     double worst = 0;
     for (std::size_t i = 0; i < n; ++i) {
