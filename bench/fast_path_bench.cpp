@@ -142,13 +142,15 @@ void fastPath(benchmark::State& state, const Scene& scene) {
     Simulation<Dim> sim(std::move(setup));
     for (int k = 0; k < 2; ++k)
         sim.step(); // warm-up, as BM_Scene
+    // The row of the scene as shipped, after the warm-up: the timed loop may step a scene far past its end time
+    // (shock_tube_lecture_free_ends' free ends fly apart there, and its last rows were empty: a row of 0.0).
+    const double row = double(sim.pairCount()) / double(std::max<std::size_t>(moving, 1));
     double pairs = 0;
     for (auto _ : state) {
         const auto e = sim.evaluations();
         sim.step();
         pairs += double(sim.pairCount()) * double(sim.evaluations() - e);
     }
-    const double row = double(sim.pairCount()) / double(std::max<std::size_t>(moving, 1));
     FusedBed<Dim> bed(sim.particles().size(), std::max(row, 2.0));
     const double fused = fusedRate(bed);
     state.counters["scene-pairs/s"] = benchmark::Counter(pairs, benchmark::Counter::kIsRate);
