@@ -58,7 +58,8 @@ namespace avx512 {
 #endif
 
 // &avx512::BLOCK, &avx2::BLOCK or &portable::BLOCK for the build ISA (a PairIsa; Scalar takes the portable one, for
-// the callers that have no scalar loop). BLOCK may hold commas (template arguments).
+// the callers that have no scalar loop). BLOCK may hold commas (template arguments). With only the portable build, both
+// arms are the same: ISA is still read, so that the callers need no build-specific code.
 #ifdef SPH_LANES_PORTABLE_ONLY
 #define SPH_LANES_PICK(ISA, ...) ((ISA) == PairIsa::Scalar ? &portable::__VA_ARGS__ : &portable::__VA_ARGS__)
 #else
