@@ -7,6 +7,7 @@ option(SPH_BUILD_BENCH "Build the Google Benchmark micro-benchmarks (sph_bench)"
 option(SPH_BUILD_APPS "Build the sph command-line program" ${PROJECT_IS_TOP_LEVEL})
 option(SPH_INSTALL "Generate the install rules (library, headers, CMake package, sph, scenes)" ${PROJECT_IS_TOP_LEVEL})
 option(SPH_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
+option(SPH_MPI "Build the distributed run (sph_mpi: MPI ranks, Zoltan's partition) and its tests; needs OpenMPI and Zoltan" OFF)
 option(SPH_FUZZ "Build the libFuzzer targets sph_fuzz_scene and sph_fuzz_hdf5 (clang; fuzz/README.md)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -53,6 +54,7 @@ if(SPH_BUILD_TESTS)
     enable_testing()
     find_package(GTest REQUIRED)
     file(GLOB_RECURSE SPH_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+    list(FILTER SPH_TEST_SOURCES EXCLUDE REGEX "/tests/mpi/") # sph_mpi_tests, under mpirun (SPH_MPI)
     add_executable(sph_tests ${SPH_TEST_SOURCES})
     target_link_libraries(sph_tests PRIVATE sph::sph GTest::gtest GTest::gtest_main)
     # -Wno-restrict: GCC 12 false positive on std::string concatenation (GCC bug 105329).
@@ -123,6 +125,11 @@ if(SPH_BUILD_APPS)
                  ${CMAKE_CURRENT_SOURCE_DIR}/tools/lecture_tensile.py --sph $<TARGET_FILE:sph_app> --check)
         set_tests_properties(lecture_tensile_variants PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_WAIT_POLICY=PASSIVE")
     endif()
+endif()
+
+# ---- the distributed run: sph_mpi on top of sph, and its tests under mpirun -------------------------------------------
+if(SPH_MPI)
+    include(cmake/SphMpi.cmake)
 endif()
 
 # ---- fuzz targets (libFuzzer, clang) -------------------------------------------------------------------------------

@@ -120,6 +120,7 @@ typename Simulation<Dim, Real>::Scan Simulation<Dim, Real>::scan(bool withLimit)
     std::array<const Real*, Dim> a{};
     if (hasA) a = p.vector(field::acceleration);
     const double mu = impl_->viscosity;
+    const std::uint8_t* halo = impl_->haloMarks.empty() ? nullptr : impl_->haloMarks.data();
     constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
     struct Partial {
         double kinetic = 0, internal = 0, acoustic = 0, v2max = -1, dt = std::numeric_limits<double>::infinity();
@@ -163,7 +164,7 @@ typename Simulation<Dim, Real>::Scan Simulation<Dim, Real>::scan(bool withLimit)
                 for (std::size_t f = 0; f < ncol; ++f)
                     if (!allFinite(columns[f], lo, hi))
                         for (std::size_t i = lo; i < hi; ++i)
-                            if (!std::isfinite(columns[f][i])) {
+                            if (!std::isfinite(columns[f][i]) && !(halo && halo[i])) {
                                 q.bad = std::min(q.bad, i);
                                 break;
                             }
@@ -182,6 +183,7 @@ typename Simulation<Dim, Real>::Scan Simulation<Dim, Real>::scan(bool withLimit)
                     limits(mid, top, false, V2 + (mid - base), DT + (mid - base), KIND + (mid - base));
                 }
                 const std::size_t k = i - base;
+                if (halo && halo[i]) continue; // a halo particle's own rows are incomplete (replaceDomain)
                 q.kinetic += 0.5 * double(m[i]) * V2[k];
                 if (e) q.internal += double(m[i]) * e[i];
                 if (c) q.acoustic += 0.5 * double(m[i]) * double(c[i]) * c[i];
@@ -322,7 +324,12 @@ double Simulation<Dim, Real>::meanNeighbours() const {
     const std::size_t moving = particles_.size() - setup_.boundaryCount;
     const auto& list = impl_->list;
     if (moving == 0 || list.particleCount() != particles_.size()) return 0;
-    return double(list.offsets[moving] - list.offsets[0]) / double(moving); // rows are contiguous
+    if (impl_->haloMarks.empty())
+        return double(list.offsets[moving] - list.offsets[0]) / double(moving); // rows are contiguous
+    std::size_t pairs = 0, owned = 0;
+    for (std::size_t i = 0; i < moving; ++i)
+        if (!impl_->haloMarks[i]) pairs += list.count(i), ++owned;
+    return owned ? double(pairs) / double(owned) : 0;
 }
 
 // The neighbour list of the last evaluation against the initial mean count (HealthChecks::neighbourExplosion,
@@ -336,7 +343,7 @@ void Simulation<Dim, Real>::checkNeighbours() const {
     if (health.neighbourExplosion > 0) {
         const double bound = health.neighbourExplosion * initialNeighbours_;
         for (std::size_t i = 0; i < moving; ++i) {
-            if (!(double(list.count(i)) > bound)) continue;
+            if (!(double(list.count(i)) > bound) || (!impl_->haloMarks.empty() && impl_->haloMarks[i])) continue;
             const std::int64_t id = particles_.ids()[i];
             throw HealthCheckFailed(
                 HealthCheckFailed::Cause::NeighbourCount,

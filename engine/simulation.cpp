@@ -147,6 +147,7 @@ Simulation<Dim, Real>::Simulation(SimulationSetup<Dim, Real> setup)
                                           double(mirrorReach(particles_, fluid, impl_->kappa)));
     }
     wrapPositions();
+    if (setup_.deferFirstEvaluation) return; // the caller's invalidate() evaluates
     prepareMirror();
     evaluate();
     ratesCurrent_ = true;
@@ -200,7 +201,11 @@ void Simulation<Dim, Real>::evaluate() {
     const Real kappa = Real(impl_->kappa);
     for (std::size_t i = 0; i < n; ++i)
         impl_->radius[i] = kappa * h[i];
-    const auto points = PointSet<Dim, Real>::of(particles_, impl_->radius);
+    auto points = PointSet<Dim, Real>::of(particles_, impl_->radius);
+    if (impl_->framer) {
+        impl_->frame = impl_->framer(points);
+        points.frame = &impl_->frame;
+    }
     impl_->search.build(points, setup_.box);
     if (mirror) {
         impl_->realOrder.clear();
@@ -273,12 +278,43 @@ void Simulation<Dim, Real>::setHaloExchanger(HaloExchanger exchanger) {
 }
 
 template <int Dim, class Real>
+void Simulation<Dim, Real>::replaceDomain(Particles<Dim, Real> particles, std::size_t boundaryCount,
+                                          std::vector<std::uint8_t> halo) {
+    if (particles.fieldNames() != particles_.fieldNames())
+        throw InvalidArgument("Simulation::replaceDomain: the domain's fields {" + join(particles.fieldNames()) +
+                              "} are not this simulation's {" + join(particles_.fieldNames()) + "}");
+    if (boundaryCount > particles.size())
+        throw InvalidArgument("Simulation::replaceDomain: boundaryCount = " + std::to_string(boundaryCount) +
+                              " exceeds the domain's " + std::to_string(particles.size()) + " particles");
+    if (!halo.empty() && halo.size() != particles.size())
+        throw InvalidArgument("Simulation::replaceDomain: " + std::to_string(halo.size()) + " halo marks for " +
+                              std::to_string(particles.size()) + " particles");
+    particles_ = std::move(particles);
+    setup_.boundaryCount = boundaryCount;
+    impl_->haloMarks = std::move(halo);
+    restoredOrder_.clear();
+    scanCurrent_ = false;
+}
+
+template <int Dim, class Real>
+void Simulation<Dim, Real>::setSearchFramer(SearchFramer framer) {
+    impl_->framer = std::move(framer);
+}
+
+template <int Dim, class Real>
+std::span<const std::uint8_t> Simulation<Dim, Real>::haloMarks() const {
+    return impl_->haloMarks;
+}
+
+template <int Dim, class Real>
 void Simulation<Dim, Real>::invalidate() {
     scanCurrent_ = false;
     impl_->integrator.reset();
     prepareMirror();
     evaluate();
     ratesCurrent_ = true;
+    if (steps_ == 0 && !(initialNeighbours_ > 0)) // the first evaluation was deferred: the checks' reference is this
+        initialNeighbours_ = meanNeighbours();
 }
 
 template <int Dim, class Real>
@@ -519,10 +555,12 @@ Totals Simulation<Dim, Real>::totals() const {
             },
             pass);
     const std::size_t moving = p.size() - std::min(p.size(), setup_.boundaryCount);
+    const std::uint8_t* halo = impl_->haloMarks.empty() ? nullptr : impl_->haloMarks.data();
     for (std::size_t i = 0; i < moving; ++i)
-        for (int d = 0; d < Dim; ++d)
+        for (int d = 0; d < Dim && !(halo && halo[i]); ++d)
             t.potential -= double(m[i]) * g[static_cast<std::size_t>(d)] * double(p.data(field::position, d)[i]);
     for (std::size_t i = 0; i < p.size(); ++i) {
+        if (halo && halo[i]) continue;
         double v2 = 0;
         for (int d = 0; d < Dim; ++d) {
             t.momentum[static_cast<std::size_t>(d)] += double(m[i]) * v[d][i];

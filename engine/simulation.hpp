@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -127,6 +128,10 @@ struct SimulationSetup {
     /// Plane walls with Liu & Liu's type II ghost particles (physics/walls/mirror_walls.hpp), none by default. The
     /// ghosts exist only inside a rate evaluation: the store, the output and boundaryCount never hold them.
     MirrorWalls mirror;
+    /// A distributed run's domain (distributed/distributed_simulation.hpp): the construction does not evaluate the
+    /// rates (they need the halo, which the domain brings after it); invalidate() evaluates them before the first
+    /// step. (An evaluation may write what the next one reads, e.g. grad-h's smoothing lengths, so it must be one.)
+    bool deferFirstEvaluation = false;
     /// What the scene's particle packing did before the run (engine/particle_relaxation.hpp); empty when none ran.
     std::optional<RelaxationReport> relaxation;
 };
@@ -221,6 +226,23 @@ public:
     /// particles' fields it names up to date. An empty function (the default) is never called.
     using HaloExchanger = std::function<void(std::size_t exchange, Particles<Dim, Real>& particles)>;
     void setHaloExchanger(HaloExchanger exchanger);
+    /// @brief A distributed run's domain (distributed/distributed_simulation.hpp): replaces the store by the domain's
+    /// particles, its own and its halo (copies of other domains' particles within reach of its own), with the last
+    /// boundaryCount of them fixed boundary particles, and keeps everything else the run carries (time, steps, the
+    /// integrator's state: the store's fields are the particles' whole state). `halo` marks the halo particles (one
+    /// entry per particle, or empty for none): they take part in every pass as neighbours, but the health scan, the
+    /// stable-step estimate, the neighbour checks and totals() count the owned particles only, since a halo particle's
+    /// own rows lack the neighbours beyond the domain. The next step rebuilds the neighbour search.
+    /// @throws InvalidArgument if the fields differ from this simulation's live fields, boundaryCount exceeds the
+    /// store or `halo` has the wrong length
+    void replaceDomain(Particles<Dim, Real> particles, std::size_t boundaryCount, std::vector<std::uint8_t> halo);
+    /// @brief A distributed run's frame of the search grid: called with the points before every search build; the
+    /// frame it returns (the whole store's extent, largest radius and count, reduced over the domains) lays the cells,
+    /// so every domain has the whole store's cells and rows. An empty function (the default) lays them by the store.
+    using SearchFramer = std::function<SearchFrame<Dim, Real>(const PointSet<Dim, Real>& points)>;
+    void setSearchFramer(SearchFramer framer);
+    /// @brief The halo marks of replaceDomain (empty when the store is the whole run's).
+    std::span<const std::uint8_t> haloMarks() const;
     /// @brief Moving particles stopped at a wall face so far (SimulationSetup::walls); 0 in a healthy run.
     std::int64_t wallCrossings() const { return wallCrossings_; }
     Totals totals() const;

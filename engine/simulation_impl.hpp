@@ -28,6 +28,9 @@ struct Simulation<Dim, Real>::Impl {
     IntegratedFields integrated{};          // what a step advances, from the passes' declarations
     HaloPlan halo{};                        // the halo exchanges of an evaluation, from the same declarations
     HaloExchanger exchanger{};              // a distributed run's exchanges (setHaloExchanger); empty: none
+    std::vector<std::uint8_t> haloMarks{};  // a distributed run's halo marks (replaceDomain); empty: none
+    SearchFramer framer{};                  // a distributed run's search frame (setSearchFramer); empty: none
+    SearchFrame<Dim, Real> frame{};         // ... the frame of the last build
 };
 
 } // namespace sph

@@ -13,6 +13,14 @@
 
 namespace sph {
 
+/// @brief The smallest cell width of a search over p whose largest support radius is rmax: the frame's largest radius
+/// when p is a domain of a larger store (SearchFrame), 1 when there is no support.
+template <int Dim, class Real>
+Real cellWidth(const PointSet<Dim, Real>& p, Real rmax) {
+    if (p.frame) rmax = p.frame->rmax;
+    return rmax > 0 ? rmax : Real(1);
+}
+
 template <int Dim, class Real>
 struct CellGrid {
     std::array<Real, Dim> origin{};
@@ -37,8 +45,8 @@ struct CellGrid {
         return c;
     }
 
-    /// @brief Lays cells over the box (over the points' extent on open axes), with cells at least `minCell` wide and
-    /// at most about `maxCells` of them (cells grow when the support is tiny against the domain).
+    /// @brief Lays cells over the box (over the points' extent on open axes, or their frame's), with cells at least
+    /// `minCell` wide and at most about `maxCells` of them (cells grow when the support is tiny against the domain).
     static CellGrid make(const PointSet<Dim, Real>& p, const Box<Dim, Real>& box, Real minCell, std::size_t maxCells) {
         CellGrid g;
         std::array<Real, Dim> lo{}, hi{};
@@ -46,6 +54,9 @@ struct CellGrid {
             if (box.bounded(d)) {
                 lo[d] = box.lo[d];
                 hi[d] = box.hi[d];
+            } else if (p.frame) {
+                lo[d] = p.frame->lo[d];
+                hi[d] = p.frame->hi[d];
             } else {
                 lo[d] = p.n ? p.x[d][0] : Real(0);
                 hi[d] = lo[d];

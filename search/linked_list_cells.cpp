@@ -10,7 +10,8 @@ void LinkedListSearch<Dim, Real>::build(const PointSet<Dim, Real>& points, const
     Real rmax = 0;
     for (std::size_t i = 0; i < points.n; ++i)
         rmax = std::max(rmax, points.radius[i]);
-    grid_ = CellGrid<Dim, Real>::make(points, box, rmax > 0 ? rmax : Real(1), 2 * points.n + 64);
+    grid_ = CellGrid<Dim, Real>::make(points, box, cellWidth(points, rmax),
+                                      2 * (points.frame ? points.frame->n : points.n) + 64);
     head_.assign(grid_.cellCount(), kEnd);
     next_.assign(points.n, kEnd);
     // Insert in reverse so each chain lists its particles in increasing index order.

@@ -16,12 +16,23 @@
 
 namespace sph {
 
+/// @brief The whole store a PointSet is part of, for a domain of a distributed run (distributed/): its extent on the
+/// open axes, its largest support radius and its particle count. A cell search lays its grid by these instead of the
+/// part's own, so a domain's cells, and the order of its rows, are the whole store's.
+template <int Dim, class Real>
+struct SearchFrame {
+    std::array<Real, Dim> lo{}, hi{};
+    Real rmax = 0;
+    std::size_t n = 0;
+};
+
 /// @brief A read-only view of n points: Dim coordinate arrays and the support radius R_i of each point.
 template <int Dim, class Real>
 struct PointSet {
     std::size_t n = 0;
     std::array<const Real*, Dim> x{};
     const Real* radius = nullptr;
+    const SearchFrame<Dim, Real>* frame = nullptr; ///< the whole store's frame (a distributed run's domain), or none
 
     /// @brief View over a particle store's positions with radii given separately (e.g. kappa * h).
     static PointSet of(const Particles<Dim, Real>& p, std::span<const Real> radius) {

@@ -36,7 +36,8 @@ void SortedCellSearch<Dim, Real>::build(const PointSet<Dim, Real>& points, const
         uniform_ = uniform_ && points.radius[i] == points.radius[0];
     }
     uniformRadius_ = rmax;
-    grid_ = CellGrid<Dim, Real>::make(points, box, rmax > 0 ? rmax : Real(1), 2 * n_ + 64);
+    grid_ =
+        CellGrid<Dim, Real>::make(points, box, cellWidth(points, rmax), 2 * (points.frame ? points.frame->n : n_) + 64);
     // Row-major rows along axis 0 are scanned as one range, so halving the cells there only trims the candidates
     // (2.5 R instead of 3 R per row); with Morton order every cell is its own range and splitting would not pay.
     if (cellOrder_ == CellOrder::RowMajor) grid_.splitAxis(0, 2);

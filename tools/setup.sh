@@ -2,6 +2,7 @@
 # Installs what sph needs to build, test, benchmark and plot, from Debian packages only.
 # As root it runs apt-get for whatever is missing; otherwise it prints the exact command to run.
 # Usage: tools/setup.sh            (idempotent: does nothing when everything is there)
+#        tools/setup.sh --mpi      (also what the distributed run needs: cmake -DSPH_MPI=ON, README "Several ranks")
 set -euo pipefail
 
 packages=(
@@ -16,6 +17,9 @@ packages=(
   libqhull-dev                       # convex hulls (the convex-hull neighbour shell)
   python3-numpy python3-matplotlib python3-h5py   # plots, run with /usr/bin/python3
 )
+if [ "${1:-}" = "--mpi" ]; then
+  packages+=(libopenmpi-dev openmpi-bin libtrilinos-zoltan-dev)   # MPI ranks, Zoltan's partition
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,621 @@
+#include "distributed/distributed_simulation.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/text.hpp"
+#include "distributed/partition.hpp"
+#include "engine/halo_plan.hpp"
+
+namespace sph {
+namespace {
+
+// The columns of a store, every component of every field in the store's order: a particle's record.
+template <int Dim>
+struct Columns {
+    std::vector<double*> data;
+    explicit Columns(Particles<Dim>& p) {
+        for (const auto& name : p.fieldNames())
+            for (int c = 0; c < componentCount(p.kind(name), Dim); ++c)
+                data.push_back(p.data(name, c));
+    }
+    void pack(std::size_t i, std::vector<double>& out) const {
+        for (const double* c : data)
+            out.push_back(c[i]);
+    }
+    void unpack(std::size_t i, const double* record) const {
+        for (std::size_t k = 0; k < data.size(); ++k)
+            data[k][i] = record[k];
+    }
+};
+
+// An empty store of n particles with the fields of `like`, registered in its order.
+template <int Dim>
+Particles<Dim> sameFields(const Particles<Dim>& like, std::size_t n) {
+    Particles<Dim> p(n);
+    for (const auto& name : like.fieldNames())
+        p.addField(name, like.kind(name));
+    return p;
+}
+
+// Every rank sends send[q] to rank q; returns what arrived, in rank order, and how much from each (counts[q]).
+template <class T>
+std::vector<T> allToAll(MPI_Comm comm, const std::vector<std::vector<T>>& send, std::vector<int>& counts) {
+    const int ranks = static_cast<int>(send.size());
+    const MPI_Datatype type = sizeof(T) == 8 ? MPI_INT64_T : MPI_UINT32_T;
+    static_assert(sizeof(T) == 8 || sizeof(T) == 4);
+    std::vector<int> sendCounts(static_cast<std::size_t>(ranks)), sendOffsets(sendCounts.size()),
+        recvOffsets(sendCounts.size());
+    counts.assign(sendCounts.size(), 0);
+    std::vector<T> flat;
+    for (int q = 0; q < ranks; ++q) {
+        const auto& s = send[static_cast<std::size_t>(q)];
+        sendOffsets[static_cast<std::size_t>(q)] = static_cast<int>(flat.size());
+        sendCounts[static_cast<std::size_t>(q)] = static_cast<int>(s.size());
+        flat.insert(flat.end(), s.begin(), s.end());
+    }
+    MPI_Alltoall(sendCounts.data(), 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+    std::size_t total = 0;
+    for (int q = 0; q < ranks; ++q) {
+        recvOffsets[static_cast<std::size_t>(q)] = static_cast<int>(total);
+        total += static_cast<std::size_t>(counts[static_cast<std::size_t>(q)]);
+    }
+    std::vector<T> got(total);
+    MPI_Alltoallv(flat.data(), sendCounts.data(), sendOffsets.data(), type, got.data(), counts.data(),
+                  recvOffsets.data(), type, comm);
+    return got;
+}
+
+std::vector<double> allToAllReals(MPI_Comm comm, const std::vector<std::vector<double>>& send,
+                                  std::vector<int>& counts) {
+    const int ranks = static_cast<int>(send.size());
+    std::vector<int> sendCounts(static_cast<std::size_t>(ranks)), sendOffsets(sendCounts.size()),
+        recvOffsets(sendCounts.size());
+    counts.assign(sendCounts.size(), 0);
+    std::vector<double> flat;
+    for (int q = 0; q < ranks; ++q) {
+        const auto& s = send[static_cast<std::size_t>(q)];
+        sendOffsets[static_cast<std::size_t>(q)] = static_cast<int>(flat.size());
+        sendCounts[static_cast<std::size_t>(q)] = static_cast<int>(s.size());
+        flat.insert(flat.end(), s.begin(), s.end());
+    }
+    MPI_Alltoall(sendCounts.data(), 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+    std::size_t total = 0;
+    for (int q = 0; q < ranks; ++q) {
+        recvOffsets[static_cast<std::size_t>(q)] = static_cast<int>(total);
+        total += static_cast<std::size_t>(counts[static_cast<std::size_t>(q)]);
+    }
+    std::vector<double> got(total);
+    MPI_Alltoallv(flat.data(), sendCounts.data(), sendOffsets.data(), MPI_DOUBLE, got.data(), counts.data(),
+                  recvOffsets.data(), MPI_DOUBLE, comm);
+    return got;
+}
+
+bool searchKeepsIdOrder(SearchType t) {
+    // The cell searches list a cell's particles in store order and all_pairs the whole store in it; a k-d tree, a
+    // Verlet list (its last rebuild's order) and the multilevel cells (a level per size of h) do not.
+    return t == SearchType::SortedCells || t == SearchType::SortedCellsMorton || t == SearchType::LinkedList ||
+           t == SearchType::AllPairs;
+}
+
+} // namespace
+
+template <int Dim>
+struct DistributedSimulation<Dim>::Links {
+    std::vector<std::vector<std::uint32_t>> sendTo;   // per rank: the owned particles (store indices) in its halo
+    std::vector<std::vector<std::uint32_t>> recvFrom; // per rank: the halo particles it owns, in its sending order
+    std::size_t halo = 0;
+};
+
+template <int Dim>
+template <class F>
+auto DistributedSimulation<Dim>::collectively(F&& f) -> decltype(f()) {
+    // Run f on every rank; if it threw on any, throw on every one the lowest failing rank's error (its kind kept).
+    enum Kind : int { None, Argument, State, Health };
+    int kind = None, cause = 0;
+    std::string what;
+    std::optional<std::conditional_t<std::is_void_v<decltype(f())>, int, decltype(f())>> result;
+    try {
+        if constexpr (std::is_void_v<decltype(f())>)
+            f(), result = 0;
+        else
+            result = f();
+    } catch (const HealthCheckFailed& e) {
+        kind = Health, cause = static_cast<int>(e.cause()), what = e.what();
+    } catch (const InvalidArgument& e) {
+        kind = Argument, what = e.what();
+    } catch (const Error& e) {
+        kind = State, what = e.what();
+    }
+    const int mine = kind == None ? ranks_ : rank_;
+    int first = ranks_;
+    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm_);
+    if (first == ranks_) {
+        if constexpr (std::is_void_v<decltype(f())>)
+            return;
+        else
+            return std::move(*result);
+    }
+    int head[3] = {kind, cause, static_cast<int>(what.size())};
+    MPI_Bcast(head, 3, MPI_INT, first, comm_);
+    what.resize(static_cast<std::size_t>(head[2]));
+    MPI_Bcast(what.data(), head[2], MPI_CHAR, first, comm_);
+    const std::string message =
+        ranks_ > 1 ? "rank " + std::to_string(first) + " of " + std::to_string(ranks_) + ": " + what : what;
+    if (head[0] == Health) throw HealthCheckFailed(static_cast<HealthCheckFailed::Cause>(head[1]), message);
+    if (head[0] == Argument) throw InvalidArgument(message);
+    throw InvalidState(message);
+}
+
+template <int Dim>
+DistributedSimulation<Dim>::DistributedSimulation(SimulationSetup<Dim> setup, MPI_Comm comm,
+                                                  DistributedSettings settings)
+    : comm_(comm), settings_(settings), box_(setup.box), links_(std::make_unique<Links>()) {
+    MPI_Comm_rank(comm_, &rank_);
+    MPI_Comm_size(comm_, &ranks_);
+    // What the setup alone decides: the same on every rank, so every rank refuses alike.
+    if (!searchKeepsIdOrder(setup.search))
+        throw InvalidArgument("distributed run: search.type = \"" + std::string(searchName(setup.search)) +
+                              "\" is not supported on several ranks (its rows are not in the store's order, so they "
+                              "would differ between domains); use \"sorted_cells\"");
+    if (!setup.mirror.empty())
+        throw InvalidArgument("distributed run: mirror walls are not supported on several ranks yet; use dummy walls "
+                              "(boundary = \"dummy\")");
+    if (setup.integrator == IntegratorType::AdaptiveRK)
+        throw InvalidArgument("distributed run: integrator = \"adaptive_rk\" is not supported on several ranks (its "
+                              "error norm is a sum over the particles); use leap_frog, velocity_verlet or rk4");
+    if (!(settings_.rebalanceImbalance > 1) || !(settings_.haloMargin >= 0))
+        throw InvalidArgument("distributed run: rebalance imbalance must be > 1 and the halo margin >= 0");
+    Particles<Dim>& all = setup.particles;
+    const std::size_t n = all.size(), moving = n - setup.boundaryCount;
+    {
+        std::int64_t maxMoving = -1, minFixed = std::numeric_limits<std::int64_t>::max();
+        for (std::size_t i = 0; i < n; ++i)
+            (i < moving ? maxMoving : minFixed) =
+                i < moving ? std::max(maxMoving, all.ids()[i]) : std::min(minFixed, all.ids()[i]);
+        if (setup.boundaryCount > 0 && !(maxMoving < minFixed))
+            throw InvalidArgument("distributed run: the fixed boundary particles must have the largest ids (the "
+                                  "domains keep their stores in id order, the fixed particles last)");
+        firstFixedId_ = setup.boundaryCount > 0 ? minFixed : maxMoving + 1;
+    }
+    const double kappa = visitKernel<Dim>(setup.kernel, [](auto k) { return decltype(k)::kappa; });
+    searchScale_ = kappa * searchScaleOf(setup.passes);
+    setup.reorderEvery = 0; // id order (see the file's comment)
+    // The energy check compares a step's change with the energy scale: of the whole run, not of a domain (one
+    // without the blast of a Sedov problem would see the blast's energy arrive as a jump).
+    energyJump_ = setup.health.energyJump;
+    setup.health.energyJump = 0;
+
+    collectively([&] {
+        // The first partition: every rank cuts its share of the whole store, then keeps what its domain holds.
+        const std::size_t lo = n * static_cast<std::size_t>(rank_) / static_cast<std::size_t>(ranks_),
+                          hi = n * static_cast<std::size_t>(rank_ + 1) / static_cast<std::size_t>(ranks_);
+        std::array<std::span<const double>, Dim> x;
+        for (int d = 0; d < Dim; ++d)
+            x[static_cast<std::size_t>(d)] = all.component(field::position, d).subspan(lo, hi - lo);
+        const std::vector<double> weight(hi - lo, 1.0);
+        partition_ = std::make_unique<Partition<Dim>>(comm_, x, weight);
+        std::vector<std::uint32_t> mine;
+        std::array<double, Dim> at{};
+        for (std::size_t i = 0; i < n; ++i) {
+            for (int d = 0; d < Dim; ++d)
+                at[static_cast<std::size_t>(d)] = box_.bounded(d) && box_.periodic[d]
+                                                      ? box_.wrap(all.component(field::position, d)[i], d)
+                                                      : all.component(field::position, d)[i];
+            if (partition_->owner(at) == rank_) mine.push_back(static_cast<std::uint32_t>(i));
+        }
+        std::uint64_t least = mine.size(), most = 0;
+        MPI_Allreduce(MPI_IN_PLACE, &least, 1, MPI_UINT64_T, MPI_MIN, comm_);
+        if (least == 0)
+            throw InvalidArgument("distributed run: a rank's domain holds no particle (" + std::to_string(n) +
+                                  " particles on " + std::to_string(ranks_) + " ranks): run on fewer ranks");
+        (void)most;
+        std::sort(mine.begin(), mine.end(),
+                  [&](std::uint32_t a, std::uint32_t b) { return all.ids()[a] < all.ids()[b]; });
+        std::size_t fixed = 0;
+        for (std::uint32_t i : mine)
+            fixed += i >= moving;
+        Particles<Dim> own = sameFields(all, mine.size());
+        {
+            Columns<Dim> to(own);
+            Columns<Dim> from(all);
+            std::vector<double> record;
+            for (std::size_t k = 0; k < mine.size(); ++k) {
+                record.clear();
+                from.pack(mine[k], record);
+                to.unpack(k, record.data());
+                own.ids()[k] = all.ids()[mine[k]];
+            }
+        }
+        SimulationSetup<Dim> domainSetup = std::move(setup);
+        domainSetup.particles = std::move(own);
+        domainSetup.boundaryCount = fixed;
+        domainSetup.deferFirstEvaluation = true; // evaluated below, with the halo
+        sim_ = std::make_unique<Simulation<Dim>>(std::move(domainSetup));
+    });
+    sim_->setHaloExchanger([this](std::size_t k, Particles<Dim>& p) { exchange(k, p); });
+    sim_->setSearchFramer([this](const PointSet<Dim, double>& points) { return frame(points); });
+    collectively([&] {
+        redistribute(true);
+        sim_->invalidate(); // the rates at t = 0 with the halo: the whole store's
+    });
+}
+
+template <int Dim>
+DistributedSimulation<Dim>::~DistributedSimulation() = default;
+
+template <int Dim>
+double DistributedSimulation<Dim>::time() const {
+    return sim_->time();
+}
+
+template <int Dim>
+std::int64_t DistributedSimulation<Dim>::stepCount() const {
+    return sim_->stepCount();
+}
+
+template <int Dim>
+std::size_t DistributedSimulation<Dim>::ownedCount() const {
+    const auto halo = sim_->haloMarks();
+    return sim_->particles().size() - static_cast<std::size_t>(std::count(halo.begin(), halo.end(), 1));
+}
+
+template <int Dim>
+double DistributedSimulation<Dim>::step(double maxDt) {
+    double dt = collectively([&] { return sim_->proposedDt(); });
+    MPI_Allreduce(MPI_IN_PLACE, &dt, 1, MPI_DOUBLE, MPI_MIN, comm_); // exact: every rank takes the same step
+    const std::array<double, 2> before = energyAndScale();
+    const double taken = collectively([&] { return sim_->step(std::min(dt, maxDt)); });
+    const std::array<double, 2> after = energyAndScale();
+    const double jump = std::abs(after[0] - before[0]) / before[1];
+    if (energyJump_ > 0 && before[1] > 0 && jump > energyJump_)
+        throw HealthCheckFailed(HealthCheckFailed::Cause::EnergyJump,
+                                "step " + std::to_string(sim_->stepCount()) + " (t = " + formatNumber(sim_->time()) +
+                                    "): the total energy (kinetic + internal) of all ranks jumped from " +
+                                    formatNumber(before[0]) + " to " + formatNumber(after[0]) + " in one step, " +
+                                    formatNumber(jump, 2) + " of the energy scale " + formatNumber(before[1]) +
+                                    " (bound health.energy_jump = " + formatNumber(energyJump_) +
+                                    "); the time step dt = " + formatNumber(taken) +
+                                    " may be too long (lower time_step.dt or use time_step.mode = \"adaptive\")");
+    collectively([&] { redistribute(false); });
+    return taken;
+}
+
+// As the health scan sums them (engine/health_checks.cpp): K + U and K + |U| + 1/2 sum m c^2 of the owned particles,
+// added over the ranks.
+template <int Dim>
+std::array<double, 2> DistributedSimulation<Dim>::energyAndScale() const {
+    const Particles<Dim>& p = sim_->particles();
+    const auto halo = sim_->haloMarks();
+    const double* m = p.data(field::mass);
+    const auto v = p.vector(field::velocity);
+    const double* e = p.hasField(field::internal_energy) ? p.data(field::internal_energy) : nullptr;
+    const double* c = p.hasField(field::sound_speed) ? p.data(field::sound_speed) : nullptr;
+    double sums[3] = {0, 0, 0}; // kinetic, internal, acoustic
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (!halo.empty() && halo[i]) continue;
+        double v2 = 0;
+        for (int d = 0; d < Dim; ++d)
+            v2 += v[d][i] * v[d][i];
+        sums[0] += 0.5 * m[i] * v2;
+        if (e) sums[1] += m[i] * e[i];
+        if (c) sums[2] += 0.5 * m[i] * c[i] * c[i];
+    }
+    MPI_Allreduce(MPI_IN_PLACE, sums, 3, MPI_DOUBLE, MPI_SUM, comm_);
+    return {sums[0] + sums[1], sums[0] + std::abs(sums[1]) + sums[2]};
+}
+
+template <int Dim>
+void DistributedSimulation<Dim>::synchronise() {
+    collectively([&] { sim_->synchronise(); });
+}
+
+// The whole store's frame from the owned particles of every rank (halo particles are someone's owned ones).
+template <int Dim>
+SearchFrame<Dim, double> DistributedSimulation<Dim>::frame(const PointSet<Dim, double>& points) const {
+    const auto halo = sim_->haloMarks();
+    SearchFrame<Dim, double> f;
+    double lo[Dim + 1], hi[Dim + 1]; // hi[Dim]: the largest radius
+    for (int d = 0; d <= Dim; ++d)
+        lo[d] = std::numeric_limits<double>::infinity(), hi[d] = -std::numeric_limits<double>::infinity();
+    std::uint64_t n = 0;
+    for (std::size_t i = 0; i < points.n; ++i) {
+        if (!halo.empty() && halo[i]) continue;
+        ++n;
+        for (int d = 0; d < Dim; ++d)
+            lo[d] = std::min(lo[d], points.x[static_cast<std::size_t>(d)][i]),
+            hi[d] = std::max(hi[d], points.x[static_cast<std::size_t>(d)][i]);
+        hi[Dim] = std::max(hi[Dim], points.radius[i]);
+    }
+    MPI_Allreduce(MPI_IN_PLACE, lo, Dim, MPI_DOUBLE, MPI_MIN, comm_);
+    MPI_Allreduce(MPI_IN_PLACE, hi, Dim + 1, MPI_DOUBLE, MPI_MAX, comm_);
+    MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_UINT64_T, MPI_SUM, comm_);
+    for (int d = 0; d < Dim; ++d)
+        f.lo[static_cast<std::size_t>(d)] = lo[d], f.hi[static_cast<std::size_t>(d)] = hi[d];
+    f.rmax = hi[Dim];
+    f.n = n;
+    return f;
+}
+
+// The k-th exchange of the halo plan: every owner sends the fields it names of its particles in other domains' halos.
+template <int Dim>
+void DistributedSimulation<Dim>::exchange(std::size_t k, Particles<Dim>& p) {
+    const HaloExchange& e = sim_->haloPlan().exchanges[k];
+    const std::size_t firstFixed = p.size() - sim_->setup().boundaryCount;
+    std::vector<std::pair<double*, bool>> columns; // (values, fixed particles only)
+    for (const HaloField& f : e.fields)
+        for (int c = 0; c < componentCount(f.kind, Dim); ++c)
+            columns.emplace_back(p.data(f.name, c), f.fixedOnly);
+    std::vector<std::vector<double>> send(static_cast<std::size_t>(ranks_));
+    for (int q = 0; q < ranks_; ++q)
+        for (const std::uint32_t i : links_->sendTo[static_cast<std::size_t>(q)])
+            for (const auto& [v, fixedOnly] : columns)
+                if (!fixedOnly || i >= firstFixed) send[static_cast<std::size_t>(q)].push_back(v[i]);
+    std::vector<int> counts;
+    const std::vector<double> got = allToAllReals(comm_, send, counts);
+    std::size_t at = 0;
+    for (int q = 0; q < ranks_; ++q)
+        for (const std::uint32_t i : links_->recvFrom[static_cast<std::size_t>(q)])
+            for (const auto& [v, fixedOnly] : columns)
+                if (!fixedOnly || i >= firstFixed) v[i] = got[at++];
+}
+
+// Between steps: the owned particles that left the domain go to their new owner (after a new partition when the
+// counts drifted apart), then every rank rebuilds its halo from the owners' whole records.
+template <int Dim>
+void DistributedSimulation<Dim>::redistribute(bool initial) {
+    const Particles<Dim>& p = sim_->particles();
+    const auto halo = sim_->haloMarks();
+    auto owned = [&](std::size_t i) { return halo.empty() || !halo[i]; };
+    const std::size_t n = p.size();
+    if (!initial) {
+        std::uint64_t count = 0, counts[2];
+        for (std::size_t i = 0; i < n; ++i)
+            count += owned(i);
+        std::uint64_t most = count, total = count;
+        MPI_Allreduce(MPI_IN_PLACE, &most, 1, MPI_UINT64_T, MPI_MAX, comm_);
+        MPI_Allreduce(MPI_IN_PLACE, &total, 1, MPI_UINT64_T, MPI_SUM, comm_);
+        counts[0] = most, counts[1] = total;
+        if (double(counts[0]) > settings_.rebalanceImbalance * double(counts[1]) / ranks_) {
+            std::vector<std::vector<double>> x(Dim);
+            for (std::size_t i = 0; i < n; ++i)
+                if (owned(i))
+                    for (int d = 0; d < Dim; ++d)
+                        x[static_cast<std::size_t>(d)].push_back(p.component(field::position, d)[i]);
+            std::array<std::span<const double>, Dim> xs;
+            for (int d = 0; d < Dim; ++d)
+                xs[static_cast<std::size_t>(d)] = x[static_cast<std::size_t>(d)];
+            const std::vector<double> weight(x[0].size(), 1.0);
+            partition_ = std::make_unique<Partition<Dim>>(comm_, xs, weight);
+            ++rebalances_;
+        }
+    }
+    Particles<Dim>& store = const_cast<Particles<Dim>&>(p); // read only: Columns wants mutable pointers
+    const Columns<Dim> from(store);
+    const std::size_t width = from.data.size();
+    auto positionOf = [&](std::size_t i) {
+        std::array<double, Dim> x{};
+        for (int d = 0; d < Dim; ++d)
+            x[static_cast<std::size_t>(d)] = p.component(field::position, d)[i];
+        return x;
+    };
+
+    // 1. Migration.
+    std::vector<std::uint32_t> kept;
+    std::vector<std::vector<double>> records(static_cast<std::size_t>(ranks_));
+    std::vector<std::vector<std::int64_t>> ids(static_cast<std::size_t>(ranks_));
+    std::int64_t left = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!owned(i)) continue;
+        const int q = partition_->owner(positionOf(i));
+        if (q == rank_) {
+            kept.push_back(static_cast<std::uint32_t>(i));
+            continue;
+        }
+        from.pack(i, records[static_cast<std::size_t>(q)]);
+        ids[static_cast<std::size_t>(q)].push_back(p.ids()[i]);
+        ++left;
+    }
+    std::vector<int> counts;
+    const std::vector<double> arrived = allToAllReals(comm_, records, counts);
+    const std::vector<std::int64_t> arrivedIds = allToAll(comm_, ids, counts);
+    MPI_Allreduce(MPI_IN_PLACE, &left, 1, MPI_INT64_T, MPI_SUM, comm_);
+    migrated_ += left;
+
+    // The owned store, in id order.
+    const std::size_t ownCount = kept.size() + arrivedIds.size();
+    Particles<Dim> own = sameFields(p, ownCount);
+    {
+        const Columns<Dim> to(own);
+        std::vector<std::pair<std::int64_t, std::int64_t>> order; // (id, source: >= 0 kept index, < 0 arrived)
+        for (std::uint32_t i : kept)
+            order.emplace_back(p.ids()[i], static_cast<std::int64_t>(i));
+        for (std::size_t k = 0; k < arrivedIds.size(); ++k)
+            order.emplace_back(arrivedIds[k], -1 - static_cast<std::int64_t>(k));
+        std::sort(order.begin(), order.end());
+        std::vector<double> record;
+        for (std::size_t k = 0; k < order.size(); ++k) {
+            const auto [id, source] = order[k];
+            if (source >= 0) {
+                record.clear();
+                from.pack(static_cast<std::size_t>(source), record);
+                to.unpack(k, record.data());
+            } else {
+                to.unpack(k, arrived.data() + static_cast<std::size_t>(-1 - source) * width);
+            }
+            own.ids()[k] = id;
+        }
+    }
+
+    // 2. The halo: every owned particle goes to the ranks whose domains its reach meets (periodic images too).
+    double hmax = 0;
+    for (const double h : own.component(field::smoothing_length))
+        hmax = std::max(hmax, h);
+    MPI_Allreduce(MPI_IN_PLACE, &hmax, 1, MPI_DOUBLE, MPI_MAX, comm_);
+    const double reach = searchScale_ * hmax * (1 + settings_.haloMargin);
+    const Columns<Dim> ownColumns(own);
+    for (auto& r : records)
+        r.clear();
+    for (auto& r : ids)
+        r.clear();
+    std::vector<std::vector<std::uint32_t>> sendTo(static_cast<std::size_t>(ranks_));
+    std::vector<int> meet;
+    for (std::size_t i = 0; i < ownCount; ++i) {
+        std::array<double, Dim> lo{}, hi{};
+        for (int d = 0; d < Dim; ++d) {
+            const double x = own.component(field::position, d)[i];
+            lo[static_cast<std::size_t>(d)] = x - reach, hi[static_cast<std::size_t>(d)] = x + reach;
+        }
+        meet.clear();
+        // Images across periodic faces: shift the box by +-L on every periodic axis it crosses (3^Dim at most).
+        int images = 1;
+        for (int d = 0; d < Dim; ++d)
+            images *= 3;
+        for (int m = 0; m < images; ++m) {
+            std::array<double, Dim> a = lo, b = hi;
+            bool valid = true;
+            for (int d = 0, code = m; d < Dim; ++d, code /= 3) {
+                const int shift = code % 3 - 1; // -1, 0, +1 periods
+                if (shift == 0) continue;
+                const bool periodic = box_.bounded(d) && box_.periodic[d];
+                const double L = box_.hi[d] - box_.lo[d];
+                const bool crosses = shift > 0 ? lo[static_cast<std::size_t>(d)] < box_.lo[d]
+                                               : hi[static_cast<std::size_t>(d)] > box_.hi[d];
+                if (!periodic || !crosses) {
+                    valid = false;
+                    break;
+                }
+                a[static_cast<std::size_t>(d)] += shift * L, b[static_cast<std::size_t>(d)] += shift * L;
+            }
+            if (valid) partition_->ranksMeeting(a, b, meet);
+        }
+        for (const int q : meet) {
+            if (q == rank_) continue;
+            ownColumns.pack(i, records[static_cast<std::size_t>(q)]);
+            ids[static_cast<std::size_t>(q)].push_back(own.ids()[i]);
+            sendTo[static_cast<std::size_t>(q)].push_back(static_cast<std::uint32_t>(i));
+        }
+    }
+    const std::vector<double> haloRecords = allToAllReals(comm_, records, counts);
+    const std::vector<std::int64_t> haloIds = allToAll(comm_, ids, counts);
+
+    // 3. The domain's store: owned and halo merged in id order (the fixed particles, the largest ids, last).
+    const std::size_t total = ownCount + haloIds.size();
+    std::vector<std::pair<std::int64_t, std::int64_t>> order; // (id, >= 0 owned index, < 0 halo record)
+    order.reserve(total);
+    for (std::size_t i = 0; i < ownCount; ++i)
+        order.emplace_back(own.ids()[i], static_cast<std::int64_t>(i));
+    for (std::size_t k = 0; k < haloIds.size(); ++k)
+        order.emplace_back(haloIds[k], -1 - static_cast<std::int64_t>(k));
+    std::sort(order.begin(), order.end());
+    Particles<Dim> domain = sameFields(p, total);
+    std::vector<std::uint8_t> marks(total, 0);
+    std::vector<std::uint32_t> ownedAt(ownCount), haloAt(haloIds.size());
+    std::size_t fixed = 0;
+    {
+        const Columns<Dim> to(domain);
+        std::vector<double> record;
+        for (std::size_t k = 0; k < total; ++k) {
+            const auto [id, source] = order[k];
+            if (source >= 0) {
+                record.clear();
+                ownColumns.pack(static_cast<std::size_t>(source), record);
+                to.unpack(k, record.data());
+                ownedAt[static_cast<std::size_t>(source)] = static_cast<std::uint32_t>(k);
+            } else {
+                const auto r = static_cast<std::size_t>(-1 - source);
+                to.unpack(k, haloRecords.data() + r * width);
+                haloAt[r] = static_cast<std::uint32_t>(k);
+                marks[k] = 1;
+            }
+            domain.ids()[k] = id;
+            fixed += id >= firstFixedId_;
+        }
+    }
+    links_->sendTo.assign(static_cast<std::size_t>(ranks_), {});
+    links_->recvFrom.assign(static_cast<std::size_t>(ranks_), {});
+    for (int q = 0; q < ranks_; ++q)
+        for (const std::uint32_t i : sendTo[static_cast<std::size_t>(q)])
+            links_->sendTo[static_cast<std::size_t>(q)].push_back(ownedAt[i]);
+    for (std::size_t k = 0, q = 0; q < static_cast<std::size_t>(ranks_); ++q)
+        for (int c = 0; c < counts[q]; ++c, ++k)
+            links_->recvFrom[q].push_back(haloAt[k]);
+    links_->halo = haloIds.size();
+    sim_->replaceDomain(std::move(domain), fixed, std::move(marks));
+}
+
+template <int Dim>
+Particles<Dim> DistributedSimulation<Dim>::gather(int root) const {
+    const Particles<Dim>& p = sim_->particles();
+    const auto halo = sim_->haloMarks();
+    Particles<Dim>& store = const_cast<Particles<Dim>&>(p);
+    const Columns<Dim> from(store);
+    const int width = static_cast<int>(from.data.size());
+    std::vector<double> records;
+    std::vector<std::int64_t> ids;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (halo.empty() || !halo[i]) from.pack(i, records), ids.push_back(p.ids()[i]);
+    const int mine = static_cast<int>(ids.size());
+    std::vector<int> counts(static_cast<std::size_t>(ranks_)), offsets(counts.size());
+    MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, root, comm_);
+    std::vector<std::int64_t> allIds;
+    std::vector<double> all;
+    std::vector<int> valueCounts(counts.size()), valueOffsets(counts.size());
+    if (rank_ == root) {
+        int at = 0;
+        for (std::size_t q = 0; q < counts.size(); ++q) {
+            offsets[q] = at, valueOffsets[q] = at * width, valueCounts[q] = counts[q] * width;
+            at += counts[q];
+        }
+        allIds.resize(static_cast<std::size_t>(at));
+        all.resize(static_cast<std::size_t>(at) * static_cast<std::size_t>(width));
+    }
+    MPI_Gatherv(ids.data(), mine, MPI_INT64_T, allIds.data(), counts.data(), offsets.data(), MPI_INT64_T, root, comm_);
+    MPI_Gatherv(records.data(), mine * width, MPI_DOUBLE, all.data(), valueCounts.data(), valueOffsets.data(),
+                MPI_DOUBLE, root, comm_);
+    if (rank_ != root) return sameFields(p, 0);
+    std::vector<std::size_t> order(allIds.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return allIds[a] < allIds[b]; });
+    Particles<Dim> whole = sameFields(p, order.size());
+    const Columns<Dim> to(whole);
+    for (std::size_t k = 0; k < order.size(); ++k) {
+        to.unpack(k, all.data() + order[k] * static_cast<std::size_t>(width));
+        whole.ids()[k] = allIds[order[k]];
+    }
+    return whole;
+}
+
+template <int Dim>
+Totals DistributedSimulation<Dim>::totals() const {
+    const Totals t = sim_->totals();
+    const double mine[8] = {t.mass, t.momentum[0], t.momentum[1], t.momentum[2], t.kinetic, t.internal, t.potential, 0};
+    std::vector<double> all(8 * static_cast<std::size_t>(ranks_));
+    MPI_Allgather(mine, 8, MPI_DOUBLE, all.data(), 8, MPI_DOUBLE, comm_);
+    Totals s;
+    for (int q = 0; q < ranks_; ++q) { // rank order: the same sum on every rank
+        const double* v = all.data() + 8 * q;
+        s.mass += v[0], s.momentum[0] += v[1], s.momentum[1] += v[2], s.momentum[2] += v[3];
+        s.kinetic += v[4], s.internal += v[5], s.potential += v[6];
+    }
+    return s;
+}
+
+template <int Dim>
+DistributedTraffic DistributedSimulation<Dim>::traffic() const {
+    std::int64_t halo = static_cast<std::int64_t>(links_->halo);
+    MPI_Allreduce(MPI_IN_PLACE, &halo, 1, MPI_INT64_T, MPI_SUM, comm_);
+    return {migrated_, rebalances_, halo};
+}
+
+template class DistributedSimulation<1>;
+template class DistributedSimulation<2>;
+template class DistributedSimulation<3>;
+
+} // namespace sph

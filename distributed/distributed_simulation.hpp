@@ -1,0 +1,101 @@
+#pragma once
+/// @file
+/// @brief A simulation on the ranks of an MPI communicator (built with SPH_MPI=ON). Each rank owns the particles of
+/// one domain of a recursive coordinate bisection (distributed/partition.hpp, Zoltan) and holds copies of the
+/// particles of other domains within reach of its own (its halo); its Simulation runs on both, and the halo plan
+/// (engine/halo_plan.hpp) says which fields of the halo its owners send at which point of every evaluation. Between
+/// steps the particles that left a domain migrate to their new owner and the halo is rebuilt; the partition is cut
+/// again when the domains' particle counts drift apart.
+///
+/// The same results for any number of ranks, to the bit: a domain's store holds its particles in id order (the fixed
+/// boundary particles, which have the largest ids, last), the cells of its search are laid by the whole run's extent,
+/// largest radius and count (SearchFrame, reduced over the ranks), so every owned particle's row lists its neighbours
+/// in the order a single process with its store in id order lists them; the step every rank takes is the smallest of
+/// their proposals, an exact reduction. A single process re-sorts its store spatially (reorder_every) unless it has
+/// boundary particles; a distributed run keeps id order, so it equals a single process run with reorder_every = 0.
+#include <mpi.h>
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/simulation.hpp"
+
+namespace sph {
+
+template <int Dim>
+class Partition;
+
+struct DistributedSettings {
+    /// The partition is cut again when the largest domain holds more than this many times the mean particle count.
+    double rebalanceImbalance = 1.2;
+    /// The halo reaches (1 + haloMargin) times the largest search radius beyond a domain, so that it still holds
+    /// every neighbour after the particles moved within a step (and the smoothing lengths grew, under grad-h).
+    double haloMargin = 0.5;
+};
+
+/// @brief What a distributed run moved so far (all ranks' sums; collective to read).
+struct DistributedTraffic {
+    std::int64_t migrated = 0;      ///< particles that changed domain between steps
+    std::int64_t rebalances = 0;    ///< times the partition was cut again
+    std::int64_t haloParticles = 0; ///< halo particles held now, over all ranks
+};
+
+template <int Dim>
+class DistributedSimulation {
+public:
+    /// @brief Every rank of `comm` passes the same setup (the whole scene, e.g. each read the scene file); each keeps
+    /// the particles of its domain. Collective.
+    /// @throws InvalidArgument (on every rank alike) for what a distributed run cannot do yet: a search other than
+    /// sorted_cells, sorted_cells_morton, linked_list or all_pairs; mirror walls; adaptive_rk; boundary particles
+    /// whose ids are not the largest; a rank left without particles
+    DistributedSimulation(SimulationSetup<Dim> setup, MPI_Comm comm, DistributedSettings settings = {});
+    ~DistributedSimulation();
+
+    /// @brief One step of every rank (Simulation::step; the smallest proposal of the ranks, at most maxDt), then the
+    /// migration, the halo and, when due, a new partition. Collective.
+    /// @throws HealthCheckFailed on every rank when one fails: the message of the lowest failing rank, naming it
+    double step(double maxDt = std::numeric_limits<double>::infinity());
+    /// @brief Simulation::synchronise on every rank. Collective.
+    void synchronise();
+
+    double time() const;
+    std::int64_t stepCount() const;
+    int rank() const { return rank_; }
+    int ranks() const { return ranks_; }
+    /// @brief This rank's simulation: its store holds the owned particles and the halo (Simulation::haloMarks).
+    const Simulation<Dim>& domain() const { return *sim_; }
+    std::size_t ownedCount() const;
+    /// @brief The whole store, every field, in id order, on rank `root` (an empty store elsewhere). Collective.
+    Particles<Dim> gather(int root = 0) const;
+    /// @brief Totals over all ranks (each rank's sums added in rank order). Collective.
+    Totals totals() const;
+    /// @brief Collective.
+    DistributedTraffic traffic() const;
+
+private:
+    struct Links; // who sends which particles to whom
+    void redistribute(bool initial);
+    void exchange(std::size_t k, Particles<Dim>& p);
+    SearchFrame<Dim, double> frame(const PointSet<Dim, double>& points) const;
+    template <class F>
+    auto collectively(F&& f) -> decltype(f());
+    std::array<double, 2> energyAndScale() const; // HealthChecks::energyJump's sums, over every rank
+
+    MPI_Comm comm_;
+    int rank_ = 0, ranks_ = 1;
+    DistributedSettings settings_;
+    Box<Dim, double> box_;
+    std::int64_t firstFixedId_ = 0; // ids at or above it are the fixed boundary particles
+    double searchScale_ = 1;        // kappa times the passes' search scale: the reach of h
+    double energyJump_ = 0;         // HealthChecks::energyJump, checked here on the whole run's energy
+    std::unique_ptr<Simulation<Dim>> sim_;
+    std::unique_ptr<Partition<Dim>> partition_;
+    std::unique_ptr<Links> links_;
+    std::int64_t migrated_ = 0, rebalances_ = 0;
+};
+
+} // namespace sph

@@ -1,0 +1,206 @@
+// The distributed run (distributed/distributed_simulation.hpp) against one process, under mpirun on 1 to 4 ranks (ctest
+// runs this file's tests as mpi_ranks_1 .. mpi_ranks_4). Every rank runs the distributed scene; rank 0 also runs it
+// in one process (with reorder_every = 0: the domains keep their stores in id order, see the header) and compares the
+// whole gathered store, every field of every particle, to the bit; every rank then agrees on the verdict.
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "distributed/distributed_simulation.hpp"
+#include "scenes/scene.hpp"
+#include "tests/support/scene_files.hpp"
+
+namespace sph {
+namespace {
+
+int rank() {
+    int r = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &r);
+    return r;
+}
+
+int ranks() {
+    int r = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &r);
+    return r;
+}
+
+// Rank 0's count, the same on every rank.
+std::size_t shared(std::size_t v) {
+    std::uint64_t x = v;
+    MPI_Bcast(&x, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+    return static_cast<std::size_t>(x);
+}
+
+template <int Dim>
+Particles<Dim> byId(Particles<Dim> p) {
+    std::vector<std::size_t> order(p.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.ids()[a] < p.ids()[b]; });
+    p.reorder(order);
+    return p;
+}
+
+// Values of `got` that differ from `want` in any bit (the ids and fields must match).
+template <int Dim>
+std::size_t differences(const Particles<Dim>& got, const Particles<Dim>& want) {
+    if (got.size() != want.size() || got.fieldNames() != want.fieldNames())
+        return std::max<std::size_t>(1, want.size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < got.size(); ++i)
+        differ += got.ids()[i] != want.ids()[i];
+    for (const auto& name : want.fieldNames())
+        for (int c = 0; c < componentCount(want.kind(name), Dim); ++c) {
+            const auto a = got.component(name, c), b = want.component(name, c);
+            std::size_t here = 0;
+            double worst = 0;
+            for (std::size_t i = 0; i < a.size(); ++i)
+                if (std::memcmp(&a[i], &b[i], sizeof(double)) != 0)
+                    ++here, worst = std::max(worst, std::abs(a[i] - b[i]));
+            if (here)
+                std::printf("[ differ   ] %s[%d]: %zu values, the largest difference %.3g\n", name.c_str(), c, here,
+                            worst);
+            differ += here;
+        }
+    return differ;
+}
+
+struct Case {
+    const char* scene;
+    std::vector<std::string> sets;
+    int steps;
+    DistributedSettings settings{};
+};
+
+struct Outcome {
+    std::size_t differ = 0, particles = 0;
+    DistributedTraffic traffic;
+    Totals totals, wholeTotals;
+};
+
+template <int Dim>
+Outcome runBoth(const Case& c) {
+    const Scene scene = loadScene(sceneFile(c.scene), c.sets);
+    SimulationSetup<Dim> setup = buildSetup<Dim>(scene);
+    setup.reorderEvery = 0;
+    DistributedSimulation<Dim> distributed(setup, MPI_COMM_WORLD, c.settings);
+    for (int k = 0; k < c.steps; ++k)
+        distributed.step();
+    Outcome o;
+    o.traffic = distributed.traffic();
+    o.totals = distributed.totals();
+    const Particles<Dim> gathered = distributed.gather(0);
+    if (rank() == 0) {
+        Simulation<Dim> whole(setup);
+        for (int k = 0; k < c.steps; ++k)
+            whole.step();
+        EXPECT_EQ(whole.time(), distributed.time());
+        o.differ = differences(gathered, byId(whole.particles()));
+        o.particles = whole.particles().size();
+        o.wholeTotals = whole.totals();
+        std::printf("[ ranks %d  ] %s, %d steps: %zu particles, %lld in halos, %lld migrated, %lld repartitions, "
+                    "%zu values differ\n",
+                    ranks(), c.scene, c.steps, o.particles, static_cast<long long>(o.traffic.haloParticles),
+                    static_cast<long long>(o.traffic.migrated), static_cast<long long>(o.traffic.rebalances), o.differ);
+    }
+    o.differ = shared(o.differ);
+    o.particles = shared(o.particles);
+    return o;
+}
+
+TEST(Distributed, DamBreak2DAsOneProcess) { // walls as fixed particles, a free surface, particles crossing domains
+    const Outcome o = runBoth<2>({"dam_break_2d", {}, 60});
+    EXPECT_EQ(o.differ, 0u);
+    if (ranks() > 1) {
+        EXPECT_GT(o.traffic.migrated, 0) << "no particle changed domain: the test proves no migration";
+    }
+}
+
+TEST(Distributed, TaylorGreenPeriodicAsOneProcess) { // periodic on both axes: halos across the faces
+    const Outcome o = runBoth<2>({"taylor_green", {}, 20});
+    EXPECT_EQ(o.differ, 0u);
+}
+
+TEST(Distributed, SodTubeAsOneProcess) { // 1-D slabs, grad-h (h varies), the viscosity switch
+    const Outcome o = runBoth<1>({"sod_gradh", {"search.type=\"sorted_cells\""}, 40});
+    EXPECT_EQ(o.differ, 0u);
+}
+
+TEST(Distributed, SedovAsOneProcess) { // 3-D, h varying strongly after the blast
+    const Outcome o = runBoth<3>(
+        {"sedov_3d",
+         {"particles.0.spacing=0.0625", "particles.0.energy_deposit.radius=0.12", "search.type=\"sorted_cells\""},
+         10});
+    EXPECT_EQ(o.differ, 0u);
+}
+
+TEST(Distributed, RepartitionKeepsTheResultAndTheTotals) {
+    DistributedSettings eager;
+    eager.rebalanceImbalance = 1.0001; // cut again at every step the counts differ at all
+    const Outcome o = runBoth<2>({"dam_break_2d", {}, 30, eager});
+    EXPECT_EQ(o.differ, 0u);
+    if (ranks() > 1) {
+        EXPECT_GT(o.traffic.rebalances, 0);
+    }
+    if (rank() == 0) {
+        // The totals are sums in another order (by rank, then by id within a rank): each differs from the single
+        // process's by at most the round-off of two sums of n terms, 2 n eps times the sum of their magnitudes
+        // (|m v| summed is at most sqrt(2 M K) by Cauchy-Schwarz).
+        const double n = double(o.particles), eps = std::numeric_limits<double>::epsilon();
+        const Totals& w = o.wholeTotals;
+        EXPECT_NEAR(o.totals.mass, w.mass, 2 * n * eps * w.mass);
+        for (std::size_t d = 0; d < 2; ++d)
+            EXPECT_NEAR(o.totals.momentum[d], w.momentum[d], 2 * n * eps * std::sqrt(2 * w.mass * w.kinetic));
+        EXPECT_NEAR(o.totals.energy(), w.energy(),
+                    2 * n * eps * (w.kinetic + std::abs(w.internal) + std::abs(w.potential)));
+    }
+}
+
+TEST(Distributed, RefusesWhatItCannotDoOnEveryRank) {
+    const Scene scene = loadScene(sceneFile("sod_gradh")); // a Verlet list
+    EXPECT_THROW((DistributedSimulation<1>(buildSetup<1>(scene), MPI_COMM_WORLD)), InvalidArgument);
+}
+
+TEST(Distributed, AFailureOnOneRankStopsEveryRankWithItsMessage) {
+    // The lecture's tube at 6x its stable step: the energy check fails within a few steps (HealthChecks).
+    const Scene scene = loadScene(sceneFile("shock_tube_liu"), std::vector<std::string>{"time_step.dt=0.03"});
+    DistributedSimulation<1> sim(buildSetup<1>(scene), MPI_COMM_WORLD);
+    std::string message;
+    for (int k = 0; k < 40 && message.empty(); ++k)
+        try {
+            sim.step();
+        } catch (const HealthCheckFailed& e) {
+            message = e.what();
+        }
+    ASSERT_FALSE(message.empty()) << "the run did not fail";
+    std::uint64_t length = message.size(), least = 0, most = 0;
+    MPI_Allreduce(&length, &least, 1, MPI_UINT64_T, MPI_MIN, MPI_COMM_WORLD);
+    MPI_Allreduce(&length, &most, 1, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);
+    EXPECT_EQ(least, most) << "the ranks stopped with different messages";
+    if (rank() == 0) std::printf("[ failure  ] %s\n", message.c_str());
+}
+
+} // namespace
+} // namespace sph
+
+int main(int argc, char** argv) {
+    MPI_Init(&argc, &argv);
+    ::testing::InitGoogleTest(&argc, argv);
+    if (sph::rank() != 0) { // one rank reports; every rank asserts
+        auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
+        delete listeners.Release(listeners.default_result_printer());
+    }
+    const int failed = RUN_ALL_TESTS();
+    int any = 0;
+    MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    MPI_Finalize();
+    return any;
+}
