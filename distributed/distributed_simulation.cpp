@@ -270,9 +270,9 @@ template <int Dim>
 double DistributedSimulation<Dim>::step(double maxDt) {
     double dt = collectively([&] { return sim_->proposedDt(); });
     MPI_Allreduce(MPI_IN_PLACE, &dt, 1, MPI_DOUBLE, MPI_MIN, comm_); // exact: every rank takes the same step
-    const std::array<double, 2> before = energyAndScale();
+    const std::array<double, 2> before = lastEnergy_[1] >= 0 ? lastEnergy_ : energyAndScale(); // the last step's end
     const double taken = collectively([&] { return sim_->step(std::min(dt, maxDt)); });
-    const std::array<double, 2> after = energyAndScale();
+    const std::array<double, 2> after = lastEnergy_ = energyAndScale();
     const double jump = std::abs(after[0] - before[0]) / before[1];
     if (energyJump_ > 0 && before[1] > 0 && jump > energyJump_)
         throw HealthCheckFailed(HealthCheckFailed::Cause::EnergyJump,
@@ -314,6 +314,7 @@ std::array<double, 2> DistributedSimulation<Dim>::energyAndScale() const {
 template <int Dim>
 void DistributedSimulation<Dim>::synchronise() {
     collectively([&] { sim_->synchronise(); });
+    lastEnergy_ = {0, -1}; // the sound speed changed
 }
 
 // The whole store's frame from the owned particles of every rank (halo particles are someone's owned ones).
@@ -370,6 +371,7 @@ void DistributedSimulation<Dim>::exchange(std::size_t k, Particles<Dim>& p) {
 // counts drifted apart), then every rank rebuilds its halo from the owners' whole records.
 template <int Dim>
 void DistributedSimulation<Dim>::redistribute(bool initial) {
+    if (ranks_ == 1 && !initial) return; // one domain: nothing leaves it, and it has no halo
     const Particles<Dim>& p = sim_->particles();
     const auto halo = sim_->haloMarks();
     auto owned = [&](std::size_t i) { return halo.empty() || !halo[i]; };
@@ -547,6 +549,7 @@ void DistributedSimulation<Dim>::redistribute(bool initial) {
         for (int c = 0; c < counts[q]; ++c, ++k)
             links_->recvFrom[q].push_back(haloAt[k]);
     links_->halo = haloIds.size();
+    if (haloIds.empty()) marks.clear(); // no halo: the checks need not look
     sim_->replaceDomain(std::move(domain), fixed, std::move(marks));
 }
 

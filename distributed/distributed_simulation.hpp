@@ -89,9 +89,10 @@ private:
     int rank_ = 0, ranks_ = 1;
     DistributedSettings settings_;
     Box<Dim, double> box_;
-    std::int64_t firstFixedId_ = 0; // ids at or above it are the fixed boundary particles
-    double searchScale_ = 1;        // kappa times the passes' search scale: the reach of h
-    double energyJump_ = 0;         // HealthChecks::energyJump, checked here on the whole run's energy
+    std::int64_t firstFixedId_ = 0;           // ids at or above it are the fixed boundary particles
+    double searchScale_ = 1;                  // kappa times the passes' search scale: the reach of h
+    double energyJump_ = 0;                   // HealthChecks::energyJump, checked here on the whole run's energy
+    std::array<double, 2> lastEnergy_{0, -1}; // energyAndScale() at the last step's end (scale < 0: none)
     std::unique_ptr<Simulation<Dim>> sim_;
     std::unique_ptr<Partition<Dim>> partition_;
     std::unique_ptr<Links> links_;
