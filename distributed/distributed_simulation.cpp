@@ -6,6 +6,7 @@
 #include <numeric>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -47,9 +48,9 @@ Particles<Dim> sameFields(const Particles<Dim>& like, std::size_t n) {
 // Every rank sends send[q] to rank q; returns what arrived, in rank order, and how much from each (counts[q]).
 template <class T>
 std::vector<T> allToAll(MPI_Comm comm, const std::vector<std::vector<T>>& send, std::vector<int>& counts) {
+    static_assert(std::is_same_v<T, double> || std::is_same_v<T, std::int64_t>);
+    const MPI_Datatype type = std::is_same_v<T, double> ? MPI_DOUBLE : MPI_INT64_T;
     const int ranks = static_cast<int>(send.size());
-    const MPI_Datatype type = sizeof(T) == 8 ? MPI_INT64_T : MPI_UINT32_T;
-    static_assert(sizeof(T) == 8 || sizeof(T) == 4);
     std::vector<int> sendCounts(static_cast<std::size_t>(ranks)), sendOffsets(sendCounts.size()),
         recvOffsets(sendCounts.size());
     counts.assign(sendCounts.size(), 0);
@@ -69,31 +70,6 @@ std::vector<T> allToAll(MPI_Comm comm, const std::vector<std::vector<T>>& send, 
     std::vector<T> got(total);
     MPI_Alltoallv(flat.data(), sendCounts.data(), sendOffsets.data(), type, got.data(), counts.data(),
                   recvOffsets.data(), type, comm);
-    return got;
-}
-
-std::vector<double> allToAllReals(MPI_Comm comm, const std::vector<std::vector<double>>& send,
-                                  std::vector<int>& counts) {
-    const int ranks = static_cast<int>(send.size());
-    std::vector<int> sendCounts(static_cast<std::size_t>(ranks)), sendOffsets(sendCounts.size()),
-        recvOffsets(sendCounts.size());
-    counts.assign(sendCounts.size(), 0);
-    std::vector<double> flat;
-    for (int q = 0; q < ranks; ++q) {
-        const auto& s = send[static_cast<std::size_t>(q)];
-        sendOffsets[static_cast<std::size_t>(q)] = static_cast<int>(flat.size());
-        sendCounts[static_cast<std::size_t>(q)] = static_cast<int>(s.size());
-        flat.insert(flat.end(), s.begin(), s.end());
-    }
-    MPI_Alltoall(sendCounts.data(), 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-    std::size_t total = 0;
-    for (int q = 0; q < ranks; ++q) {
-        recvOffsets[static_cast<std::size_t>(q)] = static_cast<int>(total);
-        total += static_cast<std::size_t>(counts[static_cast<std::size_t>(q)]);
-    }
-    std::vector<double> got(total);
-    MPI_Alltoallv(flat.data(), sendCounts.data(), sendOffsets.data(), MPI_DOUBLE, got.data(), counts.data(),
-                  recvOffsets.data(), MPI_DOUBLE, comm);
     return got;
 }
 
@@ -176,9 +152,10 @@ DistributedSimulation<Dim>::DistributedSimulation(SimulationSetup<Dim> setup, MP
     const std::size_t n = all.size(), moving = n - setup.boundaryCount;
     {
         std::int64_t maxMoving = -1, minFixed = std::numeric_limits<std::int64_t>::max();
-        for (std::size_t i = 0; i < n; ++i)
-            (i < moving ? maxMoving : minFixed) =
-                i < moving ? std::max(maxMoving, all.ids()[i]) : std::min(minFixed, all.ids()[i]);
+        for (std::size_t i = 0; i < moving; ++i)
+            maxMoving = std::max(maxMoving, all.ids()[i]);
+        for (std::size_t i = moving; i < n; ++i)
+            minFixed = std::min(minFixed, all.ids()[i]);
         if (setup.boundaryCount > 0 && !(maxMoving < minFixed))
             throw InvalidArgument("distributed run: the fixed boundary particles must have the largest ids (the "
                                   "domains keep their stores in id order, the fixed particles last)");
@@ -210,12 +187,11 @@ DistributedSimulation<Dim>::DistributedSimulation(SimulationSetup<Dim> setup, MP
                                                       : all.component(field::position, d)[i];
             if (partition_->owner(at) == rank_) mine.push_back(static_cast<std::uint32_t>(i));
         }
-        std::uint64_t least = mine.size(), most = 0;
+        std::uint64_t least = mine.size();
         MPI_Allreduce(MPI_IN_PLACE, &least, 1, MPI_UINT64_T, MPI_MIN, comm_);
         if (least == 0)
             throw InvalidArgument("distributed run: a rank's domain holds no particle (" + std::to_string(n) +
                                   " particles on " + std::to_string(ranks_) + " ranks): run on fewer ranks");
-        (void)most;
         std::sort(mine.begin(), mine.end(),
                   [&](std::uint32_t a, std::uint32_t b) { return all.ids()[a] < all.ids()[b]; });
         std::size_t fixed = 0;
@@ -359,7 +335,7 @@ void DistributedSimulation<Dim>::exchange(std::size_t k, Particles<Dim>& p) {
             for (const auto& [v, fixedOnly] : columns)
                 if (!fixedOnly || i >= firstFixed) send[static_cast<std::size_t>(q)].push_back(v[i]);
     std::vector<int> counts;
-    const std::vector<double> got = allToAllReals(comm_, send, counts);
+    const std::vector<double> got = allToAll(comm_, send, counts);
     std::size_t at = 0;
     for (int q = 0; q < ranks_; ++q)
         for (const std::uint32_t i : links_->recvFrom[static_cast<std::size_t>(q)])
@@ -425,7 +401,7 @@ void DistributedSimulation<Dim>::redistribute(bool initial) {
         ++left;
     }
     std::vector<int> counts;
-    const std::vector<double> arrived = allToAllReals(comm_, records, counts);
+    const std::vector<double> arrived = allToAll(comm_, records, counts);
     const std::vector<std::int64_t> arrivedIds = allToAll(comm_, ids, counts);
     MPI_Allreduce(MPI_IN_PLACE, &left, 1, MPI_INT64_T, MPI_SUM, comm_);
     migrated_ += left;
@@ -504,7 +480,7 @@ void DistributedSimulation<Dim>::redistribute(bool initial) {
             sendTo[static_cast<std::size_t>(q)].push_back(static_cast<std::uint32_t>(i));
         }
     }
-    const std::vector<double> haloRecords = allToAllReals(comm_, records, counts);
+    const std::vector<double> haloRecords = allToAll(comm_, records, counts);
     const std::vector<std::int64_t> haloIds = allToAll(comm_, ids, counts);
 
     // 3. The domain's store: owned and halo merged in id order (the fixed particles, the largest ids, last).
