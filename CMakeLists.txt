@@ -85,6 +85,7 @@ endif()
 if(SPH_BUILD_APPS)
     find_package(CLI11 REQUIRED)
     file(GLOB SPH_APP_SOURCES CONFIGURE_DEPENDS apps/*.cpp)
+    list(REMOVE_ITEM SPH_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/apps/distributed_run.cpp) # SPH_MPI only
     add_executable(sph_app ${SPH_APP_SOURCES})
     set_target_properties(sph_app PROPERTIES OUTPUT_NAME sph)
     target_link_libraries(sph_app PRIVATE sph::sph CLI11::CLI11)

@@ -37,10 +37,22 @@
 #define SPH_VERSION "unknown"
 #endif
 
+#ifdef SPH_MPI
+#include <mpi.h>
+
+#include "apps/distributed_run.hpp"
+#endif
+
 namespace fs = std::filesystem;
 using namespace sph;
 
-int main(int argc, char** argv) {
+namespace {
+
+// Under mpirun (a build with SPH_MPI): `sph run` is the distributed run, and only rank 0 reports errors.
+bool g_distributed = false;
+bool g_reports = true;
+
+int sphMain(int argc, char** argv) {
     CLI::App cli{"sph: smoothed particle hydrodynamics. Runs scene files (TOML, see scenes/README.md)."};
     cli.set_version_flag("--version", std::string("sph ") + SPH_VERSION);
     cli.require_subcommand(1);
@@ -136,12 +148,38 @@ int main(int argc, char** argv) {
                                 app::replacedOutputBytes(scene, run.out, !restart.empty()));
         run.parseSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         run.baselineBytes = app::residentBytes();
+#ifdef SPH_MPI
+        if (g_distributed) return app::runDistributed(scene, run);
+#endif
         return app::runCommand(scene, run);
     } catch (const app::BadInput& e) {
-        std::fprintf(stderr, "sph: error: %s\n", e.what());
+        if (g_reports) std::fprintf(stderr, "sph: error: %s\n", e.what());
         return app::kExitBadInput;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "sph: error: %s\n", e.what());
+        if (g_reports) std::fprintf(stderr, "sph: error: %s\n", e.what());
         return app::kExitFailed;
     }
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+#ifdef SPH_MPI
+    if (app::launchedByMpi()) {
+        MPI_Init(&argc, &argv);
+        int rank = 0;
+        MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+        g_distributed = true;
+        g_reports = rank == 0;
+        if (rank != 0) { // one rank speaks for all: the others' output would repeat it
+            if (!std::freopen("/dev/null", "w", stdout)) std::fclose(stdout);
+        }
+        const int rc = sphMain(argc, argv);
+        int worst = rc;
+        MPI_Allreduce(&rc, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+        MPI_Finalize();
+        return worst;
+    }
+#endif
+    return sphMain(argc, argv);
 }

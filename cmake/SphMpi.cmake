@@ -15,6 +15,12 @@ target_include_directories(sph_mpi PRIVATE ${SPH_ZOLTAN_INCLUDE_DIR})
 target_compile_definitions(sph_mpi PUBLIC OMPI_SKIP_MPICXX=1 SPH_MPI=1)
 target_compile_options(sph_mpi PRIVATE -Wall -Wextra -Wpedantic -Wno-restrict)
 
+# `sph run` under mpirun: the command gains the distributed run (apps/distributed_run.cpp).
+if(TARGET sph_app)
+    target_sources(sph_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps/distributed_run.cpp)
+    target_link_libraries(sph_app PRIVATE sph::sph_mpi)
+endif()
+
 if(SPH_BUILD_TESTS)
     file(GLOB SPH_MPI_TEST_SOURCES CONFIGURE_DEPENDS tests/mpi/*.cpp)
     add_executable(sph_mpi_tests ${SPH_MPI_TEST_SOURCES})
@@ -32,6 +38,11 @@ if(SPH_BUILD_TESTS)
                              ENVIRONMENT
                              "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;OMPI_MCA_plm=isolated;OMPI_MCA_btl_vader_single_copy_mechanism=none")
     endforeach()
+    if(TARGET sph_app) # `sph run` under mpirun: the same snapshots as one process; refusals said once
+        add_test(NAME mpi_sph_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/apps/sph_mpi_run_test.sh
+                 $<TARGET_FILE:sph_app> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/sph_mpi_run_test)
+        set_tests_properties(mpi_sph_run PROPERTIES TIMEOUT 600)
+    endif()
 endif()
 
 if(SPH_BUILD_BENCH)

@@ -1,0 +1,164 @@
+/// @file
+/// @brief `sph run` under mpirun (apps/distributed_run.hpp).
+#include "apps/distributed_run.hpp"
+
+#include <mpi.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <optional>
+
+#include "apps/command.hpp"
+#include "core/text.hpp"
+#include "distributed/distributed_simulation.hpp"
+#include "engine/run.hpp"
+#include "io/snapshot_writer.hpp"
+
+namespace fs = std::filesystem;
+
+namespace sph::app {
+
+bool launchedByMpi() {
+    return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMI_SIZE") != nullptr;
+}
+
+namespace {
+
+template <int Dim>
+int runScene(const Scene& scene, const RunOptions& opt) {
+    int rank = 0, ranks = 1;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+    const bool root = rank == 0;
+    if (!opt.restart.empty())
+        throw BadInput("--restart: a distributed run cannot restart from a checkpoint yet; run on one process");
+    if (scene.output.checkpointEvery > 0)
+        throw BadInput("output.checkpoint_every = " + std::to_string(scene.output.checkpointEvery) +
+                       ": a distributed run writes no checkpoints yet; set it to 0 or run on one process");
+    const bool tty = root && isatty(fileno(stderr)) != 0;
+    const Progress::Mode mode = opt.quiet || !root ? Progress::Mode::Quiet
+                                : tty              ? Progress::Mode::Bar
+                                                   : Progress::Mode::Lines;
+    std::optional<DistributedSimulation<Dim>> sim;
+    try {
+        sim.emplace(buildSetup<Dim>(scene), MPI_COMM_WORLD);
+    } catch (const InvalidArgument& e) {
+        throw BadInput("scene '" + scene.name + "': " + e.what());
+    }
+    const SimulationSetup<Dim>& setup = sim->domain().setup();
+    const fs::path h5 = opt.out / scene.output.file;
+    std::optional<SnapshotWriter<Dim, double>> writer;
+    int created = 1;
+    std::string why;
+    if (root) try {
+            RunInfo info{scene.name, std::string(kernelName(setup.kernel)), {}, {}};
+            info.extra = {{"description", scene.description},
+                          {"integrator", std::string(integratorName(setup.integrator))},
+                          {"search", std::string(searchName(setup.search))},
+                          {"h_symmetrisation", std::string(hsymName(setup.hsym))},
+                          {"scene_file", fs::absolute(opt.sceneFile).string()},
+                          {"scene_overrides", join(opt.sets, "\n")},
+                          {"scene_toml", sceneToml(scene)}};
+            info.extraNumbers = {{"end_time", scene.endTime},
+                                 {"max_steps", static_cast<double>(scene.maxSteps)},
+                                 {"threads", static_cast<double>(omp_get_max_threads())},
+                                 {"ranks", static_cast<double>(ranks)}};
+            writer.emplace(h5, info, scene.output.atomic);
+        } catch (const std::exception& e) {
+            created = 0, why = e.what();
+        }
+    MPI_Bcast(&created, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    if (!created) throw BadInput(root ? "cannot create the output: " + why : std::string("cannot create the output"));
+
+    Progress progress(mode);
+    double ioSeconds = 0;
+    std::int64_t lastSnapshotStep = -1;
+    // Collective: every rank gathers; rank 0 writes.
+    auto snapshot = [&](bool synchronise, bool failed) {
+        const auto t0 = std::chrono::steady_clock::now();
+        if (synchronise) sim->synchronise();
+        const Particles<Dim> whole = sim->gather(0);
+        if (root) {
+            writer->write(whole, sim->time(), sim->stepCount(), scene.output.fields);
+            if (failed) writer->writeSnapshotAttribute("failed", 1);
+            progress.line(fmt("snapshot %zu: step %lld t=%.6g%s", writer->snapshotCount() - 1,
+                              static_cast<long long>(sim->stepCount()), sim->time(), failed ? " (failed state)" : ""));
+        }
+        lastSnapshotStep = sim->stepCount();
+        ioSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    const double end = scene.endTime, interval = scene.output.interval;
+    const std::int64_t maxSteps = scene.maxSteps, every = scene.output.every;
+    const double tolOut = 1e-9 * interval;
+    std::int64_t nextIndex = 1;
+    auto nextOutput = [&] {
+        return interval > 0 ? static_cast<double>(nextIndex) * interval : std::numeric_limits<double>::infinity();
+    };
+    const std::size_t n = sim->gather(0).size(); // rank 0's count; the others print nothing
+    if (!opt.quiet && root && !tty)
+        progress.line(fmt("sph: %s: %zu particles, %d-D, %s, %d rank(s) x %d thread(s) -> %s", scene.name.c_str(), n,
+                          Dim, std::string(integratorName(setup.integrator)).c_str(), ranks, omp_get_max_threads(),
+                          h5.string().c_str()));
+    const Totals initial = sim->totals();
+    snapshot(true, false);
+    const auto start = std::chrono::steady_clock::now();
+    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    double lastTime = sim->time();
+    try {
+        while (!reachedEnd(sim->time(), end) && (maxSteps <= 0 || sim->stepCount() < maxSteps)) {
+            const double t = sim->time();
+            const double toEnd = std::isfinite(end) ? end - t : std::numeric_limits<double>::infinity();
+            sim->step(std::min(toEnd, nextOutput() - t));
+            bool write = false;
+            while (interval > 0 && sim->time() >= nextOutput() - tolOut) {
+                write = true;
+                ++nextIndex;
+            }
+            if (every > 0 && sim->stepCount() % every == 0) write = true;
+            if (write) snapshot(true, false);
+            const double wall = elapsed();
+            double fraction = std::isfinite(end) ? sim->time() / end : 0;
+            if (maxSteps > 0) fraction = std::max(fraction, double(sim->stepCount()) / double(maxSteps));
+            progress.update(fraction, sim->stepCount(), sim->time(), sim->time() - lastTime,
+                            wall > 0 ? double(n) * double(sim->stepCount()) / wall : 0);
+            lastTime = sim->time();
+        }
+    } catch (const HealthCheckFailed& e) { // thrown on every rank alike (DistributedSimulation::step)
+        progress.clear();
+        if (e.stateFinite()) snapshot(false, true);
+        if (root)
+            std::fprintf(stderr, "sph: unstable: %s%s\n", e.what(),
+                         e.stateFinite() ? "; the state reached is the last snapshot (attribute failed = 1)" : "");
+        return kExitUnstable;
+    }
+    if (lastSnapshotStep != sim->stepCount()) snapshot(true, false);
+    progress.clear();
+    const double wall = elapsed();
+    const Totals last = sim->totals();
+    const DistributedTraffic traffic = sim->traffic();
+    progress.summary(fmt("sph: %s: %lld steps to t = %.6g in %s (%s writing %zu snapshots to %s)", scene.name.c_str(),
+                         static_cast<long long>(sim->stepCount()), sim->time(), formatDuration(wall).c_str(),
+                         formatDuration(ioSeconds).c_str(), root ? writer->snapshotCount() : 0, h5.string().c_str()));
+    progress.summary(fmt("  %zu particles on %d rank(s) x %d thread(s): %s particle-steps/s; %lld halo particles now, "
+                         "%lld migrations, %lld repartitions",
+                         n, ranks, omp_get_max_threads(),
+                         formatRate(wall > 0 ? double(n) * double(sim->stepCount()) / wall : 0).c_str(),
+                         static_cast<long long>(traffic.haloParticles), static_cast<long long>(traffic.migrated),
+                         static_cast<long long>(traffic.rebalances)));
+    progress.summary(fmt("  mass     %.10g -> %.10g", initial.mass, last.mass));
+    progress.summary(fmt("  energy   %.10g -> %.10g (kinetic %.6g + internal %.6g + potential %.6g)", initial.energy(),
+                         last.energy(), last.kinetic, last.internal, last.potential));
+    return 0;
+}
+
+} // namespace
+
+int runDistributed(const Scene& scene, const RunOptions& opt) {
+    return dispatchDimension(scene.dimension, [&](auto d) { return runScene<decltype(d)::value>(scene, opt); });
+}
+
+} // namespace sph::app
