@@ -16,6 +16,7 @@
 #include "core/text.hpp"
 #include "distributed/distributed_simulation.hpp"
 #include "engine/run.hpp"
+#include "io/checkpoint.hpp"
 #include "io/snapshot_writer.hpp"
 
 namespace fs = std::filesystem;
@@ -34,23 +35,51 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &ranks);
     const bool root = rank == 0;
-    if (!opt.restart.empty())
-        throw BadInput("--restart: a distributed run cannot restart from a checkpoint yet; run on one process");
-    if (scene.output.checkpointEvery > 0)
-        throw BadInput("output.checkpoint_every = " + std::to_string(scene.output.checkpointEvery) +
-                       ": a distributed run writes no checkpoints yet; set it to 0 or run on one process");
+    const std::string identity = sceneIdentity(scene);
+    const bool restarted = !opt.restart.empty();
     const bool tty = root && isatty(fileno(stderr)) != 0;
     const Progress::Mode mode = opt.quiet || !root ? Progress::Mode::Quiet
                                 : tty              ? Progress::Mode::Bar
                                                    : Progress::Mode::Lines;
+    Progress progress(mode);
     std::optional<DistributedSimulation<Dim>> sim;
     try {
-        sim.emplace(buildSetup<Dim>(scene), MPI_COMM_WORLD);
+        SimulationSetup<Dim> whole = buildSetup<Dim>(scene);
+        if (restarted) {
+            // Every rank reads the checkpoint, whichever number of ranks (or one process) wrote it.
+            Checkpoint<Dim> c;
+            try {
+                c = readCheckpoint<Dim>(opt.restart);
+            } catch (const Error& e) {
+                throw BadInput(std::string("cannot restart: ") + e.what());
+            }
+            if (c.info.sceneIdentity != identity)
+                throw BadInput("cannot restart: " + opt.restart.string() + " is a checkpoint of scene '" +
+                               c.info.scene + "' with other physics than '" + scene.name + "'");
+            whole.particles = std::move(c.particles);
+            sim.emplace(std::move(whole), c.state, MPI_COMM_WORLD);
+        } else {
+            sim.emplace(std::move(whole), MPI_COMM_WORLD);
+        }
     } catch (const InvalidArgument& e) {
         throw BadInput("scene '" + scene.name + "': " + e.what());
     }
     const SimulationSetup<Dim>& setup = sim->domain().setup();
-    const fs::path h5 = opt.out / scene.output.file;
+    // A restarted run writes its snapshots beside the first run's: run.h5 -> run_from_step_<N>.h5.
+    fs::path h5 = opt.out / scene.output.file;
+    if (restarted)
+        h5.replace_filename(h5.stem().string() + "_from_step_" + std::to_string(sim->stepCount()) +
+                            h5.extension().string());
+    const fs::path checkpointFile = opt.out / "checkpoint.h5";
+    auto checkpoint = [&] { // collective; rank 0 writes
+        const Particles<Dim> whole = sim->gather(0);
+        const CarriedState state = sim->carriedState();
+        if (!root) return;
+        writeCheckpoint(checkpointFile, whole, state,
+                        CheckpointInfo{scene.name, identity, std::string(integratorName(setup.integrator))});
+        progress.line(fmt("checkpoint: step %lld t=%.6g -> %s", static_cast<long long>(sim->stepCount()), sim->time(),
+                          checkpointFile.string().c_str()));
+    };
     std::optional<SnapshotWriter<Dim, double>> writer;
     int created = 1;
     std::string why;
@@ -67,6 +96,7 @@ int runScene(const Scene& scene, const RunOptions& opt) {
                                  {"max_steps", static_cast<double>(scene.maxSteps)},
                                  {"threads", static_cast<double>(omp_get_max_threads())},
                                  {"ranks", static_cast<double>(ranks)}};
+            if (restarted) info.extra.emplace_back("restarted_from", fs::absolute(opt.restart).string());
             writer.emplace(h5, info, scene.output.atomic);
         } catch (const std::exception& e) {
             created = 0, why = e.what();
@@ -74,7 +104,6 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     MPI_Bcast(&created, 1, MPI_INT, 0, MPI_COMM_WORLD);
     if (!created) throw BadInput(root ? "cannot create the output: " + why : std::string("cannot create the output"));
 
-    Progress progress(mode);
     double ioSeconds = 0;
     std::int64_t lastSnapshotStep = -1;
     // Collective: every rank gathers; rank 0 writes.
@@ -94,7 +123,8 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     const double end = scene.endTime, interval = scene.output.interval;
     const std::int64_t maxSteps = scene.maxSteps, every = scene.output.every;
     const double tolOut = 1e-9 * interval;
-    std::int64_t nextIndex = 1;
+    std::int64_t nextIndex =
+        interval > 0 ? static_cast<std::int64_t>(std::floor(sim->time() / interval + 1e-9)) + 1 : 1;
     auto nextOutput = [&] {
         return interval > 0 ? static_cast<double>(nextIndex) * interval : std::numeric_limits<double>::infinity();
     };
@@ -104,7 +134,10 @@ int runScene(const Scene& scene, const RunOptions& opt) {
                           Dim, std::string(integratorName(setup.integrator)).c_str(), ranks, omp_get_max_threads(),
                           h5.string().c_str()));
     const Totals initial = sim->totals();
-    snapshot(true, false);
+    // A restarted run's first state is the checkpoint's, already in the first run's output (and synchronising it
+    // would change the derived fields the next step reads).
+    if (!restarted) snapshot(true, false);
+    const std::int64_t steps0 = sim->stepCount();
     const auto start = std::chrono::steady_clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
     double lastTime = sim->time();
@@ -120,11 +153,13 @@ int runScene(const Scene& scene, const RunOptions& opt) {
             }
             if (every > 0 && sim->stepCount() % every == 0) write = true;
             if (write) snapshot(true, false);
+            // After the snapshot: the checkpoint holds exactly the state the run continues from.
+            if (scene.output.checkpointEvery > 0 && sim->stepCount() % scene.output.checkpointEvery == 0) checkpoint();
             const double wall = elapsed();
             double fraction = std::isfinite(end) ? sim->time() / end : 0;
             if (maxSteps > 0) fraction = std::max(fraction, double(sim->stepCount()) / double(maxSteps));
             progress.update(fraction, sim->stepCount(), sim->time(), sim->time() - lastTime,
-                            wall > 0 ? double(n) * double(sim->stepCount()) / wall : 0);
+                            wall > 0 ? double(n) * double(sim->stepCount() - steps0) / wall : 0);
             lastTime = sim->time();
         }
     } catch (const HealthCheckFailed& e) { // thrown on every rank alike (DistributedSimulation::step)
@@ -136,6 +171,7 @@ int runScene(const Scene& scene, const RunOptions& opt) {
         return kExitUnstable;
     }
     if (lastSnapshotStep != sim->stepCount()) snapshot(true, false);
+    if (scene.output.checkpointEvery > 0) checkpoint(); // one to extend the run from
     progress.clear();
     const double wall = elapsed();
     const Totals last = sim->totals();
@@ -146,7 +182,7 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     progress.summary(fmt("  %zu particles on %d rank(s) x %d thread(s): %s particle-steps/s; %lld halo particles now, "
                          "%lld migrations, %lld repartitions",
                          n, ranks, omp_get_max_threads(),
-                         formatRate(wall > 0 ? double(n) * double(sim->stepCount()) / wall : 0).c_str(),
+                         formatRate(wall > 0 ? double(n) * double(sim->stepCount() - steps0) / wall : 0).c_str(),
                          static_cast<long long>(traffic.haloParticles), static_cast<long long>(traffic.migrated),
                          static_cast<long long>(traffic.rebalances)));
     progress.summary(fmt("  mass     %.10g -> %.10g", initial.mass, last.mass));

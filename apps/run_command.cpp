@@ -27,6 +27,19 @@ namespace fs = std::filesystem;
 
 namespace sph::app {
 
+// What a checkpoint must match to be continued: the merged scene without the keys that do not change the physics
+// (where and how often to write, when to stop, the description).
+std::string sceneIdentity(const Scene& scene) {
+    toml::table t = scene.table;
+    t.erase("output");
+    if (auto* header = t["scene"].as_table())
+        for (const char* key : {"end_time", "max_steps", "description"})
+            header->erase(key);
+    std::ostringstream out;
+    out << t;
+    return out.str();
+}
+
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
@@ -64,19 +77,6 @@ double longRunSeconds() {
     char* end = nullptr;
     const double s = v ? std::strtod(v, &end) : 0;
     return v && end != v && *end == 0 && s >= 0 ? s : kLongRunSeconds;
-}
-
-// What a checkpoint must match to be continued: the merged scene without the keys that do not change the physics
-// (where and how often to write, when to stop, the description).
-std::string sceneIdentity(const Scene& scene) {
-    toml::table t = scene.table;
-    t.erase("output");
-    if (auto* header = t["scene"].as_table())
-        for (const char* key : {"end_time", "max_steps", "description"})
-            header->erase(key);
-    std::ostringstream out;
-    out << t;
-    return out.str();
 }
 
 // A run expected to take minutes says so after its first steps: the expected steps x the measured cost of one.

@@ -22,6 +22,10 @@ struct RunOptions {
     SceneEstimate estimate;
 };
 
+/// @brief What a checkpoint must match to be continued: the merged scene without the keys that do not change the
+/// physics (where and how often to write, when to stop, the description).
+std::string sceneIdentity(const Scene& scene);
+
 /// @return the exit code: 0, kExitFailed, kExitUnstable or kExitInterrupted (apps/command.hpp)
 /// @throws BadInput for a scene that cannot be built, a refused restart or an output that cannot be created
 int runCommand(const Scene& scene, const RunOptions& opt);

@@ -133,6 +133,18 @@ template <int Dim>
 DistributedSimulation<Dim>::DistributedSimulation(SimulationSetup<Dim> setup, MPI_Comm comm,
                                                   DistributedSettings settings)
     : comm_(comm), settings_(settings), box_(setup.box), links_(std::make_unique<Links>()) {
+    start(std::move(setup), nullptr);
+}
+
+template <int Dim>
+DistributedSimulation<Dim>::DistributedSimulation(SimulationSetup<Dim> setup, const CarriedState& state, MPI_Comm comm,
+                                                  DistributedSettings settings)
+    : comm_(comm), settings_(settings), box_(setup.box), links_(std::make_unique<Links>()) {
+    start(std::move(setup), &state);
+}
+
+template <int Dim>
+void DistributedSimulation<Dim>::start(SimulationSetup<Dim> setup, const CarriedState* restored) {
     MPI_Comm_rank(comm_, &rank_);
     MPI_Comm_size(comm_, &ranks_);
     // What the setup alone decides: the same on every rank, so every rank refuses alike.
@@ -219,8 +231,26 @@ DistributedSimulation<Dim>::DistributedSimulation(SimulationSetup<Dim> setup, MP
     sim_->setSearchFramer([this](const PointSet<Dim, double>& points) { return frame(points); });
     collectively([&] {
         redistribute(true);
-        sim_->invalidate(); // the rates at t = 0 with the halo: the whole store's
+        if (!restored) {
+            sim_->invalidate(); // the rates at t = 0 with the halo: the whole store's
+            return;
+        }
+        // The checkpoint's store holds every field the run carries, rates included: the domain continues from it.
+        CarriedState state = *restored;
+        state.searchOrder.clear();                 // the domains keep id order
+        Particles<Dim> domain = sim_->particles(); // (restore keeps the halo marks and the domain's boundary count)
+        sim_->restore(std::move(domain), state);
     });
+}
+
+template <int Dim>
+CarriedState DistributedSimulation<Dim>::carriedState() const {
+    CarriedState s = sim_->carriedState();
+    s.searchOrder.clear();
+    double references[2] = {s.firstDt, s.initialNeighbours}; // rank 0's, on every rank
+    MPI_Bcast(references, 2, MPI_DOUBLE, 0, comm_);
+    s.firstDt = references[0], s.initialNeighbours = references[1];
+    return s;
 }
 
 template <int Dim>

@@ -53,6 +53,12 @@ public:
     /// sorted_cells, sorted_cells_morton, linked_list or all_pairs; mirror walls; adaptive_rk; boundary particles
     /// whose ids are not the largest; a rank left without particles
     DistributedSimulation(SimulationSetup<Dim> setup, MPI_Comm comm, DistributedSettings settings = {});
+    /// @brief Continues a run (a checkpoint: io/checkpoint.hpp) on the ranks of `comm`, however many ranks wrote it:
+    /// `setup` is the scene's, with its particles replaced by the checkpoint's whole store (every field, in id
+    /// order); `state` is the checkpoint's carried state. The next step does what the checkpointed run's did.
+    /// Collective.
+    DistributedSimulation(SimulationSetup<Dim> setup, const CarriedState& state, MPI_Comm comm,
+                          DistributedSettings settings = {});
     ~DistributedSimulation();
 
     /// @brief One step of every rank (Simulation::step; the smallest proposal of the ranks, at most maxDt), then the
@@ -71,6 +77,9 @@ public:
     std::size_t ownedCount() const;
     /// @brief The whole store, every field, in id order, on rank `root` (an empty store elsewhere). Collective.
     Particles<Dim> gather(int root = 0) const;
+    /// @brief What a checkpoint needs besides the gathered store (the same on every rank but the health checks'
+    /// references, which are rank 0's).
+    CarriedState carriedState() const;
     /// @brief Totals over all ranks (each rank's sums added in rank order). Collective.
     Totals totals() const;
     /// @brief Collective.
@@ -84,6 +93,7 @@ private:
     template <class F>
     auto collectively(F&& f) -> decltype(f());
     std::array<double, 2> energyAndScale() const; // HealthChecks::energyJump's sums, over every rank
+    void start(SimulationSetup<Dim> setup, const CarriedState* restored);
 
     MPI_Comm comm_;
     int rank_ = 0, ranks_ = 1;

@@ -144,9 +144,13 @@ std::vector<std::string> datasetNames(hid_t group, const fs::path& file) {
 
 template <int Dim, class Real>
 void writeCheckpoint(const fs::path& target, const Simulation<Dim, Real>& sim, const CheckpointInfo& info) {
+    writeCheckpoint(target, sim.particles(), sim.carriedState(), info);
+}
+
+template <int Dim, class Real>
+void writeCheckpoint(const fs::path& target, const Particles<Dim, Real>& p, const CarriedState& s,
+                     const CheckpointInfo& info) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // the library never prints
-    const CarriedState s = sim.carriedState();
-    const auto& p = sim.particles();
     writeAtomically(target, [&](const fs::path& file) {
         PlistHandle fcpl(check(H5Pcreate(H5P_FILE_CREATE), file, "cannot create the file"));
         check(H5Pset_link_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), file,
@@ -299,6 +303,8 @@ CheckpointInfo restoreCheckpoint(const fs::path& file, Simulation<Dim, Real>& si
 
 #define SPH_CHECKPOINT(D)                                                                                              \
     template void writeCheckpoint<D, double>(const fs::path&, const Simulation<D, double>&, const CheckpointInfo&);    \
+    template void writeCheckpoint<D, double>(const fs::path&, const Particles<D, double>&, const CarriedState&,        \
+                                             const CheckpointInfo&);                                                   \
     template Checkpoint<D, double> readCheckpoint<D, double>(const fs::path&);                                         \
     template CheckpointInfo restoreCheckpoint<D, double>(const fs::path&, Simulation<D, double>&, const std::string&);
 SPH_CHECKPOINT(1)

@@ -46,6 +46,11 @@ struct Checkpoint {
 template <int Dim, class Real>
 void writeCheckpoint(const std::filesystem::path& file, const Simulation<Dim, Real>& sim, const CheckpointInfo& info);
 
+/// @brief As above, from a store and a carried state (a distributed run's, gathered: distributed/).
+template <int Dim, class Real>
+void writeCheckpoint(const std::filesystem::path& file, const Particles<Dim, Real>& particles,
+                     const CarriedState& state, const CheckpointInfo& info);
+
 /// @brief Reads a checkpoint written by writeCheckpoint.
 /// @throws InvalidArgument if the file is not HDF5, not an sph checkpoint (no format = "sph checkpoint"), of another
 /// format version or of another dimension; Error if it cannot be opened or a dataset is missing or misshapen

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # End to end: `sph run` under mpirun (a build with SPH_MPI=ON). The 2-D dam break on 3 ranks writes the same snapshots
-# as on one process, every dataset of every snapshot to the bit; what a distributed run refuses (a Verlet-list scene,
-# --restart) ends every rank with exit code 2 and one message.
+# as on one process, every dataset of every snapshot to the bit; a checkpoint written by 2 ranks continues on 3 ranks
+# and on one process to the same final snapshot; what a distributed run refuses (a Verlet-list scene, a missing
+# checkpoint, another scene's) ends every rank with exit code 2 and one message.
 # Usage: sph_mpi_run_test.sh SPH_EXECUTABLE MPIEXEC WORK_DIR
 set -u
 sph=$1 mpiexec=$2 work=$3
@@ -17,32 +18,54 @@ grep -q "3 rank(s)" "$work/ranks.err" || fail "the summary does not name the ran
 [ "$(grep -c "steps to t = 0.02" "$work/ranks.err")" -eq 1 ] || fail "the summary is not printed once: $(cat "$work/ranks.err")"
 "$sph" run dam_break_2d --out "$work/one" "${short[@]}" --quiet || fail "the run in one process exited $?"
 
-/usr/bin/python3 - "$work/ranks" "$work/one" <<'PY' || fail "the snapshots differ"
+# same SNAPSHOTS_A SNAPSHOTS_B [last]: every dataset of every snapshot file (or of the last of each) to the bit.
+same() {
+/usr/bin/python3 - "$@" <<'PY'
 import os, sys
-import h5py, numpy as np
+import h5py
 a, b = sys.argv[1], sys.argv[2]
-names = sorted(os.listdir(os.path.join(a, "run.snapshots")))
-assert names == sorted(os.listdir(os.path.join(b, "run.snapshots"))), "not the same snapshot files"
+snapshots = lambda d: sorted(n for n in os.listdir(d) if n.split(".")[0].isdigit())  # 000000.h5, ...; not the topology
+names, others = snapshots(a), snapshots(b)
+pairs = [(names[-1], others[-1])] if len(sys.argv) > 3 else list(zip(names, others))
+if len(sys.argv) <= 3 and names != others:
+    sys.exit(f"not the same snapshot files: {names} / {others}")
 datasets, differ = 0, []
-for name in names:
-    with h5py.File(os.path.join(a, "run.snapshots", name)) as fa, h5py.File(os.path.join(b, "run.snapshots", name)) as fb:
+for x, y in pairs:
+    with h5py.File(os.path.join(a, x)) as fa, h5py.File(os.path.join(b, y)) as fb:
         def visit(path, obj):
             global datasets
             if isinstance(obj, h5py.Dataset):
                 datasets += 1
-                x, y = obj[()], fb[path][()]
-                if x.shape != y.shape or x.tobytes() != y.tobytes():
-                    differ.append(f"{name}:{path}")
+                u, v = obj[()], fb[path][()]
+                if u.shape != v.shape or u.tobytes() != v.tobytes():
+                    differ.append(f"{x}:{path}")
         fa.visititems(visit)
-print(f"{len(names)} snapshot files, {datasets} datasets, {len(differ)} differ")
+print(f"{len(pairs)} snapshot file(s), {datasets} datasets, {len(differ)} differ {differ[:5]}")
 sys.exit(1 if differ or datasets == 0 else 0)
 PY
+}
+same "$work/ranks/run.snapshots" "$work/one/run.snapshots" || fail "the snapshots on 3 ranks differ from one process's"
+
+# A checkpoint written by 2 ranks at t = 0.01, continued to t = 0.02 on 3 ranks and on one process: the final
+# snapshot of each is the uninterrupted run's.
+mpi2=("$mpiexec" --oversubscribe --allow-run-as-root -np 2)
+"${mpi2[@]}" "$sph" run dam_break_2d --out "$work/ck" --set scene.end_time=0.01 --set output.checkpoint_every=100000 \
+  --quiet || fail "the checkpointing run on 2 ranks exited $?"
+[ -s "$work/ck/checkpoint.h5" ] || fail "no checkpoint written by the distributed run"
+"${mpi[@]}" "$sph" run dam_break_2d --out "$work/ck" "${short[@]}" --restart "$work/ck/checkpoint.h5" --quiet \
+  2>"$work/ck3.err" || fail "the restart on 3 ranks exited $?: $(cat "$work/ck3.err")"
+"$sph" run dam_break_2d --out "$work/ck1" "${short[@]}" --restart "$work/ck/checkpoint.h5" --quiet \
+  2>"$work/ck1.err" || fail "the restart in one process exited $?: $(cat "$work/ck1.err")"
+same "$work/one/run.snapshots" "$(ls -d "$work"/ck/run_from_step_*.snapshots)" last || fail "the restart on 3 ranks differs"
+same "$work/one/run.snapshots" "$(ls -d "$work"/ck1/run_from_step_*.snapshots)" last || fail "the restart in one process differs"
 
 "${mpi[@]}" "$sph" run sod_gradh --out "$work/verlet" >"$work/verlet.out" 2>"$work/verlet.err"
 rc=$?
 [ $rc -eq 2 ] || fail "a Verlet-list scene should exit 2, got $rc: $(cat "$work/verlet.err")"
 [ "$(grep -c "verlet_list" "$work/verlet.err")" -eq 1 ] || fail "the refusal is not said once: $(cat "$work/verlet.err")"
 "${mpi[@]}" "$sph" run dam_break_2d --out "$work/restart" --restart "$work/none.h5" 2>"$work/restart.err"
-[ $? -eq 2 ] || fail "--restart should be refused with exit 2: $(cat "$work/restart.err")"
-grep -q "cannot restart" "$work/restart.err" || fail "the refusal does not say why: $(cat "$work/restart.err")"
+[ $? -eq 2 ] || fail "a missing checkpoint should be refused with exit 2: $(cat "$work/restart.err")"
+[ "$(grep -c "cannot restart" "$work/restart.err")" -eq 1 ] || fail "the refusal is not said once: $(cat "$work/restart.err")"
+"${mpi[@]}" "$sph" run hydrostatic_tank_2d --out "$work/other" --restart "$work/ck/checkpoint.h5" 2>"$work/other.err"
+[ $? -eq 2 ] || fail "another scene's checkpoint should be refused with exit 2: $(cat "$work/other.err")"
 echo "PASS"

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "distributed/distributed_simulation.hpp"
+#include "io/checkpoint.hpp"
 #include "scenes/scene.hpp"
 #include "tests/support/scene_files.hpp"
 
@@ -162,6 +163,67 @@ TEST(Distributed, RepartitionKeepsTheResultAndTheTotals) {
         EXPECT_NEAR(o.totals.energy(), w.energy(),
                     2 * n * eps * (w.kinetic + std::abs(w.internal) + std::abs(w.potential)));
     }
+}
+
+// A checkpoint written by some ranks, continued on others: the final state is the uninterrupted single process's.
+// Written by ceil(P/2) ranks and continued on all P; written by all P and continued on one.
+TEST(Distributed, ARestartOnAnotherRankCountContinuesBitForBit) {
+    const Scene scene = loadScene(sceneFile("dam_break_2d"));
+    SimulationSetup<2> setup = buildSetup<2>(scene);
+    const int before = 40, after = 40, world = ranks(), me = rank();
+    const std::string file = "sph_mpi_restart_" + std::to_string(world) + ".h5";
+    const CheckpointInfo info{scene.name, "", "velocity_verlet"};
+    auto write = [&](MPI_Comm comm) { // the first part of the run on comm; its rank 0 writes the checkpoint
+        DistributedSimulation<2> sim(setup, comm);
+        for (int k = 0; k < before; ++k)
+            sim.step();
+        const Particles<2> whole = sim.gather(0);
+        const CarriedState state = sim.carriedState();
+        int r = 0;
+        MPI_Comm_rank(comm, &r);
+        if (r == 0) writeCheckpoint(file, whole, state, info);
+    };
+    auto resume = [&](MPI_Comm comm) { // the rest on comm, from the file; the whole store on comm's rank 0
+        Checkpoint<2> c = readCheckpoint<2>(file);
+        SimulationSetup<2> s = setup;
+        s.particles = std::move(c.particles);
+        DistributedSimulation<2> sim(std::move(s), c.state, comm);
+        for (int k = 0; k < after; ++k)
+            sim.step();
+        return sim.gather(0);
+    };
+    Particles<2> reference;
+    if (me == 0) {
+        SimulationSetup<2> s = setup;
+        s.reorderEvery = 0;
+        Simulation<2> whole(std::move(s));
+        for (int k = 0; k < before + after; ++k)
+            whole.step();
+        reference = byId(whole.particles());
+    }
+    const int half = (world + 1) / 2;
+    MPI_Comm first = MPI_COMM_NULL, single = MPI_COMM_NULL;
+    MPI_Comm_split(MPI_COMM_WORLD, me < half ? 0 : MPI_UNDEFINED, me, &first);
+    MPI_Comm_split(MPI_COMM_WORLD, me == 0 ? 0 : MPI_UNDEFINED, me, &single);
+    std::size_t differ[2] = {0, 0};
+    if (first != MPI_COMM_NULL) write(first);
+    MPI_Barrier(MPI_COMM_WORLD);
+    const Particles<2> onAll = resume(MPI_COMM_WORLD);
+    if (me == 0) differ[0] = differences(onAll, reference);
+    MPI_Barrier(MPI_COMM_WORLD);
+    write(MPI_COMM_WORLD);
+    MPI_Barrier(MPI_COMM_WORLD);
+    if (single != MPI_COMM_NULL) differ[1] = differences(resume(single), reference);
+    if (me == 0) {
+        std::printf("[ restart  ] dam_break_2d: written by %d rank(s), continued on %d: %zu values differ; written by "
+                    "%d, continued on 1: %zu\n",
+                    half, world, differ[0], world, differ[1]);
+        std::remove(file.c_str());
+    }
+    EXPECT_EQ(shared(differ[0]), 0u);
+    EXPECT_EQ(shared(differ[1]), 0u);
+    for (MPI_Comm* c : {&first, &single})
+        if (*c != MPI_COMM_NULL) MPI_Comm_free(c);
 }
 
 TEST(Distributed, RefusesWhatItCannotDoOnEveryRank) {
