@@ -2,7 +2,8 @@
 # End to end: `sph run` under mpirun (a build with SPH_MPI=ON). The 2-D dam break on 3 ranks writes the same snapshots
 # as on one process, every dataset of every snapshot to the bit; a checkpoint written by 2 ranks continues on 3 ranks
 # and on one process to the same final snapshot; what a distributed run refuses (a Verlet-list scene, a missing
-# checkpoint, another scene's) ends every rank with exit code 2 and one message.
+# checkpoint, another scene's) ends every rank with exit code 2 and one message; a rank killed part-way ends the launch
+# with a non-zero exit code, never a hang.
 # Usage: sph_mpi_run_test.sh SPH_EXECUTABLE MPIEXEC WORK_DIR
 set -u
 sph=$1 mpiexec=$2 work=$3
@@ -68,4 +69,19 @@ rc=$?
 [ "$(grep -c "cannot restart" "$work/restart.err")" -eq 1 ] || fail "the refusal is not said once: $(cat "$work/restart.err")"
 "${mpi[@]}" "$sph" run hydrostatic_tank_2d --out "$work/other" --restart "$work/ck/checkpoint.h5" 2>"$work/other.err"
 [ $? -eq 2 ] || fail "another scene's checkpoint should be refused with exit 2: $(cat "$work/other.err")"
+# A rank killed part-way: the launch ends (every rank, with a non-zero exit code) within a minute, never a hang.
+"${mpi[@]}" "$sph" run dam_break_2d --out "$work/killed" --set scene.end_time=5 --quiet 2>"$work/killed.err" &
+launcher=$!
+for _ in $(seq 1 600); do [ -s "$work/killed/run.h5" ] && break; sleep 0.05; done
+victim=$(pgrep -P $launcher | tail -1)
+[ -n "$victim" ] || { kill -9 $launcher; fail "no rank process found under the launcher"; }
+kill -9 "$victim"
+for _ in $(seq 1 600); do kill -0 $launcher 2>/dev/null || break; sleep 0.1; done
+if kill -0 $launcher 2>/dev/null; then
+  pkill -9 -P $launcher; kill -9 $launcher
+  fail "the launch hung after a rank was killed"
+fi
+wait $launcher
+rc=$?
+[ $rc -ne 0 ] || fail "a launch with a killed rank exited 0"
 echo "PASS"

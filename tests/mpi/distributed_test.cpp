@@ -16,6 +16,7 @@
 
 #include "distributed/distributed_simulation.hpp"
 #include "io/checkpoint.hpp"
+#include "physics/common/density.hpp"
 #include "scenes/scene.hpp"
 #include "tests/support/scene_files.hpp"
 
@@ -229,6 +230,30 @@ TEST(Distributed, ARestartOnAnotherRankCountContinuesBitForBit) {
 TEST(Distributed, RefusesWhatItCannotDoOnEveryRank) {
     const Scene scene = loadScene(sceneFile("sod_gradh")); // a Verlet list
     EXPECT_THROW((DistributedSimulation<1>(buildSetup<1>(scene), MPI_COMM_WORLD)), InvalidArgument);
+}
+
+TEST(Distributed, MoreRanksThanParticlesIsRefusedOnEveryRank) {
+    // Two particles of a 1-D gas: on one or two ranks a run; on more, some rank's domain is empty.
+    SimulationSetup<1> setup;
+    setup.particles = Particles<1>(2);
+    for (std::string_view f : {field::mass, field::smoothing_length})
+        setup.particles.addField(f, FieldKind::Scalar);
+    for (std::size_t i = 0; i < 2; ++i) {
+        setup.particles.component(field::position)[i] = double(i);
+        setup.particles.component(field::mass)[i] = 1;
+        setup.particles.component(field::smoothing_length)[i] = 1;
+    }
+    setup.passes = {SummationDensity{}};
+    if (ranks() <= 2) {
+        EXPECT_NO_THROW((DistributedSimulation<1>(setup, MPI_COMM_WORLD)));
+        return;
+    }
+    try {
+        DistributedSimulation<1> sim(setup, MPI_COMM_WORLD);
+        ADD_FAILURE() << "2 particles on " << ranks() << " ranks were not refused";
+    } catch (const InvalidArgument& e) {
+        EXPECT_NE(std::string(e.what()).find("run on fewer ranks"), std::string::npos) << e.what();
+    }
 }
 
 TEST(Distributed, AFailureOnOneRankStopsEveryRankWithItsMessage) {
