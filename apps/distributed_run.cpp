@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "apps/command.hpp"
+#include "apps/resources.hpp"
 #include "core/text.hpp"
 #include "distributed/distributed_simulation.hpp"
 #include "engine/run.hpp"
@@ -185,6 +186,10 @@ int runScene(const Scene& scene, const RunOptions& opt) {
                          formatRate(wall > 0 ? double(n) * double(sim->stepCount() - steps0) / wall : 0).c_str(),
                          static_cast<long long>(traffic.haloParticles), static_cast<long long>(traffic.migrated),
                          static_cast<long long>(traffic.rebalances)));
+    const double bytes = double(sim->memoryBytes());
+    progress.summary(fmt("  memory   %s in the ranks' stores, lists and searches: %.0f bytes per particle, halos "
+                         "included",
+                         formatBytes(bytes).c_str(), n ? bytes / double(n) : 0.0));
     progress.summary(fmt("  mass     %.10g -> %.10g", initial.mass, last.mass));
     progress.summary(fmt("  energy   %.10g -> %.10g (kinetic %.6g + internal %.6g + potential %.6g)", initial.energy(),
                          last.energy(), last.kinetic, last.internal, last.potential));

@@ -399,7 +399,10 @@ void DistributedSimulation<Dim>::redistribute(bool initial) {
             std::array<std::span<const double>, Dim> xs;
             for (int d = 0; d < Dim; ++d)
                 xs[static_cast<std::size_t>(d)] = x[static_cast<std::size_t>(d)];
-            const std::vector<double> weight(x[0].size(), 1.0);
+            // The work of a particle is its row: weighted by its neighbour count (+1, for the per-particle passes).
+            std::vector<double> weight;
+            for (std::size_t i = 0; i < n; ++i)
+                if (owned(i)) weight.push_back(1.0 + double(sim_->neighbourCount(i)));
             partition_ = std::make_unique<Partition<Dim>>(comm_, xs, weight);
             ++rebalances_;
         }
@@ -461,12 +464,31 @@ void DistributedSimulation<Dim>::redistribute(bool initial) {
         }
     }
 
-    // 2. The halo: every owned particle goes to the ranks whose domains its reach meets (periodic images too).
-    double hmax = 0;
-    for (const double h : own.component(field::smoothing_length))
-        hmax = std::max(hmax, h);
-    MPI_Allreduce(MPI_IN_PLACE, &hmax, 1, MPI_DOUBLE, MPI_MAX, comm_);
-    const double reach = searchScale_ * hmax * (1 + settings_.haloMargin);
+    // 2. The halo. A pair (i of rank q, j of this rank) interacts within s kappa max(h_i, h_j): within j's own reach
+    // when h_j >= h_i, so j's reach box meets q's domain; else within i's reach, so x_j lies in q's reach extent (the
+    // box of x_i +- reach_i over q's particles, one allgather). A reach is (1 + haloMargin) s kappa h, for the motion
+    // and the growth of h within a step. Both tests are made for every periodic image of j (shifted by +-L on every
+    // periodic axis its reach crosses).
+    const auto h = own.component(field::smoothing_length);
+    const double grow = searchScale_ * (1 + settings_.haloMargin);
+    std::vector<double> extents(static_cast<std::size_t>(2 * Dim * ranks_));
+    {
+        double mine[2 * Dim];
+        for (int d = 0; d < Dim; ++d)
+            mine[d] = std::numeric_limits<double>::infinity(), mine[Dim + d] = -std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < ownCount; ++i)
+            for (int d = 0; d < Dim; ++d) {
+                const double x = own.component(field::position, d)[i], r = grow * h[i];
+                mine[d] = std::min(mine[d], x - r), mine[Dim + d] = std::max(mine[Dim + d], x + r);
+            }
+        MPI_Allgather(mine, 2 * Dim, MPI_DOUBLE, extents.data(), 2 * Dim, MPI_DOUBLE, comm_);
+    }
+    auto inExtent = [&](int q, const std::array<double, Dim>& x) {
+        const double* e = extents.data() + 2 * Dim * q;
+        for (int d = 0; d < Dim; ++d)
+            if (!(x[static_cast<std::size_t>(d)] >= e[d] && x[static_cast<std::size_t>(d)] <= e[Dim + d])) return false;
+        return true;
+    };
     const Columns<Dim> ownColumns(own);
     for (auto& r : records)
         r.clear();
@@ -474,34 +496,36 @@ void DistributedSimulation<Dim>::redistribute(bool initial) {
         r.clear();
     std::vector<std::vector<std::uint32_t>> sendTo(static_cast<std::size_t>(ranks_));
     std::vector<int> meet;
+    int images = 1;
+    for (int d = 0; d < Dim; ++d)
+        images *= 3;
     for (std::size_t i = 0; i < ownCount; ++i) {
-        std::array<double, Dim> lo{}, hi{};
-        for (int d = 0; d < Dim; ++d) {
-            const double x = own.component(field::position, d)[i];
-            lo[static_cast<std::size_t>(d)] = x - reach, hi[static_cast<std::size_t>(d)] = x + reach;
-        }
-        meet.clear();
-        // Images across periodic faces: shift the box by +-L on every periodic axis it crosses (3^Dim at most).
-        int images = 1;
+        const double reach = grow * h[i];
+        std::array<double, Dim> x{};
         for (int d = 0; d < Dim; ++d)
-            images *= 3;
+            x[static_cast<std::size_t>(d)] = own.component(field::position, d)[i];
+        meet.clear();
         for (int m = 0; m < images; ++m) {
-            std::array<double, Dim> a = lo, b = hi;
-            bool valid = true;
-            for (int d = 0, code = m; d < Dim; ++d, code /= 3) {
+            std::array<double, Dim> at = x;
+            bool periodic = true, crosses = true; // an image across periodic faces; j's reach crosses them
+            for (int d = 0, code = m; d < Dim && periodic; ++d, code /= 3) {
                 const int shift = code % 3 - 1; // -1, 0, +1 periods
                 if (shift == 0) continue;
-                const bool periodic = box_.bounded(d) && box_.periodic[d];
-                const double L = box_.hi[d] - box_.lo[d];
-                const bool crosses = shift > 0 ? lo[static_cast<std::size_t>(d)] < box_.lo[d]
-                                               : hi[static_cast<std::size_t>(d)] > box_.hi[d];
-                if (!periodic || !crosses) {
-                    valid = false;
-                    break;
-                }
-                a[static_cast<std::size_t>(d)] += shift * L, b[static_cast<std::size_t>(d)] += shift * L;
+                periodic = box_.bounded(d) && box_.periodic[d];
+                crosses = crosses && (shift > 0 ? x[static_cast<std::size_t>(d)] - reach < box_.lo[d]
+                                                : x[static_cast<std::size_t>(d)] + reach > box_.hi[d]);
+                at[static_cast<std::size_t>(d)] += shift * (box_.hi[d] - box_.lo[d]);
             }
-            if (valid) partition_->ranksMeeting(a, b, meet);
+            if (!periodic) continue;
+            if (crosses) { // j's own reach (outside the box, an image's reach would meet the outer domains falsely)
+                std::array<double, Dim> lo = at, hi = at;
+                for (int d = 0; d < Dim; ++d)
+                    lo[static_cast<std::size_t>(d)] -= reach, hi[static_cast<std::size_t>(d)] += reach;
+                partition_->ranksMeeting(lo, hi, meet);
+            }
+            for (int q = 0; q < ranks_; ++q) // the others' reach
+                if (q != rank_ && inExtent(q, at) && std::find(meet.begin(), meet.end(), q) == meet.end())
+                    meet.push_back(q);
         }
         for (const int q : meet) {
             if (q == rank_) continue;
@@ -614,6 +638,16 @@ Totals DistributedSimulation<Dim>::totals() const {
         s.kinetic += v[4], s.internal += v[5], s.potential += v[6];
     }
     return s;
+}
+
+template <int Dim>
+std::size_t DistributedSimulation<Dim>::memoryBytes() const {
+    std::uint64_t bytes = sim_->memoryBytes();
+    for (const auto* lists : {&links_->sendTo, &links_->recvFrom})
+        for (const auto& l : *lists)
+            bytes += l.capacity() * sizeof(std::uint32_t);
+    MPI_Allreduce(MPI_IN_PLACE, &bytes, 1, MPI_UINT64_T, MPI_SUM, comm_);
+    return static_cast<std::size_t>(bytes);
 }
 
 template <int Dim>

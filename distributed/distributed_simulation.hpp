@@ -30,7 +30,8 @@ template <int Dim>
 class Partition;
 
 struct DistributedSettings {
-    /// The partition is cut again when the largest domain holds more than this many times the mean particle count.
+    /// The partition is cut again when the largest domain holds more than this many times the mean particle count
+    /// (the new cut weighs each particle by its neighbour count + 1).
     double rebalanceImbalance = 1.2;
     /// The halo reaches (1 + haloMargin) times the largest search radius beyond a domain, so that it still holds
     /// every neighbour after the particles moved within a step (and the smoothing lengths grew, under grad-h).
@@ -84,6 +85,9 @@ public:
     Totals totals() const;
     /// @brief Collective.
     DistributedTraffic traffic() const;
+    /// @brief Bytes held by every rank's store (owned and halo particles), neighbour list, search and halo lists,
+    /// added over the ranks (Simulation::memoryBytes). Collective.
+    std::size_t memoryBytes() const;
 
 private:
     struct Links; // who sends which particles to whom

@@ -539,6 +539,12 @@ std::size_t Simulation<Dim, Real>::pairCount() const {
 }
 
 template <int Dim, class Real>
+std::size_t Simulation<Dim, Real>::neighbourCount(std::size_t i) const {
+    const auto& list = impl_->list;
+    return i + 1 < list.offsets.size() ? list.count(i) : 0;
+}
+
+template <int Dim, class Real>
 Totals Simulation<Dim, Real>::totals() const {
     Totals t;
     const auto& p = particles_;

@@ -212,6 +212,9 @@ public:
     /// particles' rows left out: the fused continuity + momentum walk does not search them; also when the pipeline ran
     /// without storing the list).
     std::size_t pairCount() const;
+    /// @brief The neighbour count of particle i's row in the last search (0 for a row the last evaluation did not
+    /// search: a fixed boundary particle's under the fused continuity + momentum walk).
+    std::size_t neighbourCount(std::size_t i) const;
     /// @brief Total pass-evaluations of the pipeline so far (integrator stages included).
     std::int64_t evaluations() const { return evaluations_; }
     /// @brief The threads a step runs on now: 1 below SimulationSetup::serialBelowPairs, else omp_get_max_threads().

@@ -36,9 +36,19 @@ std::vector<double> rounds(const sph::Scene& scene, int steps, bool shared) {
     if (shared) {
         sph::Simulation<Dim> sim(std::move(setup));
         time(sim);
+        std::printf("%.0f bytes per particle\n", double(sim.memoryBytes()) / double(sim.particles().size()));
     } else {
         sph::DistributedSimulation<Dim> sim(std::move(setup), MPI_COMM_WORLD);
         time(sim);
+        const auto t = sim.traffic();
+        const double bytes = double(sim.memoryBytes());
+        const double n = double(sim.gather(0).size()); // collective; rank 0's count
+        int rank = 0;
+        MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+        if (rank == 0)
+            std::printf("halo particles (all ranks) %lld, migrated %lld, repartitions %lld, %.0f bytes per particle\n",
+                        static_cast<long long>(t.haloParticles), static_cast<long long>(t.migrated),
+                        static_cast<long long>(t.rebalances), bytes / n);
     }
     return ms;
 }
