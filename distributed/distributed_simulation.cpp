@@ -382,6 +382,8 @@ void DistributedSimulation<Dim>::redistribute(bool initial) {
     const auto halo = sim_->haloMarks();
     auto owned = [&](std::size_t i) { return halo.empty() || !halo[i]; };
     const std::size_t n = p.size();
+    if (!initial && !rebuildDue()) return;
+    ++rebuilds_;
     if (!initial) {
         std::uint64_t count = 0, counts[2];
         for (std::size_t i = 0; i < n; ++i)
@@ -581,6 +583,46 @@ void DistributedSimulation<Dim>::redistribute(bool initial) {
     links_->halo = haloIds.size();
     if (haloIds.empty()) marks.clear(); // no halo: the checks need not look
     sim_->replaceDomain(std::move(domain), fixed, std::move(marks));
+    // What the next steps' rebuildDue() measures against: the owned positions and smoothing lengths now.
+    const Particles<Dim>& q = sim_->particles();
+    const auto qh = q.component(field::smoothing_length);
+    for (int d = 0; d < Dim; ++d) {
+        const auto x = q.component(field::position, d);
+        builtAt_[static_cast<std::size_t>(d)].assign(x.begin(), x.end());
+    }
+    builtH_.assign(qh.begin(), qh.end());
+    double hmin = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < q.size(); ++i)
+        if (sim_->haloMarks().empty() || !sim_->haloMarks()[i]) hmin = std::min(hmin, qh[i]);
+    MPI_Allreduce(MPI_IN_PLACE, &hmin, 1, MPI_DOUBLE, MPI_MIN, comm_);
+    slack_ = settings_.haloMargin * searchScale_ * hmin;
+}
+
+// The halo holds every pair within (1 + haloMargin) s kappa max(h_i, h_j) of the positions at its last build. It still
+// holds every pair within s kappa max(h_i, h_j) of the positions now while twice the largest displacement since then
+// plus s kappa times the largest growth of h stays below haloMargin s kappa h_min (the smallest h then): until then
+// the domains keep their particles and halos (an owned particle a little outside its domain is still its rank's), and
+// nothing is moved between steps. One O(N) pass and one reduction a step.
+template <int Dim>
+bool DistributedSimulation<Dim>::rebuildDue() const {
+    const Particles<Dim>& p = sim_->particles();
+    const auto halo = sim_->haloMarks();
+    const auto h = p.component(field::smoothing_length);
+    double moved2 = 0, grown = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (!halo.empty() && halo[i]) continue;
+        double r2 = 0;
+        for (int d = 0; d < Dim; ++d) {
+            const double dx =
+                box_.minimumImage(p.component(field::position, d)[i] - builtAt_[static_cast<std::size_t>(d)][i], d);
+            r2 += dx * dx;
+        }
+        moved2 = std::max(moved2, r2);
+        grown = std::max(grown, h[i] - builtH_[i]);
+    }
+    double worst = 2 * std::sqrt(moved2) + searchScale_ * grown;
+    MPI_Allreduce(MPI_IN_PLACE, &worst, 1, MPI_DOUBLE, MPI_MAX, comm_);
+    return !(worst < slack_);
 }
 
 template <int Dim>
@@ -654,7 +696,7 @@ template <int Dim>
 DistributedTraffic DistributedSimulation<Dim>::traffic() const {
     std::int64_t halo = static_cast<std::int64_t>(links_->halo);
     MPI_Allreduce(MPI_IN_PLACE, &halo, 1, MPI_INT64_T, MPI_SUM, comm_);
-    return {migrated_, rebalances_, halo};
+    return {migrated_, rebalances_, halo, rebuilds_};
 }
 
 template class DistributedSimulation<1>;

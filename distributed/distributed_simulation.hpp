@@ -4,8 +4,9 @@
 /// one domain of a recursive coordinate bisection (distributed/partition.hpp, Zoltan) and holds copies of the
 /// particles of other domains within reach of its own (its halo); its Simulation runs on both, and the halo plan
 /// (engine/halo_plan.hpp) says which fields of the halo its owners send at which point of every evaluation. Between
-/// steps the particles that left a domain migrate to their new owner and the halo is rebuilt; the partition is cut
-/// again when the domains' particle counts drift apart.
+/// steps, once the particles have moved far enough to use up the halo's margin, the particles that left a domain
+/// migrate to their new owner and the halo is rebuilt; the partition is cut again when the domains' particle counts
+/// drift apart.
 ///
 /// The same results for any number of ranks, to the bit: a domain's store holds its particles in id order (the fixed
 /// boundary particles, which have the largest ids, last), the cells of its search are laid by the whole run's extent,
@@ -43,6 +44,7 @@ struct DistributedTraffic {
     std::int64_t migrated = 0;      ///< particles that changed domain between steps
     std::int64_t rebalances = 0;    ///< times the partition was cut again
     std::int64_t haloParticles = 0; ///< halo particles held now, over all ranks
+    std::int64_t rebuilds = 0;      ///< times the domains and halos were rebuilt (migration included)
 };
 
 template <int Dim>
@@ -98,6 +100,7 @@ private:
     auto collectively(F&& f) -> decltype(f());
     std::array<double, 2> energyAndScale() const; // HealthChecks::energyJump's sums, over every rank
     void start(SimulationSetup<Dim> setup, const CarriedState* restored);
+    bool rebuildDue() const; // the particles moved (or h grew) too far for the halo since it was built
 
     MPI_Comm comm_;
     int rank_ = 0, ranks_ = 1;
@@ -110,7 +113,10 @@ private:
     std::unique_ptr<Simulation<Dim>> sim_;
     std::unique_ptr<Partition<Dim>> partition_;
     std::unique_ptr<Links> links_;
-    std::int64_t migrated_ = 0, rebalances_ = 0;
+    std::int64_t migrated_ = 0, rebalances_ = 0, rebuilds_ = 0;
+    std::array<std::vector<double>, Dim> builtAt_; // the store's positions at the last build of the domains
+    std::vector<double> builtH_;                   // ... and smoothing lengths
+    double slack_ = 0;                             // haloMargin s kappa h_min then
 };
 
 } // namespace sph

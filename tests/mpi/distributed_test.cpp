@@ -108,10 +108,11 @@ Outcome runBoth(const Case& c) {
         o.differ = differences(gathered, byId(whole.particles()));
         o.particles = whole.particles().size();
         o.wholeTotals = whole.totals();
-        std::printf("[ ranks %d  ] %s, %d steps: %zu particles, %lld in halos, %lld migrated, %lld repartitions, "
-                    "%zu values differ\n",
+        std::printf("[ ranks %d  ] %s, %d steps: %zu particles, %lld in halos, %lld rebuilds, %lld migrated, %lld "
+                    "repartitions, %zu values differ\n",
                     ranks(), c.scene, c.steps, o.particles, static_cast<long long>(o.traffic.haloParticles),
-                    static_cast<long long>(o.traffic.migrated), static_cast<long long>(o.traffic.rebalances), o.differ);
+                    static_cast<long long>(o.traffic.rebuilds), static_cast<long long>(o.traffic.migrated),
+                    static_cast<long long>(o.traffic.rebalances), o.differ);
     }
     o.differ = shared(o.differ);
     o.particles = shared(o.particles);
@@ -119,7 +120,12 @@ Outcome runBoth(const Case& c) {
 }
 
 TEST(Distributed, DamBreak2DAsOneProcess) { // walls as fixed particles, a free surface, particles crossing domains
-    const Outcome o = runBoth<2>({"dam_break_2d", {}, 60});
+    DistributedSettings thin;
+    thin.haloMargin = 0.02; // the domains rebuilt (and the particles migrating) within 60 steps
+    const Outcome o = runBoth<2>({"dam_break_2d", {}, 60, thin});
+    if (ranks() > 1) {
+        EXPECT_GE(o.traffic.rebuilds, 2) << "the thin margin should need rebuilds within 60 steps";
+    }
     EXPECT_EQ(o.differ, 0u);
     if (ranks() > 1) {
         EXPECT_GT(o.traffic.migrated, 0) << "no particle changed domain: the test proves no migration";
@@ -146,7 +152,8 @@ TEST(Distributed, SedovAsOneProcess) { // 3-D, h varying strongly after the blas
 
 TEST(Distributed, RepartitionKeepsTheResultAndTheTotals) {
     DistributedSettings eager;
-    eager.rebalanceImbalance = 1.0001; // cut again at every step the counts differ at all
+    eager.rebalanceImbalance = 1.0001; // cut again at every rebuild the counts differ at all,
+    eager.haloMargin = 0.02;           // ... which comes within 30 steps
     const Outcome o = runBoth<2>({"dam_break_2d", {}, 30, eager});
     EXPECT_EQ(o.differ, 0u);
     if (ranks() > 1) {
