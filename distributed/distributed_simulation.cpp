@@ -230,9 +230,12 @@ void DistributedSimulation<Dim>::start(SimulationSetup<Dim> setup, const Carried
     sim_->setHaloExchanger([this](std::size_t k, Particles<Dim>& p) { exchange(k, p); });
     sim_->setSearchFramer([this](const PointSet<Dim, double>& points) { return frame(points); });
     collectively([&] {
-        redistribute(true);
+        redistribute(Rebuild::First);
         if (!restored) {
             sim_->invalidate(); // the rates at t = 0 with the halo: the whole store's
+            // Cut again by the neighbour counts the evaluation found; the domains take the evaluated state with them
+            // (every field, the rates too), so nothing is evaluated twice (grad-h's h would change).
+            if (ranks_ > 1) redistribute(Rebuild::Weigh);
             return;
         }
         // The checkpoint's store holds every field the run carries, rates included: the domain continues from it.
@@ -289,7 +292,7 @@ double DistributedSimulation<Dim>::step(double maxDt) {
                                     " (bound health.energy_jump = " + formatNumber(energyJump_) +
                                     "); the time step dt = " + formatNumber(taken) +
                                     " may be too long (lower time_step.dt or use time_step.mode = \"adaptive\")");
-    collectively([&] { redistribute(false); });
+    collectively([&] { redistribute(Rebuild::IfDue); });
     return taken;
 }
 
@@ -376,23 +379,27 @@ void DistributedSimulation<Dim>::exchange(std::size_t k, Particles<Dim>& p) {
 // Between steps: the owned particles that left the domain go to their new owner (after a new partition when the
 // counts drifted apart), then every rank rebuilds its halo from the owners' whole records.
 template <int Dim>
-void DistributedSimulation<Dim>::redistribute(bool initial) {
-    if (ranks_ == 1 && !initial) return; // one domain: nothing leaves it, and it has no halo
+void DistributedSimulation<Dim>::redistribute(Rebuild when) {
+    if (ranks_ == 1 && when == Rebuild::IfDue) return; // one domain: nothing leaves it, and it has no halo
     const Particles<Dim>& p = sim_->particles();
     const auto halo = sim_->haloMarks();
     auto owned = [&](std::size_t i) { return halo.empty() || !halo[i]; };
     const std::size_t n = p.size();
-    if (!initial && !rebuildDue()) return;
-    ++rebuilds_;
-    if (!initial) {
-        std::uint64_t count = 0, counts[2];
+    if (when == Rebuild::IfDue && !rebuildDue()) return;
+    if (when != Rebuild::First) ++rebuilds_;
+    if (when != Rebuild::First) {
+        // The work of a particle is its row: its neighbour count (+1, for the per-particle passes). The partition is
+        // cut again, so weighted, when the largest domain's work exceeds the mean by the bound (and always once after
+        // the first evaluation, the first cut having had no counts: a tank's wall particles, whose rows the fused
+        // walk does not search, weigh 1 and its water 1 + ~50).
+        std::vector<double> weight;
+        double work[2] = {0, 0};
         for (std::size_t i = 0; i < n; ++i)
-            count += owned(i);
-        std::uint64_t most = count, total = count;
-        MPI_Allreduce(MPI_IN_PLACE, &most, 1, MPI_UINT64_T, MPI_MAX, comm_);
-        MPI_Allreduce(MPI_IN_PLACE, &total, 1, MPI_UINT64_T, MPI_SUM, comm_);
-        counts[0] = most, counts[1] = total;
-        if (double(counts[0]) > settings_.rebalanceImbalance * double(counts[1]) / ranks_) {
+            if (owned(i)) weight.push_back(1.0 + double(sim_->neighbourCount(i))), work[0] += weight.back();
+        work[1] = work[0];
+        MPI_Allreduce(MPI_IN_PLACE, &work[0], 1, MPI_DOUBLE, MPI_MAX, comm_);
+        MPI_Allreduce(MPI_IN_PLACE, &work[1], 1, MPI_DOUBLE, MPI_SUM, comm_);
+        if (when == Rebuild::Weigh || work[0] > settings_.rebalanceImbalance * work[1] / ranks_) {
             std::vector<std::vector<double>> x(Dim);
             for (std::size_t i = 0; i < n; ++i)
                 if (owned(i))
@@ -401,12 +408,8 @@ void DistributedSimulation<Dim>::redistribute(bool initial) {
             std::array<std::span<const double>, Dim> xs;
             for (int d = 0; d < Dim; ++d)
                 xs[static_cast<std::size_t>(d)] = x[static_cast<std::size_t>(d)];
-            // The work of a particle is its row: weighted by its neighbour count (+1, for the per-particle passes).
-            std::vector<double> weight;
-            for (std::size_t i = 0; i < n; ++i)
-                if (owned(i)) weight.push_back(1.0 + double(sim_->neighbourCount(i)));
             partition_ = std::make_unique<Partition<Dim>>(comm_, xs, weight);
-            ++rebalances_;
+            if (when != Rebuild::Weigh) ++rebalances_;
         }
     }
     Particles<Dim>& store = const_cast<Particles<Dim>&>(p); // read only: Columns wants mutable pointers

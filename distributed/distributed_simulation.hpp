@@ -31,8 +31,8 @@ template <int Dim>
 class Partition;
 
 struct DistributedSettings {
-    /// The partition is cut again when the largest domain holds more than this many times the mean particle count
-    /// (the new cut weighs each particle by its neighbour count + 1).
+    /// The partition is cut again when the largest domain's work (its particles' neighbour counts + 1) exceeds the
+    /// mean by this factor, at a rebuild of the halos; the cut weighs every particle by its work.
     double rebalanceImbalance = 1.2;
     /// The halo reaches (1 + haloMargin) times the largest search radius beyond a domain, so that it still holds
     /// every neighbour after the particles moved within a step (and the smoothing lengths grew, under grad-h).
@@ -92,8 +92,9 @@ public:
     std::size_t memoryBytes() const;
 
 private:
-    struct Links; // who sends which particles to whom
-    void redistribute(bool initial);
+    struct Links;                               // who sends which particles to whom
+    enum class Rebuild { First, IfDue, Weigh }; // the first build; after a step, when due; cut by the work, now
+    void redistribute(Rebuild when);
     void exchange(std::size_t k, Particles<Dim>& p);
     SearchFrame<Dim, double> frame(const PointSet<Dim, double>& points) const;
     template <class F>
