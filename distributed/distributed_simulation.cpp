@@ -74,10 +74,11 @@ std::vector<T> allToAll(MPI_Comm comm, const std::vector<std::vector<T>>& send, 
 }
 
 bool searchKeepsIdOrder(SearchType t) {
-    // The cell searches list a cell's particles in store order and all_pairs the whole store in it; a k-d tree, a
-    // Verlet list (its last rebuild's order) and the multilevel cells (a level per size of h) do not.
+    // The cell searches list a cell's particles in store order and all_pairs the whole store in it (the multilevel
+    // cells with their levels from the whole store's radii: SearchFrame::reduce); a k-d tree and a Verlet list (its
+    // last rebuild's order) do not.
     return t == SearchType::SortedCells || t == SearchType::SortedCellsMorton || t == SearchType::LinkedList ||
-           t == SearchType::AllPairs;
+           t == SearchType::AllPairs || t == SearchType::MultilevelCells;
 }
 
 } // namespace
@@ -151,7 +152,7 @@ void DistributedSimulation<Dim>::start(SimulationSetup<Dim> setup, const Carried
     if (!searchKeepsIdOrder(setup.search))
         throw InvalidArgument("distributed run: search.type = \"" + std::string(searchName(setup.search)) +
                               "\" is not supported on several ranks (its rows are not in the store's order, so they "
-                              "would differ between domains); use \"sorted_cells\"");
+                              "would differ between domains); use \"sorted_cells\" or \"multilevel_cells\"");
     if (!setup.mirror.empty())
         throw InvalidArgument("distributed run: mirror walls are not supported on several ranks yet; use dummy walls "
                               "(boundary = \"dummy\")");
@@ -173,6 +174,14 @@ void DistributedSimulation<Dim>::start(SimulationSetup<Dim> setup, const Carried
                                   "domains keep their stores in id order, the fixed particles last)");
         firstFixedId_ = setup.boundaryCount > 0 ? minFixed : maxMoving + 1;
     }
+    multilevel_ = setup.search == SearchType::MultilevelCells;
+    if (multilevel_)
+        for (std::size_t i = 0; i < n; ++i)
+            if (all.ids()[i] != static_cast<std::int64_t>(i))
+                throw InvalidArgument("distributed run: search.type = \"multilevel_cells\" needs the particles' ids to "
+                                      "be their places in the store, 0 .. N-1 (particle " +
+                                      std::to_string(i) + " has id " + std::to_string(all.ids()[i]) +
+                                      "): its levels sample the radii by place");
     const double kappa = visitKernel<Dim>(setup.kernel, [](auto k) { return decltype(k)::kappa; });
     searchScale_ = kappa * searchScaleOf(setup.passes);
     setup.reorderEvery = 0; // id order (see the file's comment)
@@ -350,6 +359,16 @@ SearchFrame<Dim, double> DistributedSimulation<Dim>::frame(const PointSet<Dim, d
         f.lo[static_cast<std::size_t>(d)] = lo[d], f.hi[static_cast<std::size_t>(d)] = hi[d];
     f.rmax = hi[Dim];
     f.n = n;
+    if (multilevel_) { // the levels' statistics (search/multilevel_cells.cpp), over every rank
+        f.reduce = [this](std::span<double> v, SearchFrame<Dim, double>::Reduce op) {
+            const MPI_Op mpi = op == SearchFrame<Dim, double>::Reduce::Min   ? MPI_MIN
+                               : op == SearchFrame<Dim, double>::Reduce::Max ? MPI_MAX
+                                                                             : MPI_SUM;
+            MPI_Allreduce(MPI_IN_PLACE, v.data(), static_cast<int>(v.size()), MPI_DOUBLE, mpi, comm_);
+        };
+        f.wholeIndex = sim_->particles().ids().data();
+        f.copies = halo.empty() ? nullptr : halo.data();
+    }
     return f;
 }
 

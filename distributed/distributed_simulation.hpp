@@ -53,8 +53,8 @@ public:
     /// @brief Every rank of `comm` passes the same setup (the whole scene, e.g. each read the scene file); each keeps
     /// the particles of its domain. Collective.
     /// @throws InvalidArgument (on every rank alike) for what a distributed run cannot do yet: a search other than
-    /// sorted_cells, sorted_cells_morton, linked_list or all_pairs; mirror walls; adaptive_rk; boundary particles
-    /// whose ids are not the largest; a rank left without particles
+    /// sorted_cells, sorted_cells_morton, linked_list, all_pairs or multilevel_cells; mirror walls; adaptive_rk;
+    /// boundary particles whose ids are not the largest; a rank left without particles
     DistributedSimulation(SimulationSetup<Dim> setup, MPI_Comm comm, DistributedSettings settings = {});
     /// @brief Continues a run (a checkpoint: io/checkpoint.hpp) on the ranks of `comm`, however many ranks wrote it:
     /// `setup` is the scene's, with its particles replaced by the checkpoint's whole store (every field, in id
@@ -111,6 +111,7 @@ private:
     double searchScale_ = 1;                  // kappa times the passes' search scale: the reach of h
     double energyJump_ = 0;                   // HealthChecks::energyJump, checked here on the whole run's energy
     std::array<double, 2> lastEnergy_{0, -1}; // energyAndScale() at the last step's end (scale < 0: none)
+    bool multilevel_ = false;                 // the multilevel cells: the frame also reduces their levels' statistics
     std::unique_ptr<Simulation<Dim>> sim_;
     std::unique_ptr<Partition<Dim>> partition_;
     std::unique_ptr<Links> links_;

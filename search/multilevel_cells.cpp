@@ -24,11 +24,8 @@ int levelExponent(Real r, Real s0) {
 /// grows with s_0, and at each it drops (that particle moves down a level), so the minimum sits at a sample radius:
 /// 33 quantiles of the sample are tried (the caller then lifts s_0 to the top of its cluster).
 template <int Dim, class Real>
-Real chooseBase(const Real* radius, std::size_t n) {
-    const std::size_t m = std::min<std::size_t>(n, 256);
-    std::vector<Real> sample(m);
-    for (std::size_t k = 0; k < m; ++k)
-        sample[k] = radius[k * n / m];
+Real chooseBase(std::vector<Real> sample) {
+    const std::size_t m = sample.size();
     std::sort(sample.begin(), sample.end());
     Real best = sample.back();
     double bestCost = std::numeric_limits<double>::infinity();
@@ -105,21 +102,52 @@ void MultilevelCellSearch<Dim, Real>::build(const PointSet<Dim, Real>& points, c
 
     // Levels: exponents e relative to s_0, at most 31 of them (tinier radii join the lowest, a cell wider than
     // needed: still correct).
+    // A domain of a distributed run (points.frame with reduce) takes every statistic below over the whole store, so
+    // that its levels and grids are the whole store's.
+    const SearchFrame<Dim, Real>* whole = points.frame && points.frame->reduce ? points.frame : nullptr;
+    auto reduced = [&](Real v, typename SearchFrame<Dim, Real>::Reduce op) {
+        if (!whole) return v;
+        double x = double(v);
+        whole->reduce(std::span<double>(&x, 1), op);
+        return Real(x);
+    };
+    using Op = typename SearchFrame<Dim, Real>::Reduce;
     Real rmin = points.radius[0], rmax = points.radius[0];
     for (std::size_t i = 0; i < n_; ++i) {
         rmin = std::min(rmin, points.radius[i]);
         rmax = std::max(rmax, points.radius[i]);
     }
+    rmin = reduced(rmin, Op::Min), rmax = reduced(rmax, Op::Max);
     uniform_ = rmin == rmax;
     base_ = rmax;
     if (!uniform_) {
+        // A strided sample of the radii, deterministic and independent of the thread count: of the whole store's,
+        // by the points' indices in it, for a domain.
+        const std::size_t total = whole ? whole->n : n_, m = std::min<std::size_t>(total, 256);
+        std::vector<Real> sample(m);
+        if (!whole) {
+            for (std::size_t k = 0; k < m; ++k)
+                sample[k] = points.radius[k * n_ / m];
+        } else {
+            std::vector<double> s(m, -std::numeric_limits<double>::infinity());
+            for (std::size_t i = 0; i < n_; ++i) {
+                if (whole->copies && whole->copies[i]) continue;
+                const auto w = static_cast<std::size_t>(whole->wholeIndex[i]);
+                for (std::size_t k = w * m / total; k <= std::min(m - 1, w * m / total + 1); ++k)
+                    if (k * total / m == w) s[k] = double(points.radius[i]);
+            }
+            whole->reduce(s, Op::Max);
+            for (std::size_t k = 0; k < m; ++k)
+                sample[k] = Real(s[k]);
+        }
         // The sample rarely holds the largest radius of a cluster of nearly equal ones: lift s_0 to the largest
         // radius within 3 % above it, so the cluster's top is not split off into the level above (8x the candidate
         // volume in 3-D, against at most 3 % more cell width for the rest).
-        const Real s0 = chooseBase<Dim, Real>(points.radius, n_);
+        const Real s0 = chooseBase<Dim, Real>(std::move(sample));
         base_ = s0;
         for (std::size_t i = 0; i < n_; ++i)
             if (points.radius[i] > base_ && points.radius[i] <= s0 * Real(1.03)) base_ = points.radius[i];
+        base_ = reduced(base_, Op::Max);
     }
     const int eTop = levelExponent(rmax, base_);
     const int eLow = std::max(levelExponent(rmin, base_), eTop - 30);
@@ -132,8 +160,15 @@ void MultilevelCellSearch<Dim, Real>::build(const PointSet<Dim, Real>& points, c
     std::vector<Real> slotMax(static_cast<std::size_t>(slots), Real(0));
     for (std::size_t i = 0; i < n_; ++i) {
         const auto e = static_cast<std::size_t>(exponent_[i]);
-        ++count[e];
+        count[e] += !(whole && whole->copies && whole->copies[i]);
         slotMax[e] = std::max(slotMax[e], points.radius[i]);
+    }
+    if (whole) {
+        std::vector<double> c(count.begin(), count.end()), r(slotMax.begin(), slotMax.end());
+        whole->reduce(c, Op::Sum);
+        whole->reduce(r, Op::Max);
+        for (std::size_t e = 0; e < count.size(); ++e)
+            count[e] = static_cast<std::size_t>(c[e]), slotMax[e] = Real(r[e]);
     }
 
     // One grid per non-empty level over the same box (the points' extent on open axes, found once: a zero extent
@@ -141,6 +176,10 @@ void MultilevelCellSearch<Dim, Real>::build(const PointSet<Dim, Real>& points, c
     Box<Dim, Real> gridBox = box;
     for (int d = 0; d < Dim; ++d) {
         if (box.bounded(d)) continue;
+        if (points.frame) {
+            gridBox.lo[d] = points.frame->lo[d], gridBox.hi[d] = points.frame->hi[d];
+            continue;
+        }
         gridBox.lo[d] = gridBox.hi[d] = points.x[d][0];
         for (std::size_t i = 0; i < n_; ++i) {
             gridBox.lo[d] = std::min(gridBox.lo[d], points.x[d][i]);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <span>
 #include <string>
@@ -24,6 +25,14 @@ struct SearchFrame {
     std::array<Real, Dim> lo{}, hi{};
     Real rmax = 0;
     std::size_t n = 0;
+    /// For the multilevel cells, whose levels come from statistics of the radii: `reduce(values, op)` replaces this
+    /// part's values by the whole store's (op: the minimum, maximum or sum over the parts, element by element);
+    /// `wholeIndex[i]` is point i's index in the whole store (its id) and `copies[i]` whether it is a copy of another
+    /// part's point, which that part counts (null: none is).
+    enum class Reduce { Min, Max, Sum };
+    std::function<void(std::span<double> values, Reduce op)> reduce;
+    const std::int64_t* wholeIndex = nullptr;
+    const std::uint8_t* copies = nullptr;
 };
 
 /// @brief A read-only view of n points: Dim coordinate arrays and the support radius R_i of each point.

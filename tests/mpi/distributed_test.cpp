@@ -150,6 +150,12 @@ TEST(Distributed, SedovAsOneProcess) { // 3-D, h varying strongly after the blas
     EXPECT_EQ(o.differ, 0u);
 }
 
+TEST(Distributed, SedovAsShippedAsOneProcess) { // the multilevel cells: levels from the whole store's radii
+    const Outcome o =
+        runBoth<3>({"sedov_3d", {"particles.0.spacing=0.04", "particles.0.energy_deposit.radius=0.12"}, 10});
+    EXPECT_EQ(o.differ, 0u);
+}
+
 TEST(Distributed, RepartitionKeepsTheResultAndTheTotals) {
     DistributedSettings eager;
     eager.rebalanceImbalance = 1.0001; // cut again at every rebuild the counts differ at all,
