@@ -134,6 +134,9 @@ int runScene(const Scene& scene, const RunOptions& opt) {
         progress.line(fmt("sph: %s: %zu particles, %d-D, %s, %d rank(s) x %d thread(s) -> %s", scene.name.c_str(), n,
                           Dim, std::string(integratorName(setup.integrator)).c_str(), ranks, omp_get_max_threads(),
                           h5.string().c_str()));
+    if (!opt.quiet)
+        for (const std::string& note : sim->notes())
+            progress.summary("sph: " + note);
     const Totals initial = sim->totals();
     // A restarted run's first state is the checkpoint's, already in the first run's output (and synchronising it
     // would change the derived fields the next step reads).

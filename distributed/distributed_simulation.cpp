@@ -75,8 +75,7 @@ std::vector<T> allToAll(MPI_Comm comm, const std::vector<std::vector<T>>& send, 
 
 bool searchKeepsIdOrder(SearchType t) {
     // The cell searches list a cell's particles in store order and all_pairs the whole store in it (the multilevel
-    // cells with their levels from the whole store's radii: SearchFrame::reduce); a k-d tree and a Verlet list (its
-    // last rebuild's order) do not.
+    // cells with their levels from the whole store's radii: SearchFrame::reduce); a k-d tree does not.
     return t == SearchType::SortedCells || t == SearchType::SortedCellsMorton || t == SearchType::LinkedList ||
            t == SearchType::AllPairs || t == SearchType::MultilevelCells;
 }
@@ -149,6 +148,13 @@ void DistributedSimulation<Dim>::start(SimulationSetup<Dim> setup, const Carried
     MPI_Comm_rank(comm_, &rank_);
     MPI_Comm_size(comm_, &ranks_);
     // What the setup alone decides: the same on every rank, so every rank refuses alike.
+    if (setup.search == SearchType::VerletList) {
+        // A Verlet list is the sorted cells' list kept between rebuilds, in its last rebuild's order, which the
+        // domains cannot share: the sorted cells find the same pairs, rows summed in the current cell order.
+        setup.search = SearchType::SortedCells;
+        notes_.push_back("search.type = \"verlet_list\" runs as \"sorted_cells\" on several ranks (the same pairs; "
+                         "the rows summed in another order than one process's Verlet list: round-off differences)");
+    }
     if (!searchKeepsIdOrder(setup.search))
         throw InvalidArgument("distributed run: search.type = \"" + std::string(searchName(setup.search)) +
                               "\" is not supported on several ranks (its rows are not in the store's order, so they "

@@ -52,9 +52,10 @@ class DistributedSimulation {
 public:
     /// @brief Every rank of `comm` passes the same setup (the whole scene, e.g. each read the scene file); each keeps
     /// the particles of its domain. Collective.
-    /// @throws InvalidArgument (on every rank alike) for what a distributed run cannot do yet: a search other than
-    /// sorted_cells, sorted_cells_morton, linked_list, all_pairs or multilevel_cells; mirror walls; adaptive_rk;
-    /// boundary particles whose ids are not the largest; a rank left without particles
+    /// A Verlet list runs as sorted cells (notes() says so).
+    /// @throws InvalidArgument (on every rank alike) for what a distributed run cannot do yet: the k-d tree; mirror
+    /// walls; adaptive_rk; boundary particles whose ids are not the largest; multilevel cells with ids that are not
+    /// the places 0 .. N-1; a rank left without particles
     DistributedSimulation(SimulationSetup<Dim> setup, MPI_Comm comm, DistributedSettings settings = {});
     /// @brief Continues a run (a checkpoint: io/checkpoint.hpp) on the ranks of `comm`, however many ranks wrote it:
     /// `setup` is the scene's, with its particles replaced by the checkpoint's whole store (every field, in id
@@ -85,6 +86,8 @@ public:
     CarriedState carriedState() const;
     /// @brief Totals over all ranks (each rank's sums added in rank order). Collective.
     Totals totals() const;
+    /// @brief What the run does otherwise than the setup says (a Verlet list run as sorted cells), one line each.
+    const std::vector<std::string>& notes() const { return notes_; }
     /// @brief Collective.
     DistributedTraffic traffic() const;
     /// @brief Bytes held by every rank's store (owned and halo particles), neighbour list, search and halo lists,
@@ -112,6 +115,7 @@ private:
     double energyJump_ = 0;                   // HealthChecks::energyJump, checked here on the whole run's energy
     std::array<double, 2> lastEnergy_{0, -1}; // energyAndScale() at the last step's end (scale < 0: none)
     bool multilevel_ = false;                 // the multilevel cells: the frame also reduces their levels' statistics
+    std::vector<std::string> notes_;          // notes()
     std::unique_ptr<Simulation<Dim>> sim_;
     std::unique_ptr<Partition<Dim>> partition_;
     std::unique_ptr<Links> links_;

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # End to end: `sph run` under mpirun (a build with SPH_MPI=ON). The 2-D dam break on 3 ranks writes the same snapshots
 # as on one process, every dataset of every snapshot to the bit; a checkpoint written by 2 ranks continues on 3 ranks
-# and on one process to the same final snapshot; what a distributed run refuses (a Verlet-list scene, a missing
-# checkpoint, another scene's) ends every rank with exit code 2 and one message; a rank killed part-way ends the launch
+# and on one process to the same final snapshot; a Verlet list runs as sorted cells, said once; what a distributed run
+# refuses (a k-d tree, a missing checkpoint, another scene's) ends every rank with exit code 2 and one message; a rank killed part-way ends the launch
 # with a non-zero exit code, never a hang.
 # Usage: sph_mpi_run_test.sh SPH_EXECUTABLE MPIEXEC WORK_DIR
 set -u
@@ -60,10 +60,13 @@ mpi2=("$mpiexec" --oversubscribe --allow-run-as-root -np 2)
 same "$work/one/run.snapshots" "$(ls -d "$work"/ck/run_from_step_*.snapshots)" last || fail "the restart on 3 ranks differs"
 same "$work/one/run.snapshots" "$(ls -d "$work"/ck1/run_from_step_*.snapshots)" last || fail "the restart in one process differs"
 
-"${mpi[@]}" "$sph" run sod_gradh --out "$work/verlet" >"$work/verlet.out" 2>"$work/verlet.err"
+"${mpi[@]}" "$sph" run sod_gradh --out "$work/kd" --set 'search.type="kd_tree"' >"$work/kd.out" 2>"$work/kd.err"
 rc=$?
-[ $rc -eq 2 ] || fail "a Verlet-list scene should exit 2, got $rc: $(cat "$work/verlet.err")"
-[ "$(grep -c "verlet_list" "$work/verlet.err")" -eq 1 ] || fail "the refusal is not said once: $(cat "$work/verlet.err")"
+[ $rc -eq 2 ] || fail "a k-d tree scene should exit 2, got $rc: $(cat "$work/kd.err")"
+[ "$(grep -c "kd_tree" "$work/kd.err")" -eq 1 ] || fail "the refusal is not said once: $(cat "$work/kd.err")"
+"${mpi[@]}" "$sph" run sod_gradh --out "$work/verlet" --set scene.end_time=0.01 2>"$work/verlet.err" \
+  || fail "sod_gradh as shipped (a Verlet list) exited $?: $(cat "$work/verlet.err")"
+[ "$(grep -c 'runs as "sorted_cells"' "$work/verlet.err")" -eq 1 ] || fail "the Verlet list's substitute is not said once"
 "${mpi[@]}" "$sph" run dam_break_2d --out "$work/restart" --restart "$work/none.h5" 2>"$work/restart.err"
 [ $? -eq 2 ] || fail "a missing checkpoint should be refused with exit 2: $(cat "$work/restart.err")"
 [ "$(grep -c "cannot restart" "$work/restart.err")" -eq 1 ] || fail "the refusal is not said once: $(cat "$work/restart.err")"

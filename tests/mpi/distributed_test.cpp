@@ -241,8 +241,16 @@ TEST(Distributed, ARestartOnAnotherRankCountContinuesBitForBit) {
 }
 
 TEST(Distributed, RefusesWhatItCannotDoOnEveryRank) {
-    const Scene scene = loadScene(sceneFile("sod_gradh")); // a Verlet list
+    const Scene scene = loadScene(sceneFile("sod_gradh"), std::vector<std::string>{"search.type=\"kd_tree\""});
     EXPECT_THROW((DistributedSimulation<1>(buildSetup<1>(scene), MPI_COMM_WORLD)), InvalidArgument);
+}
+
+TEST(Distributed, AVerletListRunsAsSortedCellsAndSaysSo) { // sod_gradh as shipped: a Verlet list
+    const Scene scene = loadScene(sceneFile("sod_gradh"));
+    DistributedSimulation<1> sim(buildSetup<1>(scene), MPI_COMM_WORLD);
+    ASSERT_EQ(sim.notes().size(), 1u);
+    EXPECT_NE(sim.notes()[0].find("runs as \"sorted_cells\""), std::string::npos) << sim.notes()[0];
+    EXPECT_EQ(sim.domain().setup().search, SearchType::SortedCells);
 }
 
 TEST(Distributed, MoreRanksThanParticlesIsRefusedOnEveryRank) {
