@@ -17,6 +17,9 @@
 namespace sph {
 namespace {
 
+// (The domain's store is read through std::as_const: Simulation::particles() without it marks the health scan stale,
+// and the next step would scan twice.)
+
 // The columns of a store, every component of every field in the store's order: a particle's record.
 template <int Dim>
 struct Columns {
@@ -255,8 +258,9 @@ void DistributedSimulation<Dim>::start(SimulationSetup<Dim> setup, const Carried
         }
         // The checkpoint's store holds every field the run carries, rates included: the domain continues from it.
         CarriedState state = *restored;
-        state.searchOrder.clear();                 // the domains keep id order
-        Particles<Dim> domain = sim_->particles(); // (restore keeps the halo marks and the domain's boundary count)
+        state.searchOrder.clear(); // the domains keep id order
+        Particles<Dim> domain =
+            std::as_const(*sim_).particles(); // (restore keeps the halo marks and the domain's boundary count)
         sim_->restore(std::move(domain), state);
     });
 }
@@ -287,7 +291,7 @@ std::int64_t DistributedSimulation<Dim>::stepCount() const {
 template <int Dim>
 std::size_t DistributedSimulation<Dim>::ownedCount() const {
     const auto halo = sim_->haloMarks();
-    return sim_->particles().size() - static_cast<std::size_t>(std::count(halo.begin(), halo.end(), 1));
+    return std::as_const(*sim_).particles().size() - static_cast<std::size_t>(std::count(halo.begin(), halo.end(), 1));
 }
 
 template <int Dim>
@@ -315,7 +319,7 @@ double DistributedSimulation<Dim>::step(double maxDt) {
 // added over the ranks.
 template <int Dim>
 std::array<double, 2> DistributedSimulation<Dim>::energyAndScale() const {
-    const Particles<Dim>& p = sim_->particles();
+    const Particles<Dim>& p = std::as_const(*sim_).particles();
     const auto halo = sim_->haloMarks();
     const double* m = p.data(field::mass);
     const auto v = p.vector(field::velocity);
@@ -372,7 +376,7 @@ SearchFrame<Dim, double> DistributedSimulation<Dim>::frame(const PointSet<Dim, d
                                                                              : MPI_SUM;
             MPI_Allreduce(MPI_IN_PLACE, v.data(), static_cast<int>(v.size()), MPI_DOUBLE, mpi, comm_);
         };
-        f.wholeIndex = sim_->particles().ids().data();
+        f.wholeIndex = std::as_const(*sim_).particles().ids().data();
         f.copies = halo.empty() ? nullptr : halo.data();
     }
     return f;
@@ -406,7 +410,7 @@ void DistributedSimulation<Dim>::exchange(std::size_t k, Particles<Dim>& p) {
 template <int Dim>
 void DistributedSimulation<Dim>::redistribute(Rebuild when) {
     if (ranks_ == 1 && when == Rebuild::IfDue) return; // one domain: nothing leaves it, and it has no halo
-    const Particles<Dim>& p = sim_->particles();
+    const Particles<Dim>& p = std::as_const(*sim_).particles();
     const auto halo = sim_->haloMarks();
     auto owned = [&](std::size_t i) { return halo.empty() || !halo[i]; };
     const std::size_t n = p.size();
@@ -612,7 +616,7 @@ void DistributedSimulation<Dim>::redistribute(Rebuild when) {
     if (haloIds.empty()) marks.clear(); // no halo: the checks need not look
     sim_->replaceDomain(std::move(domain), fixed, std::move(marks));
     // What the next steps' rebuildDue() measures against: the owned positions and smoothing lengths now.
-    const Particles<Dim>& q = sim_->particles();
+    const Particles<Dim>& q = std::as_const(*sim_).particles();
     const auto qh = q.component(field::smoothing_length);
     for (int d = 0; d < Dim; ++d) {
         const auto x = q.component(field::position, d);
@@ -633,7 +637,7 @@ void DistributedSimulation<Dim>::redistribute(Rebuild when) {
 // nothing is moved between steps. One O(N) pass and one reduction a step.
 template <int Dim>
 bool DistributedSimulation<Dim>::rebuildDue() const {
-    const Particles<Dim>& p = sim_->particles();
+    const Particles<Dim>& p = std::as_const(*sim_).particles();
     const auto halo = sim_->haloMarks();
     const auto h = p.component(field::smoothing_length);
     double moved2 = 0, grown = 0;
@@ -655,7 +659,7 @@ bool DistributedSimulation<Dim>::rebuildDue() const {
 
 template <int Dim>
 Particles<Dim> DistributedSimulation<Dim>::gather(int root) const {
-    const Particles<Dim>& p = sim_->particles();
+    const Particles<Dim>& p = std::as_const(*sim_).particles();
     const auto halo = sim_->haloMarks();
     Particles<Dim>& store = const_cast<Particles<Dim>&>(p);
     const Columns<Dim> from(store);

@@ -2,8 +2,8 @@
 # End to end: `sph run` under mpirun (a build with SPH_MPI=ON). The 2-D dam break on 3 ranks writes the same snapshots
 # as on one process, every dataset of every snapshot to the bit; a checkpoint written by 2 ranks continues on 3 ranks
 # and on one process to the same final snapshot; a Verlet list runs as sorted cells, said once; what a distributed run
-# refuses (a k-d tree, a missing checkpoint, another scene's) ends every rank with exit code 2 and one message; a rank killed part-way ends the launch
-# with a non-zero exit code, never a hang.
+# refuses (a k-d tree, a missing checkpoint, another scene's) ends every rank with exit code 2 and one message; a rank
+# killed part-way ends the launch with a non-zero exit code, never a hang.
 # Usage: sph_mpi_run_test.sh SPH_EXECUTABLE MPIEXEC WORK_DIR
 set -u
 sph=$1 mpiexec=$2 work=$3
