@@ -132,6 +132,11 @@ TEST(Distributed, DamBreak2DAsOneProcess) { // walls as fixed particles, a free 
     }
 }
 
+TEST(Distributed, DamBreak3DAsShippedAsOneProcess) { // 3-D, 72,694 particles, 78 % of them wall particles
+    const Outcome o = runBoth<3>({"dam_break_3d", {}, 10});
+    EXPECT_EQ(o.differ, 0u);
+}
+
 TEST(Distributed, TaylorGreenPeriodicAsOneProcess) { // periodic on both axes: halos across the faces
     const Outcome o = runBoth<2>({"taylor_green", {}, 20});
     EXPECT_EQ(o.differ, 0u);
