@@ -85,19 +85,8 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     int created = 1;
     std::string why;
     if (root) try {
-            RunInfo info{scene.name, std::string(kernelName(setup.kernel)), {}, {}};
-            info.extra = {{"description", scene.description},
-                          {"integrator", std::string(integratorName(setup.integrator))},
-                          {"search", std::string(searchName(setup.search))},
-                          {"h_symmetrisation", std::string(hsymName(setup.hsym))},
-                          {"scene_file", fs::absolute(opt.sceneFile).string()},
-                          {"scene_overrides", join(opt.sets, "\n")},
-                          {"scene_toml", sceneToml(scene)}};
-            info.extraNumbers = {{"end_time", scene.endTime},
-                                 {"max_steps", static_cast<double>(scene.maxSteps)},
-                                 {"threads", static_cast<double>(omp_get_max_threads())},
-                                 {"ranks", static_cast<double>(ranks)}};
-            if (restarted) info.extra.emplace_back("restarted_from", fs::absolute(opt.restart).string());
+            RunInfo info = runInfo(scene, opt, setup.kernel, setup.integrator, setup.search, setup.hsym);
+            info.extraNumbers.emplace_back("ranks", static_cast<double>(ranks));
             writer.emplace(h5, info, scene.output.atomic);
         } catch (const std::exception& e) {
             created = 0, why = e.what();

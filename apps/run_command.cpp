@@ -40,6 +40,23 @@ std::string sceneIdentity(const Scene& scene) {
     return out.str();
 }
 
+RunInfo runInfo(const Scene& scene, const RunOptions& opt, KernelType kernel, IntegratorType integrator,
+                SearchType search, HSymmetrisation hsym) {
+    RunInfo info{scene.name, std::string(kernelName(kernel)), {}, {}};
+    info.extra = {{"description", scene.description},
+                  {"integrator", std::string(integratorName(integrator))},
+                  {"search", std::string(searchName(search))},
+                  {"h_symmetrisation", std::string(hsymName(hsym))},
+                  {"scene_file", fs::absolute(opt.sceneFile).string()},
+                  {"scene_overrides", join(opt.sets, "\n")},
+                  {"scene_toml", sceneToml(scene)}};
+    info.extraNumbers = {{"end_time", scene.endTime},
+                         {"max_steps", static_cast<double>(scene.maxSteps)},
+                         {"threads", static_cast<double>(omp_get_max_threads())}};
+    if (!opt.restart.empty()) info.extra.emplace_back("restarted_from", fs::absolute(opt.restart).string());
+    return info;
+}
+
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
@@ -132,19 +149,8 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     std::signal(SIGTERM, onStopSignal);
     std::optional<SnapshotWriter<Dim, double>> writer;
     try {
-        RunInfo info{scene.name, std::string(kernelName(setup.kernel)), {}, {}};
-        info.extra = {{"description", scene.description},
-                      {"integrator", std::string(integratorName(setup.integrator))},
-                      {"search", std::string(searchName(setup.search))},
-                      {"h_symmetrisation", std::string(hsymName(setup.hsym))},
-                      {"scene_file", fs::absolute(opt.sceneFile).string()},
-                      {"scene_overrides", join(opt.sets, "\n")},
-                      {"scene_toml", sceneToml(scene)}};
-        info.extraNumbers = {{"end_time", scene.endTime},
-                             {"max_steps", static_cast<double>(scene.maxSteps)},
-                             {"threads", static_cast<double>(omp_get_max_threads())}};
-        if (restarted) info.extra.emplace_back("restarted_from", fs::absolute(opt.restart).string());
-        writer.emplace(h5, info, scene.output.atomic);
+        writer.emplace(h5, runInfo(scene, opt, setup.kernel, setup.integrator, setup.search, setup.hsym),
+                       scene.output.atomic);
     } catch (const std::exception& e) {
         throw BadInput(std::string("cannot create the output: ") + e.what());
     }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "io/snapshot_writer.hpp"
 #include "scenes/scene.hpp"
 #include "scenes/scene_estimate.hpp"
 
@@ -25,6 +26,11 @@ struct RunOptions {
 /// @brief What a checkpoint must match to be continued: the merged scene without the keys that do not change the
 /// physics (where and how often to write, when to stop, the description).
 std::string sceneIdentity(const Scene& scene);
+
+/// @brief The attributes a run's output file carries (io/snapshot_writer.hpp): the scene, its methods, the file and
+/// overrides it came from, its TOML, the end, the threads, the checkpoint a restart continues.
+RunInfo runInfo(const Scene& scene, const RunOptions& opt, KernelType kernel, IntegratorType integrator,
+                SearchType search, HSymmetrisation hsym);
 
 /// @return the exit code: 0, kExitFailed, kExitUnstable or kExitInterrupted (apps/command.hpp)
 /// @throws BadInput for a scene that cannot be built, a refused restart or an output that cannot be created
