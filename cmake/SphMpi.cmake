@@ -34,7 +34,7 @@ if(SPH_BUILD_TESTS)
         add_test(NAME mpi_ranks_${ranks}
                  COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root ${MPIEXEC_NUMPROC_FLAG} ${ranks}
                          $<TARGET_FILE:sph_mpi_tests>)
-        set_tests_properties(mpi_ranks_${ranks} PROPERTIES TIMEOUT 600
+        set_tests_properties(mpi_ranks_${ranks} PROPERTIES TIMEOUT 180
                              ENVIRONMENT
                              "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;OMPI_MCA_plm=isolated;OMPI_MCA_btl_vader_single_copy_mechanism=none")
     endforeach()

@@ -348,6 +348,25 @@ void DistributedSimulation<Dim>::synchronise() {
 // The whole store's frame from the owned particles of every rank (halo particles are someone's owned ones).
 template <int Dim>
 SearchFrame<Dim, double> DistributedSimulation<Dim>::frame(const PointSet<Dim, double>& points) const {
+    // First, whether every rank's points can be searched: a rank whose search would refuse a position (a particle
+    // out of the box, a non-finite value) would leave the others waiting at the evaluation's next exchange. So every
+    // rank throws here, the lowest failing rank's message; the step then agrees on the failure as after any other.
+    std::string refused;
+    try {
+        validatePoints(points, box_);
+    } catch (const InvalidState& e) {
+        refused = e.what();
+    }
+    const int mine = refused.empty() ? ranks_ : rank_;
+    int first = ranks_;
+    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm_);
+    if (first < ranks_) {
+        int length = static_cast<int>(refused.size());
+        MPI_Bcast(&length, 1, MPI_INT, first, comm_);
+        refused.resize(static_cast<std::size_t>(length));
+        MPI_Bcast(refused.data(), length, MPI_CHAR, first, comm_);
+        throw InvalidState("rank " + std::to_string(first) + ": " + refused);
+    }
     const auto halo = sim_->haloMarks();
     SearchFrame<Dim, double> f;
     double lo[Dim + 1], hi[Dim + 1]; // hi[Dim]: the largest radius

@@ -258,6 +258,29 @@ TEST(Distributed, AVerletListRunsAsSortedCellsAndSaysSo) { // sod_gradh as shipp
     EXPECT_EQ(sim.domain().setup().search, SearchType::SortedCells);
 }
 
+TEST(Distributed, APositionOneRankCannotSearchStopsEveryRank) {
+    // On rank 0 only, a particle far outside the box: its search would refuse it in the middle of an evaluation,
+    // while the other ranks wait at the next exchange. Every rank must stop with the error instead (a hang here is
+    // ended by ctest's time-out, a failure).
+    DistributedSimulation<2> sim(buildSetup<2>(loadScene(sceneFile("dam_break_2d"))), MPI_COMM_WORLD);
+    sim.step();
+    if (rank() == 0) {
+        auto& p = const_cast<Simulation<2>&>(sim.domain()).particles();
+        const auto halo = sim.domain().haloMarks();
+        std::size_t i = 0;
+        while (!halo.empty() && halo[i])
+            ++i;
+        p.component(field::position, 1)[i] = 1e3;
+    }
+    std::string message;
+    try {
+        sim.step();
+    } catch (const HealthCheckFailed& e) {
+        message = e.what();
+    }
+    EXPECT_NE(message.find("outside"), std::string::npos) << "rank " << rank() << ": " << message;
+}
+
 TEST(Distributed, MoreRanksThanParticlesIsRefusedOnEveryRank) {
     // Two particles of a 1-D gas: on one or two ranks a run; on more, some rank's domain is empty.
     SimulationSetup<1> setup;
