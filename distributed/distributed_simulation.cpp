@@ -352,10 +352,12 @@ SearchFrame<Dim, double> DistributedSimulation<Dim>::frame(const PointSet<Dim, d
     // out of the box, a non-finite value) would leave the others waiting at the evaluation's next exchange. So every
     // rank throws here, the lowest failing rank's message; the step then agrees on the failure as after any other.
     std::string refused;
-    try {
-        validatePoints(points, box_);
-    } catch (const InvalidState& e) {
-        refused = e.what();
+    if (ranks_ > 1) { // (one rank: its own search refuses the position, and no rank waits)
+        try {
+            validatePoints(points, box_);
+        } catch (const InvalidState& e) {
+            refused = e.what();
+        }
     }
     const int mine = refused.empty() ? ranks_ : rank_;
     int first = ranks_;
