@@ -76,12 +76,17 @@ rc=$?
 "${mpi[@]}" "$sph" run dam_break_2d --out "$work/killed" --set scene.end_time=5 --quiet 2>"$work/killed.err" &
 launcher=$!
 for _ in $(seq 1 600); do [ -s "$work/killed/run.h5" ] && break; sleep 0.05; done
-victim=$(pgrep -P $launcher | tail -1)
-[ -n "$victim" ] || { kill -9 $launcher; fail "no rank process found under the launcher"; }
-kill -9 "$victim"
+# The ranks are the launcher's children (plm=isolated); read from /proc, as procps may not be installed.
+ranks=()
+for stat in /proc/[0-9]*/stat; do
+  read -r pid _ _ ppid _ <"$stat" 2>/dev/null || continue
+  [ "$ppid" = "$launcher" ] && ranks+=("$pid")
+done
+[ ${#ranks[@]} -gt 0 ] || { kill -9 $launcher; fail "no rank process found under the launcher"; }
+kill -9 "${ranks[-1]}"
 for _ in $(seq 1 600); do kill -0 $launcher 2>/dev/null || break; sleep 0.1; done
 if kill -0 $launcher 2>/dev/null; then
-  pkill -9 -P $launcher; kill -9 $launcher
+  kill -9 "${ranks[@]}" $launcher 2>/dev/null
   fail "the launch hung after a rank was killed"
 fi
 wait $launcher
