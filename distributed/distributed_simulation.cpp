@@ -436,7 +436,7 @@ void DistributedSimulation<Dim>::redistribute(Rebuild when) {
     auto owned = [&](std::size_t i) { return halo.empty() || !halo[i]; };
     const std::size_t n = p.size();
     if (when == Rebuild::IfDue && !rebuildDue()) return;
-    if (when != Rebuild::First) ++rebuilds_;
+    if (when == Rebuild::IfDue) ++rebuilds_; // (traffic() counts what happens between steps)
     if (when != Rebuild::First) {
         // The work of a particle is its row: its neighbour count (+1, for the per-particle passes). The partition is
         // cut again, so weighted, when the largest domain's work exceeds the mean by the bound (and always once after
@@ -492,7 +492,7 @@ void DistributedSimulation<Dim>::redistribute(Rebuild when) {
     const std::vector<double> arrived = allToAll(comm_, records, counts);
     const std::vector<std::int64_t> arrivedIds = allToAll(comm_, ids, counts);
     MPI_Allreduce(MPI_IN_PLACE, &left, 1, MPI_INT64_T, MPI_SUM, comm_);
-    migrated_ += left;
+    if (when == Rebuild::IfDue) migrated_ += left;
 
     // The owned store, in id order.
     const std::size_t ownCount = kept.size() + arrivedIds.size();

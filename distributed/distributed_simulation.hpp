@@ -44,7 +44,7 @@ struct DistributedTraffic {
     std::int64_t migrated = 0;      ///< particles that changed domain between steps
     std::int64_t rebalances = 0;    ///< times the partition was cut again
     std::int64_t haloParticles = 0; ///< halo particles held now, over all ranks
-    std::int64_t rebuilds = 0;      ///< times the domains and halos were rebuilt (migration included)
+    std::int64_t rebuilds = 0;      ///< times the domains and halos were rebuilt between steps (migration included)
 };
 
 template <int Dim>

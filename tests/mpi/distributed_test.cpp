@@ -305,7 +305,7 @@ TEST(Distributed, MoreRanksThanParticlesIsRefusedOnEveryRank) {
     }
 }
 
-TEST(Distributed, AFailureOnOneRankStopsEveryRankWithItsMessage) {
+TEST(Distributed, AnUnstableRunStopsEveryRankWithOneMessage) {
     // The lecture's tube at 6x its stable step: the energy check fails within a few steps (HealthChecks).
     const Scene scene = loadScene(sceneFile("shock_tube_liu"), std::vector<std::string>{"time_step.dt=0.03"});
     DistributedSimulation<1> sim(buildSetup<1>(scene), MPI_COMM_WORLD);
