@@ -17,7 +17,27 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# With SPH_MPI the whole build takes the parallel HDF5 (the ranks of a distributed run write each file together:
+# Debian's libhdf5-openmpi-dev, installed beside the serial libhdf5-dev). Turning the option on or off in a configured
+# tree finds HDF5 again; only io/ and the two tests that include hdf5.h see its headers, so only they recompile.
+if(SPH_MPI)
+    set(HDF5_PREFER_PARALLEL ON)
+    find_package(MPI REQUIRED COMPONENTS C)
+endif()
+if(NOT SPH_HDF5_FOUND_FOR_MPI STREQUAL "${SPH_MPI}")
+    get_cmake_property(_sph_cached CACHE_VARIABLES)
+    foreach(_sph_variable IN LISTS _sph_cached)
+        if(_sph_variable MATCHES "^HDF5_(C_COMPILER_EXECUTABLE|C_LIBRARY_.*)$")
+            unset(${_sph_variable} CACHE)
+        endif()
+    endforeach()
+endif()
 find_package(HDF5 REQUIRED COMPONENTS C)
+if(SPH_MPI AND NOT HDF5_IS_PARALLEL)
+    message(FATAL_ERROR "SPH_MPI=ON needs the parallel HDF5 (found the serial one: ${HDF5_C_LIBRARY_hdf5}): install "
+                        "libhdf5-openmpi-dev (tools/setup.sh --mpi), then configure again")
+endif()
+set(SPH_HDF5_FOUND_FOR_MPI "${SPH_MPI}" CACHE INTERNAL "SPH_MPI when HDF5 was last found")
 find_package(tomlplusplus REQUIRED)
 find_package(Qhull REQUIRED) # the convex-hull shell (search/convex_hull_shell.cpp): Debian's libqhull-dev
 
@@ -30,7 +50,13 @@ target_compile_features(sph PUBLIC cxx_std_20)
 target_include_directories(sph PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_compile_definitions(sph PUBLIC SPH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sph PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen)
-target_link_libraries(sph PUBLIC HDF5::HDF5)
+# HDF5 is private (io/ alone includes it; a static library's consumers still link it): switching between the serial
+# and the parallel HDF5 recompiles io/ only. The parallel hdf5.h includes mpi.h.
+target_link_libraries(sph PRIVATE HDF5::HDF5)
+if(SPH_MPI)
+    target_link_libraries(sph PRIVATE MPI::MPI_C)
+    target_compile_definitions(sph PRIVATE OMPI_SKIP_MPICXX=1)
+endif()
 target_link_libraries(sph PUBLIC tomlplusplus::tomlplusplus)
 target_link_libraries(sph PRIVATE Qhull::qhull_r) # a static library: consumers link it too (sphConfig finds it)
 target_compile_options(sph PRIVATE -Wall -Wextra -Wpedantic)
@@ -59,7 +85,15 @@ if(SPH_BUILD_TESTS)
     target_link_libraries(sph_tests PRIVATE sph::sph GTest::gtest GTest::gtest_main)
     # -Wno-restrict: GCC 12 false positive on std::string concatenation (GCC bug 105329).
     target_compile_options(sph_tests PRIVATE -Wall -Wextra -Wpedantic -Wno-restrict)
-    target_link_libraries(sph_tests PRIVATE HDF5::HDF5)
+    # The tests that read files through HDF5 themselves; sph links it for all.
+    set(SPH_TEST_HDF5_SOURCES tests/io/atomic_write_test.cpp tests/io/snapshot_writer_test.cpp)
+    set_property(SOURCE ${SPH_TEST_HDF5_SOURCES} APPEND PROPERTY INCLUDE_DIRECTORIES
+                 "$<TARGET_PROPERTY:HDF5::HDF5,INTERFACE_INCLUDE_DIRECTORIES>")
+    if(SPH_MPI)
+        set_property(SOURCE ${SPH_TEST_HDF5_SOURCES} APPEND PROPERTY INCLUDE_DIRECTORIES
+                     "$<TARGET_PROPERTY:MPI::MPI_C,INTERFACE_INCLUDE_DIRECTORIES>")
+        set_property(SOURCE ${SPH_TEST_HDF5_SOURCES} APPEND PROPERTY COMPILE_DEFINITIONS OMPI_SKIP_MPICXX=1)
+    endif()
     target_compile_definitions(sph_tests PRIVATE SPH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     include(GoogleTest)
     # Passive waiting: OpenMP threads that spin slow every test badly when the machine is shared.

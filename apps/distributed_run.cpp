@@ -15,6 +15,8 @@
 #include "apps/command.hpp"
 #include "apps/resources.hpp"
 #include "core/text.hpp"
+#include "distributed/agreement.hpp"
+#include "distributed/distributed_output.hpp"
 #include "distributed/distributed_simulation.hpp"
 #include "engine/run.hpp"
 #include "io/checkpoint.hpp"
@@ -47,10 +49,11 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     try {
         SimulationSetup<Dim> whole = buildSetup<Dim>(scene);
         if (restarted) {
-            // Every rank reads the checkpoint, whichever number of ranks (or one process) wrote it.
+            // Every rank reads the checkpoint, whichever number of ranks (or one process) wrote it; a rank that
+            // cannot read it (another file system, a damaged copy) stops every rank with its message.
             Checkpoint<Dim> c;
             try {
-                c = readCheckpoint<Dim>(opt.restart);
+                c = collectively(MPI_COMM_WORLD, [&] { return readCheckpoint<Dim>(opt.restart); });
             } catch (const Error& e) {
                 throw BadInput(std::string("cannot restart: ") + e.what());
             }
@@ -72,41 +75,31 @@ int runScene(const Scene& scene, const RunOptions& opt) {
         h5.replace_filename(h5.stem().string() + "_from_step_" + std::to_string(sim->stepCount()) +
                             h5.extension().string());
     const fs::path checkpointFile = opt.out / "checkpoint.h5";
-    auto checkpoint = [&] { // collective; rank 0 writes
-        const Particles<Dim> whole = sim->gather(0);
-        const CarriedState state = sim->carriedState();
-        if (!root) return;
-        writeCheckpoint(checkpointFile, whole, state,
+    auto checkpoint = [&] { // collective: every rank writes its share of the rows
+        writeCheckpoint(checkpointFile, *sim,
                         CheckpointInfo{scene.name, identity, std::string(integratorName(setup.integrator))});
         progress.line(fmt("checkpoint: step %lld t=%.6g -> %s", static_cast<long long>(sim->stepCount()), sim->time(),
                           checkpointFile.string().c_str()));
     };
-    std::optional<SnapshotWriter<Dim, double>> writer;
-    int created = 1;
-    std::string why;
-    if (root) try {
-            RunInfo info = runInfo(scene, opt, setup.kernel, setup.integrator, setup.search, setup.hsym);
-            info.extraNumbers.emplace_back("ranks", static_cast<double>(ranks));
-            writer.emplace(h5, info, scene.output.atomic);
-        } catch (const std::exception& e) {
-            created = 0, why = e.what();
-        }
-    MPI_Bcast(&created, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    if (!created) throw BadInput(root ? "cannot create the output: " + why : std::string("cannot create the output"));
+    std::optional<DistributedSnapshotWriter<Dim>> writer;
+    try {
+        RunInfo info = runInfo(scene, opt, setup.kernel, setup.integrator, setup.search, setup.hsym);
+        info.extraNumbers.emplace_back("ranks", static_cast<double>(ranks));
+        writer.emplace(h5, info, MPI_COMM_WORLD, scene.output.atomic);
+    } catch (const Error& e) {
+        throw BadInput(std::string("cannot create the output: ") + e.what());
+    }
 
     double ioSeconds = 0;
     std::int64_t lastSnapshotStep = -1;
-    // Collective: every rank gathers; rank 0 writes.
+    // Collective: every rank writes its share of the rows.
     auto snapshot = [&](bool synchronise, bool failed) {
         const auto t0 = std::chrono::steady_clock::now();
         if (synchronise) sim->synchronise();
-        const Particles<Dim> whole = sim->gather(0);
-        if (root) {
-            writer->write(whole, sim->time(), sim->stepCount(), scene.output.fields);
-            if (failed) writer->writeSnapshotAttribute("failed", 1);
-            progress.line(fmt("snapshot %zu: step %lld t=%.6g%s", writer->snapshotCount() - 1,
-                              static_cast<long long>(sim->stepCount()), sim->time(), failed ? " (failed state)" : ""));
-        }
+        writer->write(*sim, scene.output.fields);
+        if (failed) writer->writeSnapshotAttribute("failed", 1);
+        progress.line(fmt("snapshot %zu: step %lld t=%.6g%s", writer->snapshotCount() - 1,
+                          static_cast<long long>(sim->stepCount()), sim->time(), failed ? " (failed state)" : ""));
         lastSnapshotStep = sim->stepCount();
         ioSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     };
@@ -118,7 +111,8 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     auto nextOutput = [&] {
         return interval > 0 ? static_cast<double>(nextIndex) * interval : std::numeric_limits<double>::infinity();
     };
-    const std::size_t n = sim->gather(0).size(); // rank 0's count; the others print nothing
+    std::uint64_t owned = sim->ownedCount(), n = 0;
+    MPI_Allreduce(&owned, &n, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
     if (!opt.quiet && root && !tty)
         progress.line(fmt("sph: %s: %zu particles, %d-D, %s, %d rank(s) x %d thread(s) -> %s", scene.name.c_str(), n,
                           Dim, std::string(integratorName(setup.integrator)).c_str(), ranks, omp_get_max_threads(),
@@ -171,7 +165,7 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     const DistributedTraffic traffic = sim->traffic();
     progress.summary(fmt("sph: %s: %lld steps to t = %.6g in %s (%s writing %zu snapshots to %s)", scene.name.c_str(),
                          static_cast<long long>(sim->stepCount()), sim->time(), formatDuration(wall).c_str(),
-                         formatDuration(ioSeconds).c_str(), root ? writer->snapshotCount() : 0, h5.string().c_str()));
+                         formatDuration(ioSeconds).c_str(), writer->snapshotCount(), h5.string().c_str()));
     progress.summary(fmt("  %zu particles on %d rank(s) x %d thread(s): %s particle-steps/s; %lld halo particles now, "
                          "%lld migrations, %lld repartitions",
                          n, ranks, omp_get_max_threads(),

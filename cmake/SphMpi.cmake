@@ -1,6 +1,6 @@
-# The distributed run (SPH_MPI=ON): the static library sph_mpi (distributed/) on top of sph, with OpenMPI and Zoltan
-# (Debian: libopenmpi-dev openmpi-bin libtrilinos-zoltan-dev; `tools/setup.sh --mpi`), and sph_mpi_tests, which
-# ctest runs under mpirun on 1, 2, 3 and 4 ranks (tests/mpi/).
+# The distributed run (SPH_MPI=ON): the static library sph_mpi (distributed/) on top of sph, with OpenMPI, Zoltan and
+# the parallel HDF5 (Debian: libopenmpi-dev openmpi-bin libtrilinos-zoltan-dev libhdf5-openmpi-dev; `tools/setup.sh
+# --mpi`), and sph_mpi_tests, which ctest runs under mpirun on 1, 2, 3 and 4 ranks (tests/mpi/).
 find_package(MPI REQUIRED COMPONENTS C)
 # Zoltan's own CMake package names the static Scotch libraries it was built with, which its -dev package does not
 # pull in: the shared library and the header are found directly.
@@ -10,7 +10,7 @@ find_library(SPH_ZOLTAN_LIBRARY NAMES trilinos_zoltan zoltan REQUIRED)
 file(GLOB SPH_MPI_SOURCES CONFIGURE_DEPENDS distributed/*.cpp)
 add_library(sph_mpi STATIC ${SPH_MPI_SOURCES})
 add_library(sph::sph_mpi ALIAS sph_mpi)
-target_link_libraries(sph_mpi PUBLIC sph::sph MPI::MPI_C PRIVATE ${SPH_ZOLTAN_LIBRARY})
+target_link_libraries(sph_mpi PUBLIC sph::sph MPI::MPI_C PRIVATE ${SPH_ZOLTAN_LIBRARY} HDF5::HDF5)
 target_include_directories(sph_mpi PRIVATE ${SPH_ZOLTAN_INCLUDE_DIR})
 target_compile_definitions(sph_mpi PUBLIC OMPI_SKIP_MPICXX=1 SPH_MPI=1)
 target_compile_options(sph_mpi PRIVATE -Wall -Wextra -Wpedantic -Wno-restrict)

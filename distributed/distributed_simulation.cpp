@@ -11,70 +11,18 @@
 #include <vector>
 
 #include "core/text.hpp"
+#include "distributed/agreement.hpp"
 #include "distributed/partition.hpp"
+#include "distributed/store_records.hpp"
 #include "engine/halo_plan.hpp"
 
 namespace sph {
 namespace {
 
+using namespace distributed_detail;
+
 // (The domain's store is read through std::as_const: Simulation::particles() without it marks the health scan stale,
 // and the next step would scan twice.)
-
-// The columns of a store, every component of every field in the store's order: a particle's record.
-template <int Dim>
-struct Columns {
-    std::vector<double*> data;
-    explicit Columns(Particles<Dim>& p) {
-        for (const auto& name : p.fieldNames())
-            for (int c = 0; c < componentCount(p.kind(name), Dim); ++c)
-                data.push_back(p.data(name, c));
-    }
-    void pack(std::size_t i, std::vector<double>& out) const {
-        for (const double* c : data)
-            out.push_back(c[i]);
-    }
-    void unpack(std::size_t i, const double* record) const {
-        for (std::size_t k = 0; k < data.size(); ++k)
-            data[k][i] = record[k];
-    }
-};
-
-// An empty store of n particles with the fields of `like`, registered in its order.
-template <int Dim>
-Particles<Dim> sameFields(const Particles<Dim>& like, std::size_t n) {
-    Particles<Dim> p(n);
-    for (const auto& name : like.fieldNames())
-        p.addField(name, like.kind(name));
-    return p;
-}
-
-// Every rank sends send[q] to rank q; returns what arrived, in rank order, and how much from each (counts[q]).
-template <class T>
-std::vector<T> allToAll(MPI_Comm comm, const std::vector<std::vector<T>>& send, std::vector<int>& counts) {
-    static_assert(std::is_same_v<T, double> || std::is_same_v<T, std::int64_t>);
-    const MPI_Datatype type = std::is_same_v<T, double> ? MPI_DOUBLE : MPI_INT64_T;
-    const int ranks = static_cast<int>(send.size());
-    std::vector<int> sendCounts(static_cast<std::size_t>(ranks)), sendOffsets(sendCounts.size()),
-        recvOffsets(sendCounts.size());
-    counts.assign(sendCounts.size(), 0);
-    std::vector<T> flat;
-    for (int q = 0; q < ranks; ++q) {
-        const auto& s = send[static_cast<std::size_t>(q)];
-        sendOffsets[static_cast<std::size_t>(q)] = static_cast<int>(flat.size());
-        sendCounts[static_cast<std::size_t>(q)] = static_cast<int>(s.size());
-        flat.insert(flat.end(), s.begin(), s.end());
-    }
-    MPI_Alltoall(sendCounts.data(), 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-    std::size_t total = 0;
-    for (int q = 0; q < ranks; ++q) {
-        recvOffsets[static_cast<std::size_t>(q)] = static_cast<int>(total);
-        total += static_cast<std::size_t>(counts[static_cast<std::size_t>(q)]);
-    }
-    std::vector<T> got(total);
-    MPI_Alltoallv(flat.data(), sendCounts.data(), sendOffsets.data(), type, got.data(), counts.data(),
-                  recvOffsets.data(), type, comm);
-    return got;
-}
 
 bool searchKeepsIdOrder(SearchType t) {
     // The cell searches list a cell's particles in store order and all_pairs the whole store in it (the multilevel
@@ -95,41 +43,7 @@ struct DistributedSimulation<Dim>::Links {
 template <int Dim>
 template <class F>
 auto DistributedSimulation<Dim>::collectively(F&& f) -> decltype(f()) {
-    // Run f on every rank; if it threw on any, throw on every one the lowest failing rank's error (its kind kept).
-    enum Kind : int { None, Argument, State, Health };
-    int kind = None, cause = 0;
-    std::string what;
-    std::optional<std::conditional_t<std::is_void_v<decltype(f())>, int, decltype(f())>> result;
-    try {
-        if constexpr (std::is_void_v<decltype(f())>)
-            f(), result = 0;
-        else
-            result = f();
-    } catch (const HealthCheckFailed& e) {
-        kind = Health, cause = static_cast<int>(e.cause()), what = e.what();
-    } catch (const InvalidArgument& e) {
-        kind = Argument, what = e.what();
-    } catch (const Error& e) {
-        kind = State, what = e.what();
-    }
-    const int mine = kind == None ? ranks_ : rank_;
-    int first = ranks_;
-    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm_);
-    if (first == ranks_) {
-        if constexpr (std::is_void_v<decltype(f())>)
-            return;
-        else
-            return std::move(*result);
-    }
-    int head[3] = {kind, cause, static_cast<int>(what.size())};
-    MPI_Bcast(head, 3, MPI_INT, first, comm_);
-    what.resize(static_cast<std::size_t>(head[2]));
-    MPI_Bcast(what.data(), head[2], MPI_CHAR, first, comm_);
-    const std::string message =
-        ranks_ > 1 ? "rank " + std::to_string(first) + " of " + std::to_string(ranks_) + ": " + what : what;
-    if (head[0] == Health) throw HealthCheckFailed(static_cast<HealthCheckFailed::Cause>(head[1]), message);
-    if (head[0] == Argument) throw InvalidArgument(message);
-    throw InvalidState(message);
+    return sph::collectively(comm_, std::forward<F>(f));
 }
 
 template <int Dim>

@@ -76,6 +76,7 @@ public:
     std::int64_t stepCount() const;
     int rank() const { return rank_; }
     int ranks() const { return ranks_; }
+    MPI_Comm communicator() const { return comm_; }
     /// @brief This rank's simulation: its store holds the owned particles and the halo (Simulation::haloMarks).
     const Simulation<Dim>& domain() const { return *sim_; }
     std::size_t ownedCount() const;

@@ -11,7 +11,9 @@
 #include <vector>
 
 #include "io/atomic_file.hpp"
+#include "io/checkpoint_content.hpp"
 #include "io/hdf5_detail.hpp"
+#include "io/snapshot_format.hpp"
 
 #ifndef SPH_VERSION
 #define SPH_VERSION "unknown"
@@ -27,19 +29,19 @@ constexpr std::int64_t kFormatVersion = 1;
 
 using namespace io_detail;
 
-[[noreturn]] void fail(const fs::path& file, const std::string& what) {
+[[noreturn]] void failCheckpoint(const fs::path& file, const std::string& what) {
     std::string msg = "checkpoint '" + file.string() + "': " + what;
     if (const std::string detail = hdf5Detail(); !detail.empty()) msg += " (HDF5: " + detail + ")";
     throw Error(msg);
 }
 
 hid_t check(hid_t id, const fs::path& file, const std::string& what) {
-    if (id < 0) fail(file, what);
+    if (id < 0) failCheckpoint(file, what);
     return id;
 }
 
 void check(herr_t status, const fs::path& file, const std::string& what, int) {
-    if (status < 0) fail(file, what);
+    if (status < 0) failCheckpoint(file, what);
 }
 
 template <class T>
@@ -79,7 +81,7 @@ std::string readString(hid_t obj, const char* name, const fs::path& file) {
     AttrHandle attr(check(H5Aopen(obj, name, H5P_DEFAULT), file, what));
     TypeHandle stored(check(H5Aget_type(attr.get()), file, what));
     if (H5Tget_class(stored.get()) != H5T_STRING || H5Tis_variable_str(stored.get()) <= 0)
-        fail(file, std::string("attribute '") + name + "' is not a variable-length string");
+        failCheckpoint(file, std::string("attribute '") + name + "' is not a variable-length string");
     TypeHandle type(check(H5Tcopy(H5T_C_S1), file, what));
     check(H5Tset_size(type.get(), H5T_VARIABLE), file, what, 0);
     check(H5Tset_cset(type.get(), H5Tget_cset(stored.get())), file, what, 0);
@@ -90,18 +92,16 @@ std::string readString(hid_t obj, const char* name, const fs::path& file) {
     return value;
 }
 
+// Dataset `name` of block.total rows of rowShape, this process's block of them (io_detail::writeRows), its failure
+// named as the checkpoint's.
 template <class T>
-void writeDataset(hid_t group, const std::string& name, const std::vector<hsize_t>& dims, const T* data,
-                  const fs::path& file) {
-    const std::string what = "cannot write dataset '" + name + "'";
-    SpaceHandle space(check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), file, what));
-    DatasetHandle set(
-        check(H5Dcreate2(group, name.c_str(), fileType<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), file,
-              what));
-    hsize_t count = 1;
-    for (hsize_t d : dims)
-        count *= d;
-    if (count > 0) check(H5Dwrite(set.get(), nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data), file, what, 0);
+void writeCheckpointRows(hid_t group, const std::string& name, std::span<const hsize_t> rowShape, const T* data,
+                         const RowBlock& block, const fs::path& file) {
+    try {
+        writeRows(group, "", name, fileType<T>(), nativeType<T>(), rowShape, data, block, file);
+    } catch (const Error&) {
+        failCheckpoint(file, "cannot write dataset '" + name + "'");
+    }
 }
 
 /// Reads a dataset of any rank into a flat vector; dims receives its shape.
@@ -111,13 +111,13 @@ std::vector<T> readDataset(hid_t group, const std::string& name, std::vector<hsi
     DatasetHandle set(check(H5Dopen2(group, name.c_str(), H5P_DEFAULT), file, what));
     SpaceHandle space(check(H5Dget_space(set.get()), file, what));
     const int rank = H5Sget_simple_extent_ndims(space.get());
-    if (rank < 0 || rank > 3) fail(file, what + ": rank " + std::to_string(rank));
+    if (rank < 0 || rank > 3) failCheckpoint(file, what + ": rank " + std::to_string(rank));
     dims.assign(static_cast<std::size_t>(rank), 0);
     check(H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) < 0 ? -1 : 0, file, what, 0);
     hsize_t count = 1;
     for (hsize_t d : dims)
         count *= d;
-    if (count > (hsize_t{1} << 40)) fail(file, what + ": implausible size");
+    if (count > (hsize_t{1} << 40)) failCheckpoint(file, what + ": implausible size");
     std::vector<T> values(static_cast<std::size_t>(count));
     if (count > 0)
         check(H5Dread(set.get(), nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), file, what, 0);
@@ -131,7 +131,7 @@ std::vector<std::string> datasetNames(hid_t group, const fs::path& file) {
     for (hsize_t i = 0; i < info.nlinks; ++i) {
         const ssize_t length =
             H5Lget_name_by_idx(group, ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
-        if (length < 0) fail(file, "cannot list '/particles' in creation order");
+        if (length < 0) failCheckpoint(file, "cannot list '/particles' in creation order");
         std::string name(static_cast<std::size_t>(length) + 1, '\0');
         H5Lget_name_by_idx(group, ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, i, name.data(), name.size(), H5P_DEFAULT);
         name.resize(static_cast<std::size_t>(length));
@@ -147,61 +147,74 @@ void writeCheckpoint(const fs::path& target, const Simulation<Dim, Real>& sim, c
     writeCheckpoint(target, sim.particles(), sim.carriedState(), info);
 }
 
+namespace io_detail {
+
+FileHandle createCheckpointFile(const fs::path& path, const fs::path& shownAs, hid_t fileAccess) {
+    PlistHandle fcpl(check(H5Pcreate(H5P_FILE_CREATE), shownAs, "cannot create the file"));
+    check(H5Pset_link_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), shownAs,
+          "cannot create the file", 0);
+    return FileHandle(
+        check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fileAccess), shownAs, "cannot create the file"));
+}
+
+template <int Dim, class Real>
+void writeCheckpointContent(hid_t root, const Particles<Dim, Real>& rows, const CarriedState& s,
+                            const CheckpointInfo& info, const RowBlock& block, const fs::path& file) {
+    writeString(root, "format", kFormat, file);
+    writeAttribute<std::int64_t>(root, "format_version", kFormatVersion, file);
+    writeAttribute<std::int32_t>(root, "dimension", Dim, file);
+    writeString(root, "sph_version", SPH_VERSION, file);
+    writeString(root, "scene", info.scene, file);
+    writeString(root, "scene_identity", info.sceneIdentity, file);
+    writeString(root, "integrator", info.integrator, file);
+    writeAttribute(root, "time", s.time, file);
+    writeAttribute<std::int64_t>(root, "step", s.steps, file);
+    writeAttribute<std::int64_t>(root, "evaluations", s.evaluations, file);
+    writeAttribute<std::int64_t>(root, "wall_crossings", s.wallCrossings, file);
+    writeAttribute<std::int64_t>(root, "rates_current", s.ratesCurrent, file);
+    writeAttribute<std::int64_t>(root, "integrator_started", s.integratorStarted, file);
+    writeAttribute(root, "suggested_dt", s.suggestedDt, file);
+    writeAttribute<std::int64_t>(root, "rejected_steps", s.rejectedSteps, file);
+    writeAttribute(root, "first_dt", s.firstDt, file);
+    writeAttribute(root, "last_dt", s.lastDt, file);
+    writeAttribute(root, "initial_neighbours", s.initialNeighbours, file);
+
+    PlistHandle gcpl(check(H5Pcreate(H5P_GROUP_CREATE), file, "cannot create '/particles'"));
+    check(H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), file,
+          "cannot create '/particles'", 0);
+    GroupHandle group(
+        check(H5Gcreate2(root, "particles", H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), file, "cannot create '/particles'"));
+    const std::size_t n = rows.size();
+    std::vector<Real> buffer;
+    for (const auto& name : rows.fieldNames()) {
+        const FieldKind kind = rows.kind(name);
+        const int nc = componentCount(kind, Dim);
+        std::vector<hsize_t> shape;
+        if (kind != FieldKind::Scalar) shape.push_back(Dim);
+        if (kind == FieldKind::Tensor) shape.push_back(Dim);
+        buffer.resize(n * static_cast<std::size_t>(nc));
+        for (int c = 0; c < nc; ++c) {
+            const Real* src = rows.data(name, c);
+            for (std::size_t i = 0; i < n; ++i)
+                buffer[i * static_cast<std::size_t>(nc) + static_cast<std::size_t>(c)] = src[i];
+        }
+        writeCheckpointRows(group.get(), name, shape, buffer.data(), block, file);
+    }
+    writeCheckpointRows<std::int64_t>(group.get(), "id", {}, rows.ids().data(), block, file);
+    writeCheckpointRows<std::uint32_t>(root, "search_order", {}, s.searchOrder.data(),
+                                       RowBlock{0, s.searchOrder.size(), s.searchOrder.size(), block.transfer}, file);
+}
+
+} // namespace io_detail
+
 template <int Dim, class Real>
 void writeCheckpoint(const fs::path& target, const Particles<Dim, Real>& p, const CarriedState& s,
                      const CheckpointInfo& info) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // the library never prints
     writeAtomically(target, [&](const fs::path& file) {
-        PlistHandle fcpl(check(H5Pcreate(H5P_FILE_CREATE), file, "cannot create the file"));
-        check(H5Pset_link_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), file,
-              "cannot create the file", 0);
-        FileHandle f(
-            check(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), file, "cannot create the file"));
-        const hid_t root = f.get();
-        writeString(root, "format", kFormat, file);
-        writeAttribute<std::int64_t>(root, "format_version", kFormatVersion, file);
-        writeAttribute<std::int32_t>(root, "dimension", Dim, file);
-        writeString(root, "sph_version", SPH_VERSION, file);
-        writeString(root, "scene", info.scene, file);
-        writeString(root, "scene_identity", info.sceneIdentity, file);
-        writeString(root, "integrator", info.integrator, file);
-        writeAttribute(root, "time", s.time, file);
-        writeAttribute<std::int64_t>(root, "step", s.steps, file);
-        writeAttribute<std::int64_t>(root, "evaluations", s.evaluations, file);
-        writeAttribute<std::int64_t>(root, "wall_crossings", s.wallCrossings, file);
-        writeAttribute<std::int64_t>(root, "rates_current", s.ratesCurrent, file);
-        writeAttribute<std::int64_t>(root, "integrator_started", s.integratorStarted, file);
-        writeAttribute(root, "suggested_dt", s.suggestedDt, file);
-        writeAttribute<std::int64_t>(root, "rejected_steps", s.rejectedSteps, file);
-        writeAttribute(root, "first_dt", s.firstDt, file);
-        writeAttribute(root, "last_dt", s.lastDt, file);
-        writeAttribute(root, "initial_neighbours", s.initialNeighbours, file);
-
-        PlistHandle gcpl(check(H5Pcreate(H5P_GROUP_CREATE), file, "cannot create '/particles'"));
-        check(H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), file,
-              "cannot create '/particles'", 0);
-        GroupHandle group(check(H5Gcreate2(root, "particles", H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), file,
-                                "cannot create '/particles'"));
-        const std::size_t n = p.size();
-        std::vector<Real> buffer;
-        for (const auto& name : p.fieldNames()) {
-            const FieldKind kind = p.kind(name);
-            const int nc = componentCount(kind, Dim);
-            std::vector<hsize_t> dims{n};
-            if (kind != FieldKind::Scalar) dims.push_back(Dim);
-            if (kind == FieldKind::Tensor) dims.push_back(Dim);
-            buffer.resize(n * static_cast<std::size_t>(nc));
-            for (int c = 0; c < nc; ++c) {
-                const Real* src = p.data(name, c);
-                for (std::size_t i = 0; i < n; ++i)
-                    buffer[i * static_cast<std::size_t>(nc) + static_cast<std::size_t>(c)] = src[i];
-            }
-            writeDataset(group.get(), name, dims, buffer.data(), file);
-        }
-        writeDataset(group.get(), "id", {n}, p.ids().data(), file);
-        writeDataset(root, "search_order", {s.searchOrder.size()}, s.searchOrder.data(), file);
-        group.close();
-        if (f.close() < 0) fail(file, "cannot close the file (disk full?)");
+        FileHandle f = createCheckpointFile(file, file);
+        writeCheckpointContent(f.get(), p, s, info, RowBlock::whole(p.size()), file);
+        if (f.close() < 0) failCheckpoint(file, "cannot close the file (disk full?)");
     });
 }
 
@@ -246,7 +259,7 @@ Checkpoint<Dim, Real> readCheckpoint(const fs::path& file) {
     GroupHandle group(check(H5Gopen2(root, "particles", H5P_DEFAULT), file, "has no '/particles' group"));
     std::vector<hsize_t> dims;
     const auto ids = readDataset<std::int64_t>(group.get(), "id", dims, file);
-    if (dims.size() != 1) fail(file, "'/particles/id' is not 1-D");
+    if (dims.size() != 1) failCheckpoint(file, "'/particles/id' is not 1-D");
     const std::size_t n = ids.size();
     c.particles = Particles<Dim, Real>(n);
     std::copy(ids.begin(), ids.end(), c.particles.ids().begin());
@@ -262,9 +275,10 @@ Checkpoint<Dim, Real> readCheckpoint(const fs::path& file) {
         else if (rows && dims.size() == 3 && dims[1] == Dim && dims[2] == Dim)
             kind = FieldKind::Tensor;
         else
-            fail(file, "dataset '/particles/" + name + "' is not N, N x Dim or N x Dim x Dim (N = " +
-                           std::to_string(n) + ", Dim = " + std::to_string(Dim) + ")");
-        if (name == field::position && kind != FieldKind::Vector) fail(file, "'/particles/position' is not N x Dim");
+            failCheckpoint(file, "dataset '/particles/" + name + "' is not N, N x Dim or N x Dim x Dim (N = " +
+                                     std::to_string(n) + ", Dim = " + std::to_string(Dim) + ")");
+        if (name == field::position && kind != FieldKind::Vector)
+            failCheckpoint(file, "'/particles/position' is not N x Dim");
         if (name != field::position) c.particles.addField(name, kind);
         const int nc = componentCount(kind, Dim);
         for (int k = 0; k < nc; ++k) {
@@ -275,10 +289,10 @@ Checkpoint<Dim, Real> readCheckpoint(const fs::path& file) {
     }
     s.searchOrder = readDataset<std::uint32_t>(root, "search_order", dims, file);
     if (dims.size() != 1 || (!s.searchOrder.empty() && s.searchOrder.size() != n))
-        fail(file, "'/search_order' does not have 0 or N = " + std::to_string(n) + " entries");
+        failCheckpoint(file, "'/search_order' does not have 0 or N = " + std::to_string(n) + " entries");
     std::vector<char> seen(s.searchOrder.size(), 0);
     for (std::uint32_t k : s.searchOrder) {
-        if (k >= seen.size() || seen[k]) fail(file, "'/search_order' is not a permutation");
+        if (k >= seen.size() || seen[k]) failCheckpoint(file, "'/search_order' is not a permutation");
         seen[k] = 1;
     }
     return c;
@@ -302,6 +316,9 @@ CheckpointInfo restoreCheckpoint(const fs::path& file, Simulation<Dim, Real>& si
 }
 
 #define SPH_CHECKPOINT(D)                                                                                              \
+    template void io_detail::writeCheckpointContent<D, double>(hid_t, const Particles<D, double>&,                     \
+                                                               const CarriedState&, const CheckpointInfo&,             \
+                                                               const RowBlock&, const fs::path&);                      \
     template void writeCheckpoint<D, double>(const fs::path&, const Simulation<D, double>&, const CheckpointInfo&);    \
     template void writeCheckpoint<D, double>(const fs::path&, const Particles<D, double>&, const CarriedState&,        \
                                              const CheckpointInfo&);                                                   \

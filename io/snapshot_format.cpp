@@ -2,7 +2,9 @@
 /// @brief The layout of the run files and the HDF5 helpers their writer and reader share (io/snapshot_format.hpp).
 #include "io/snapshot_format.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <vector>
 
 #include "core/error.hpp"
 
@@ -84,6 +86,33 @@ void writeDataset(hid_t group, const std::string& groupName, const std::string& 
     for (hsize_t d : dims)
         count *= d;
     if (count > 0) checkOk(H5Dwrite(set.get(), memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), file, what);
+}
+
+void writeRows(hid_t group, const std::string& groupName, const std::string& name, hid_t fileType, hid_t memType,
+               std::span<const hsize_t> rowShape, const void* data, const RowBlock& block, const fs::path& file) {
+    const std::string what = "cannot write dataset '" + groupName + "/" + name + "'";
+    std::vector<hsize_t> dims{block.total}, start{block.first}, count{block.count};
+    for (hsize_t d : rowShape)
+        dims.push_back(d), start.push_back(0), count.push_back(d);
+    const int rank = static_cast<int>(dims.size());
+    SpaceHandle fileSpace(checkId(H5Screate_simple(rank, dims.data(), nullptr), file, what));
+    DatasetHandle set(checkId(
+        H5Dcreate2(group, name.c_str(), fileType, fileSpace.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), file, what));
+    if (block.total == 0) return;
+    // A block of no rows still takes part in a collective write: empty selections in both spaces.
+    std::vector<hsize_t> memDims = count;
+    memDims[0] = std::max<hsize_t>(block.count, 1);
+    SpaceHandle memSpace(checkId(H5Screate_simple(rank, memDims.data(), nullptr), file, what));
+    if (block.count == 0) {
+        checkOk(H5Sselect_none(fileSpace.get()), file, what);
+        checkOk(H5Sselect_none(memSpace.get()), file, what);
+    } else {
+        checkOk(H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
+                file, what);
+    }
+    const double none = 0; // HDF5 wants a buffer even when it reads nothing from it
+    checkOk(H5Dwrite(set.get(), memType, memSpace.get(), fileSpace.get(), block.transfer, data ? data : &none), file,
+            what);
 }
 
 GroupHandle openSnapshotGroup(hid_t fileId, const std::string& groupName, const fs::path& file) {

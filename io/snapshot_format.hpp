@@ -44,6 +44,24 @@ std::string readStringAttribute(hid_t attr, const std::string& name, const std::
 void writeDataset(hid_t group, const std::string& groupName, const std::string& name, hid_t fileType, hid_t memType,
                   std::span<const hsize_t> dims, const void* data, const std::filesystem::path& file);
 
+/// Which rows of a dataset of particle rows this process writes: [first, first + count) of `total`, with the transfer
+/// property list `transfer`. One process writes them all (whole(n)); the ranks of a distributed run write one file
+/// together, each its block of the rows, with a collective transfer (distributed/distributed_output.cpp).
+struct RowBlock {
+    hsize_t first = 0;
+    hsize_t count = 0;
+    hsize_t total = 0;
+    hid_t transfer = H5P_DEFAULT;
+    static RowBlock whole(std::size_t n) { return {0, n, n, H5P_DEFAULT}; }
+};
+
+/// Creates the dataset `name` of block.total rows, each of shape rowShape (empty: a scalar per row), and writes this
+/// process's block of them from `data` (block.count rows, row-major). In a collective write every process calls it,
+/// with a block of no rows too.
+void writeRows(hid_t group, const std::string& groupName, const std::string& name, hid_t fileType, hid_t memType,
+               std::span<const hsize_t> rowShape, const void* data, const RowBlock& block,
+               const std::filesystem::path& file);
+
 /// Opens snapshot group `groupName` of the run file: an external link to the root of its snapshot file, which HDF5
 /// looks for beside the run file. A failure names that file (missing, unreadable, or a write that was cut off).
 GroupHandle openSnapshotGroup(hid_t fileId, const std::string& groupName, const std::filesystem::path& file);

@@ -13,6 +13,7 @@
 
 #include "core/text.hpp"
 #include "io/atomic_file.hpp"
+#include "io/snapshot_content.hpp"
 #include "io/snapshot_format.hpp"
 #include "io/xdmf.hpp"
 
@@ -43,16 +44,6 @@ std::string snapshotGroupName(std::size_t index) {
 
 namespace {
 
-// A new HDF5 file whose root group tracks the creation order of its links (the reader restores the fields in the
-// order written) and of its attributes (readRunInfo lists the root attributes in that order).
-FileHandle createFile(const fs::path& path, const fs::path& shownAs) {
-    const std::string what = "cannot create the file";
-    PlistHandle fcpl(checkId(H5Pcreate(H5P_FILE_CREATE), shownAs, what));
-    checkOk(H5Pset_link_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), shownAs, what);
-    checkOk(H5Pset_attr_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), shownAs, what);
-    return FileHandle(checkId(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), shownAs, what));
-}
-
 void closeFile(FileHandle& file, const fs::path& shownAs) {
     if (H5Fclose(file.release()) < 0) fail(shownAs, "cannot close the file after writing it (disk full?)");
 }
@@ -63,7 +54,7 @@ void createAtomically(const fs::path& target, bool durable, Fill&& fill) {
     writeAtomically(
         target,
         [&](const fs::path& tmp) {
-            FileHandle file = createFile(tmp, target);
+            FileHandle file = createRunFile(tmp, target);
             fill(file.get());
             closeFile(file, target);
         },
@@ -126,6 +117,106 @@ void emptyDirectory(const fs::path& dir, const fs::path& h5) {
 
 } // namespace
 
+// ---- what the files hold: one process's rows, or a rank's block of them (io/snapshot_content.hpp) -------------------
+
+namespace io_detail {
+
+FileHandle createRunFile(const fs::path& path, const fs::path& shownAs, hid_t fileAccess) {
+    const std::string what = "cannot create the file";
+    PlistHandle fcpl(checkId(H5Pcreate(H5P_FILE_CREATE), shownAs, what));
+    checkOk(H5Pset_link_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), shownAs, what);
+    checkOk(H5Pset_attr_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), shownAs, what);
+    return FileHandle(checkId(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fileAccess), shownAs, what));
+}
+
+template <int Dim, class Real>
+SnapshotRecord snapshotRecord(const Particles<Dim, Real>& p, std::size_t index, std::size_t count, double time,
+                              std::int64_t step, std::span<const std::string> fields) {
+    SnapshotRecord rec{snapshotGroupName(index), snapshotFileName(index), time, step, count, {}, {}};
+    rec.fields.push_back({std::string(field::position), FieldKind::Vector});
+    auto add = [&](const std::string& name) {
+        if (name == field::position || name == kIdDataset) return;
+        if (!p.hasField(name)) {
+            std::string live;
+            for (const auto& l : p.fieldNames())
+                live += (live.empty() ? "" : ", ") + l;
+            throw InvalidArgument("SnapshotWriter::write: field '" + name + "' is not live (live fields: " + live +
+                                  ")");
+        }
+        checkFieldName(name);
+        if (std::ranges::none_of(rec.fields, [&](const FieldRecord& r) { return r.name == name; }))
+            rec.fields.push_back({name, p.kind(name)});
+    };
+    if (fields.empty())
+        for (const std::string& name : p.fieldNames())
+            add(name);
+    else
+        for (const std::string& name : fields)
+            add(name);
+    return rec;
+}
+
+template <int Dim, class Real>
+void writeSnapshotContent(hid_t root, const Particles<Dim, Real>& rows, const SnapshotRecord& rec,
+                          const RowBlock& block, const fs::path& f) {
+    writeNumberAttribute(root, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, rec.time, f);
+    writeNumberAttribute(root, "step", H5T_STD_I64LE, H5T_NATIVE_INT64, rec.step, f);
+    const std::size_t n = rows.size();
+    std::vector<Real> buffer; // particle-major copy of a vector or tensor field
+    for (const FieldRecord& field : rec.fields) {
+        const int nc = componentCount(field.kind, Dim);
+        std::vector<hsize_t> shape;
+        if (field.kind != FieldKind::Scalar) shape.push_back(Dim);
+        if (field.kind == FieldKind::Tensor) shape.push_back(Dim);
+        const Real* data = rows.data(field.name, 0);
+        if (nc > 1) {
+            buffer.resize(n * static_cast<std::size_t>(nc));
+            for (int c = 0; c < nc; ++c) {
+                const Real* src = rows.data(field.name, c);
+                const std::size_t stride = static_cast<std::size_t>(nc);
+                const std::size_t offset = static_cast<std::size_t>(c);
+                for (std::size_t i = 0; i < n; ++i)
+                    buffer[i * stride + offset] = src[i];
+            }
+            data = buffer.data();
+        }
+        writeRows(root, "", field.name, fileType<Real>(), nativeType<Real>(), shape, data, block, f);
+    }
+    writeRows(root, "", kIdDataset, H5T_STD_I64LE, H5T_NATIVE_INT64, {}, rows.ids().data(), block, f);
+    if constexpr (Dim < 3) {
+        buffer.assign(n * 3, Real(0));
+        const auto x = rows.positions();
+        for (int d = 0; d < Dim; ++d)
+            for (std::size_t i = 0; i < n; ++i)
+                buffer[i * 3 + static_cast<std::size_t>(d)] = x[d][i];
+        const std::array<hsize_t, 1> xyz{3};
+        writeRows(root, "", kXyzDataset, fileType<Real>(), nativeType<Real>(), xyz, buffer.data(), block, f);
+    }
+}
+
+void writeConnectivityContent(hid_t root, const RowBlock& block, const fs::path& f) {
+    std::vector<std::int64_t> vertices(static_cast<std::size_t>(block.count));
+    for (std::size_t i = 0; i < vertices.size(); ++i)
+        vertices[i] = static_cast<std::int64_t>(block.first + i);
+    writeRows(root, "", polyvertexName(static_cast<std::size_t>(block.total)), H5T_STD_I64LE, H5T_NATIVE_INT64, {},
+              vertices.data(), block, f);
+}
+
+#define SPH_SNAPSHOT_CONTENT(D, R)                                                                                     \
+    template SnapshotRecord snapshotRecord<D, R>(const Particles<D, R>&, std::size_t, std::size_t, double,             \
+                                                 std::int64_t, std::span<const std::string>);                          \
+    template void writeSnapshotContent<D, R>(hid_t, const Particles<D, R>&, const SnapshotRecord&, const RowBlock&,    \
+                                             const fs::path&);
+SPH_SNAPSHOT_CONTENT(1, float)
+SPH_SNAPSHOT_CONTENT(2, float)
+SPH_SNAPSHOT_CONTENT(3, float)
+SPH_SNAPSHOT_CONTENT(1, double)
+SPH_SNAPSHOT_CONTENT(2, double)
+SPH_SNAPSHOT_CONTENT(3, double)
+#undef SPH_SNAPSHOT_CONTENT
+
+} // namespace io_detail
+
 template <int Dim, class Real>
 struct SnapshotWriter<Dim, Real>::State {
     fs::path h5;
@@ -134,60 +225,34 @@ struct SnapshotWriter<Dim, Real>::State {
     std::string dirName; // dir's name: how the run file's links and the .xmf name it (relative)
     std::vector<SnapshotRecord> snapshots;
     std::vector<std::size_t> connectivity; // particle counts whose polyvertex file exists
-    std::vector<Real> buffer;              // particle-major copy of a vector/tensor field, reused between fields
     bool durable = true;                   // fsync every file before renaming it into place (atomic = true)
 
     void writeXdmf() const { replaceFile(xmf, xdmfText(dirName, Dim, sizeof(Real), snapshots)); }
 
-    // The content of one snapshot file: the group attributes and datasets at its root.
-    void fillSnapshot(hid_t root, const Particles<Dim, Real>& p, const SnapshotRecord& rec, const fs::path& f) {
-        writeNumberAttribute(root, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, rec.time, f);
-        writeNumberAttribute(root, "step", H5T_STD_I64LE, H5T_NATIVE_INT64, rec.step, f);
-        const std::size_t n = p.size();
-        const hsize_t hn = static_cast<hsize_t>(n);
-        for (const FieldRecord& field : rec.fields) {
-            const int nc = componentCount(field.kind, Dim);
-            std::vector<hsize_t> dims{hn};
-            if (field.kind != FieldKind::Scalar) dims.push_back(Dim);
-            if (field.kind == FieldKind::Tensor) dims.push_back(Dim);
-            const Real* data = p.data(field.name, 0);
-            if (nc > 1) {
-                buffer.resize(n * static_cast<std::size_t>(nc));
-                for (int c = 0; c < nc; ++c) {
-                    const Real* src = p.data(field.name, c);
-                    const std::size_t stride = static_cast<std::size_t>(nc);
-                    const std::size_t offset = static_cast<std::size_t>(c);
-                    for (std::size_t i = 0; i < n; ++i)
-                        buffer[i * stride + offset] = src[i];
+    // Links snapshot rec (its file, and for a new count the connectivity's, written whole) from the run file, then
+    // names it in the .xmf.
+    void list(SnapshotRecord rec) {
+        const bool newCount = std::ranges::find(connectivity, rec.n) == connectivity.end();
+        const fs::path file = dir / rec.file;
+        // A copy of the small run file with the new links, renamed over it. A kill before the rename leaves the
+        // snapshot's file unlisted (a new writer removes it); a failure removes it.
+        try {
+            modifyAtomically(h5, durable, [&](hid_t root) {
+                createExternalLink(root, rec.group, dirName + "/" + rec.file, "/", h5);
+                if (newCount) {
+                    const std::string name = polyvertexName(rec.n);
+                    createExternalLink(root, std::string(kXdmfGroup) + "/" + name, dirName + "/" + name + ".h5",
+                                       "/" + name, h5);
                 }
-                data = buffer.data();
-            }
-            writeDataset(root, "", field.name, fileType<Real>(), nativeType<Real>(), dims, data, f);
+            });
+        } catch (...) {
+            std::error_code ec;
+            fs::remove(file, ec);
+            throw;
         }
-        const std::array<hsize_t, 1> idDims{hn};
-        writeDataset(root, "", kIdDataset, H5T_STD_I64LE, H5T_NATIVE_INT64, idDims, p.ids().data(), f);
-        if constexpr (Dim < 3) {
-            buffer.assign(n * 3, Real(0));
-            const auto x = p.positions();
-            for (int d = 0; d < Dim; ++d)
-                for (std::size_t i = 0; i < n; ++i)
-                    buffer[i * 3 + static_cast<std::size_t>(d)] = x[d][i];
-            const std::array<hsize_t, 2> xyzDims{hn, 3};
-            writeDataset(root, "", kXyzDataset, fileType<Real>(), nativeType<Real>(), xyzDims, buffer.data(), f);
-        }
-        buffer = {}; // a run's snapshots are far apart: do not hold a field's worth of memory between them
-    }
-
-    // The polyvertex connectivity 0..n-1 in its own file, written once per distinct particle count.
-    void writeConnectivity(std::size_t n) {
-        const fs::path f = dir / (polyvertexName(n) + ".h5");
-        createAtomically(f, durable, [&](hid_t root) {
-            std::vector<std::int64_t> vertices(n);
-            for (std::size_t i = 0; i < n; ++i)
-                vertices[i] = static_cast<std::int64_t>(i);
-            const std::array<hsize_t, 1> dims{static_cast<hsize_t>(n)};
-            writeDataset(root, "", polyvertexName(n), H5T_STD_I64LE, H5T_NATIVE_INT64, dims, vertices.data(), f);
-        });
+        if (newCount) connectivity.push_back(rec.n);
+        snapshots.push_back(std::move(rec));
+        writeXdmf();
     }
 };
 
@@ -266,55 +331,42 @@ void SnapshotWriter<Dim, Real>::write(const Particles<Dim, Real>& p, double time
     State& s = *state_;
 
     // Choose and check the fields before touching the file, so a bad request writes nothing.
-    const std::size_t index = s.snapshots.size();
-    SnapshotRecord rec{snapshotGroupName(index), snapshotFileName(index), time, step, p.size(), {}, {}};
-    rec.fields.push_back({std::string(field::position), FieldKind::Vector});
-    auto add = [&](const std::string& name) {
-        if (name == field::position || name == kIdDataset) return;
-        if (!p.hasField(name)) {
-            std::string live;
-            for (const auto& l : p.fieldNames())
-                live += (live.empty() ? "" : ", ") + l;
-            throw InvalidArgument("SnapshotWriter::write: field '" + name + "' is not live (live fields: " + live +
-                                  ")");
-        }
-        checkFieldName(name);
-        if (std::ranges::none_of(rec.fields, [&](const FieldRecord& r) { return r.name == name; }))
-            rec.fields.push_back({name, p.kind(name)});
-    };
-    if (fields.empty())
-        for (const std::string& name : p.fieldNames())
-            add(name);
-    else
-        for (const std::string& name : fields)
-            add(name);
+    SnapshotRecord rec = snapshotRecord(p, s.snapshots.size(), p.size(), time, step, fields);
 
     silenceHdf5();
     // 1. The snapshot's own file (and its connectivity's, for a new particle count), each whole or not at all.
-    const bool newCount = std::ranges::find(s.connectivity, p.size()) == s.connectivity.end();
-    if (newCount) s.writeConnectivity(p.size());
+    const RowBlock all = RowBlock::whole(p.size());
+    if (!hasConnectivity(p.size()))
+        createAtomically(connectivityFile(p.size()), s.durable,
+                         [&](hid_t root) { writeConnectivityContent(root, all, connectivityFile(p.size())); });
     const fs::path file = s.dir / rec.file;
-    createAtomically(file, s.durable, [&](hid_t root) { s.fillSnapshot(root, p, rec, file); });
-    // 2. The run file lists it: a copy of that small file with the new links, renamed over it. A kill before the
-    // rename leaves the file unlisted (a new writer removes it); a failure removes it.
-    try {
-        modifyAtomically(s.h5, s.durable, [&](hid_t root) {
-            createExternalLink(root, rec.group, s.dirName + "/" + rec.file, "/", s.h5);
-            if (newCount) {
-                const std::string name = polyvertexName(p.size());
-                createExternalLink(root, std::string(kXdmfGroup) + "/" + name, s.dirName + "/" + name + ".h5",
-                                   "/" + name, s.h5);
-            }
-        });
-    } catch (...) {
-        std::error_code ec;
-        fs::remove(file, ec);
-        throw;
-    }
-    if (newCount) s.connectivity.push_back(p.size());
-    s.snapshots.push_back(std::move(rec));
-    // 3. The .xmf names it.
-    s.writeXdmf();
+    createAtomically(file, s.durable, [&](hid_t root) { writeSnapshotContent(root, p, rec, all, file); });
+    // 2. The run file lists it, 3. the .xmf names it.
+    s.list(std::move(rec));
+}
+
+template <int Dim, class Real>
+void SnapshotWriter<Dim, Real>::appendWritten(const io_detail::SnapshotRecord& rec) {
+    if (!state_) throw InvalidArgument("SnapshotWriter::appendWritten: the writer was moved from");
+    if (rec.file != snapshotFileName(state_->snapshots.size()))
+        throw InvalidArgument("SnapshotWriter::appendWritten: '" + rec.file + "' is not the next snapshot's file");
+    silenceHdf5();
+    state_->list(rec);
+}
+
+template <int Dim, class Real>
+std::filesystem::path SnapshotWriter<Dim, Real>::snapshotFile(std::size_t index) const {
+    return state_->dir / snapshotFileName(index);
+}
+
+template <int Dim, class Real>
+std::filesystem::path SnapshotWriter<Dim, Real>::connectivityFile(std::size_t count) const {
+    return state_->dir / (polyvertexName(count) + ".h5");
+}
+
+template <int Dim, class Real>
+bool SnapshotWriter<Dim, Real>::hasConnectivity(std::size_t count) const {
+    return std::ranges::find(state_->connectivity, count) != state_->connectivity.end();
 }
 
 template <int Dim, class Real>

@@ -99,6 +99,10 @@
 
 namespace sph {
 
+namespace io_detail {
+struct SnapshotRecord;
+}
+
 /// @brief Run metadata stored as root attributes of the snapshot file.
 struct RunInfo {
     std::string scene;                                        ///< scene name, e.g. "dam_break"
@@ -161,6 +165,20 @@ public:
     /// @throws InvalidArgument if no snapshot was written yet or the name is empty, `time` or `step`.
     /// @throws Error if HDF5 fails.
     void writeSnapshotAttribute(std::string_view name, std::int64_t value);
+
+    /// @brief For a writer whose snapshot files others write (the ranks of a distributed run, together:
+    /// distributed/distributed_output.hpp): appends snapshot snapshotCount(), described by rec
+    /// (io/snapshot_content.hpp), as write() does once the files are written. The snapshot's file
+    /// (snapshotFile(snapshotCount())) and, for a particle count not written before, its connectivity file
+    /// (connectivityFile(count)) must exist, whole.
+    /// @throws InvalidArgument if rec is not the next snapshot's; Error as write() does.
+    void appendWritten(const io_detail::SnapshotRecord& rec);
+    /// @brief The file of snapshot `index`, in snapshotDirectory().
+    std::filesystem::path snapshotFile(std::size_t index) const;
+    /// @brief The file of the XDMF connectivity of `count` particles, in snapshotDirectory().
+    std::filesystem::path connectivityFile(std::size_t count) const;
+    /// @brief Whether connectivityFile(count) was written already (by an earlier snapshot of that count).
+    bool hasConnectivity(std::size_t count) const;
 
     /// @brief Number of snapshots written so far.
     std::size_t snapshotCount() const;

@@ -18,7 +18,7 @@ packages=(
   python3-numpy python3-matplotlib python3-h5py   # plots, run with /usr/bin/python3
 )
 if [ "${1:-}" = "--mpi" ]; then
-  packages+=(libopenmpi-dev openmpi-bin libtrilinos-zoltan-dev)   # MPI ranks, Zoltan's partition
+  packages+=(libopenmpi-dev openmpi-bin libtrilinos-zoltan-dev libhdf5-openmpi-dev)   # ranks, partition, parallel HDF5
 fi
 
 missing=()

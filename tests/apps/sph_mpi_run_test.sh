@@ -2,7 +2,7 @@
 # End to end: `sph run` under mpirun (a build with SPH_MPI=ON). The 2-D dam break on 3 ranks writes the same snapshots
 # as on one process, every dataset of every snapshot to the bit; a checkpoint written by 2 ranks continues on 3 ranks
 # and on one process to the same final snapshot; a Verlet list runs as sorted cells, said once; what a distributed run
-# refuses (a k-d tree, a missing checkpoint, another scene's) ends every rank with exit code 2 and one message; a rank
+# refuses (a k-d tree, a missing checkpoint, one missing on some ranks only, another scene's) ends every rank with exit code 2 and one message; a rank
 # killed part-way ends the launch with a non-zero exit code, never a hang.
 # Usage: sph_mpi_run_test.sh SPH_EXECUTABLE MPIEXEC WORK_DIR
 set -u
@@ -70,6 +70,14 @@ rc=$?
 "${mpi[@]}" "$sph" run dam_break_2d --out "$work/restart" --restart "$work/none.h5" 2>"$work/restart.err"
 [ $? -eq 2 ] || fail "a missing checkpoint should be refused with exit 2: $(cat "$work/restart.err")"
 [ "$(grep -c "cannot restart" "$work/restart.err")" -eq 1 ] || fail "the refusal is not said once: $(cat "$work/restart.err")"
+# A checkpoint that one rank cannot read (an MPMD launch: rank 0 is given the file, ranks 1 and 2 a missing one): every
+# rank stops, with exit code 2 and the failing rank's message, said once.
+"$mpiexec" --oversubscribe --allow-run-as-root -np 1 "$sph" run dam_break_2d --out "$work/one_rank" \
+  --restart "$work/ck/checkpoint.h5" : -np 2 "$sph" run dam_break_2d --out "$work/one_rank" --restart "$work/none.h5" \
+  2>"$work/one_rank.err"
+[ $? -eq 2 ] || fail "a checkpoint unreadable on two of three ranks should end with exit 2: $(cat "$work/one_rank.err")"
+[ "$(grep -c "cannot restart: rank 1 of 3: checkpoint .*none.h5.*: no such file" "$work/one_rank.err")" -eq 1 ] \
+  || fail "the unreadable checkpoint is not named once, with its rank: $(cat "$work/one_rank.err")"
 "${mpi[@]}" "$sph" run hydrostatic_tank_2d --out "$work/other" --restart "$work/ck/checkpoint.h5" 2>"$work/other.err"
 [ $? -eq 2 ] || fail "another scene's checkpoint should be refused with exit 2: $(cat "$work/other.err")"
 # A rank killed part-way: the launch ends (every rank, with a non-zero exit code) within a minute, never a hang.

@@ -9,13 +9,16 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <numeric>
 #include <string>
 #include <vector>
 
+#include "distributed/distributed_output.hpp"
 #include "distributed/distributed_simulation.hpp"
 #include "io/checkpoint.hpp"
+#include "io/snapshot_writer.hpp"
 #include "physics/common/density.hpp"
 #include "scenes/scene.hpp"
 #include "tests/support/scene_files.hpp"
@@ -196,11 +199,7 @@ TEST(Distributed, ARestartOnAnotherRankCountContinuesBitForBit) {
         DistributedSimulation<2> sim(setup, comm);
         for (int k = 0; k < before; ++k)
             sim.step();
-        const Particles<2> whole = sim.gather(0);
-        const CarriedState state = sim.carriedState();
-        int r = 0;
-        MPI_Comm_rank(comm, &r);
-        if (r == 0) writeCheckpoint(file, whole, state, info);
+        writeCheckpoint(file, sim, info); // every rank of comm writes its share of the rows
     };
     auto resume = [&](MPI_Comm comm) { // the rest on comm, from the file; the whole store on comm's rank 0
         Checkpoint<2> c = readCheckpoint<2>(file);
@@ -243,6 +242,58 @@ TEST(Distributed, ARestartOnAnotherRankCountContinuesBitForBit) {
     EXPECT_EQ(shared(differ[1]), 0u);
     for (MPI_Comm* c : {&first, &single})
         if (*c != MPI_COMM_NULL) MPI_Comm_free(c);
+}
+
+// The ranks write together the files one process writes: the snapshots and the checkpoint of the gathered store, every
+// value to the bit, in id order; each rank holds its share of the ids only (N / P of ids 0 .. N-1).
+TEST(Distributed, TheRanksWriteTheFilesOneProcessWrites) {
+    const Scene scene = loadScene(sceneFile("dam_break_2d"));
+    const int world = ranks(), me = rank();
+    DistributedSimulation<2> sim(buildSetup<2>(scene), MPI_COMM_WORLD);
+    const std::string run = "sph_mpi_output_" + std::to_string(world) + ".h5";
+    const std::string checkpoint = "sph_mpi_output_checkpoint_" + std::to_string(world) + ".h5";
+    DistributedSnapshotWriter<2> writer(run, RunInfo{scene.name, "wendland_c2", {}, {}}, MPI_COMM_WORLD, false);
+    std::vector<Particles<2>> wanted;
+    for (int k = 0; k < 3; ++k) { // the start, after 10 and after 20 steps
+        if (k > 0)
+            for (int s = 0; s < 10; ++s)
+                sim.step();
+        const IdShare<2> share = shareById(sim);
+        const std::size_t n = share.total, most = (n + static_cast<std::size_t>(world) - 1) / world;
+        EXPECT_LE(share.rows.size(), most) << "rank " << me << " holds more than its share of the ids";
+        for (std::size_t i = 0; i < share.rows.size(); ++i)
+            EXPECT_EQ(share.rows.ids()[i], static_cast<std::int64_t>(share.first + i)) << "rank " << me;
+        writer.write(sim);
+        wanted.push_back(sim.gather(0));
+    }
+    const CheckpointInfo info{scene.name, "identity", "velocity_verlet"};
+    writeCheckpoint(checkpoint, sim, info);
+    const CarriedState state = sim.carriedState();
+    std::size_t differ = 0, misplaced = 0;
+    if (me == 0) {
+        ASSERT_EQ(snapshotCountInFile(run), 3u);
+        for (std::size_t k = 0; k < wanted.size(); ++k) {
+            const Particles<2> got = readSnapshot<2, double>(run, k);
+            for (std::size_t i = 0; i < got.size(); ++i)
+                misplaced += got.ids()[i] != static_cast<std::int64_t>(i);
+            differ += differences(got, wanted[k]);
+        }
+        const Checkpoint<2> c = readCheckpoint<2>(checkpoint);
+        differ += differences(c.particles, wanted.back());
+        EXPECT_EQ(c.info.sceneIdentity, "identity");
+        EXPECT_EQ(c.state.steps, state.steps);
+        EXPECT_EQ(std::memcmp(&c.state.time, &state.time, sizeof(double)), 0);
+        EXPECT_EQ(std::memcmp(&c.state.lastDt, &state.lastDt, sizeof(double)), 0);
+        EXPECT_EQ(c.state.evaluations, state.evaluations);
+        std::printf("[ output   ] dam_break_2d on %d rank(s): 3 snapshots and a checkpoint, %zu values differ from "
+                    "the gathered store's, %zu rows out of id order\n",
+                    world, differ, misplaced);
+        std::filesystem::remove(checkpoint);
+        for (const char* extension : {".h5", ".xmf", ".snapshots"})
+            std::filesystem::remove_all(std::filesystem::path(run).replace_extension(extension));
+    }
+    EXPECT_EQ(shared(differ), 0u);
+    EXPECT_EQ(shared(misplaced), 0u);
 }
 
 TEST(Distributed, RefusesWhatItCannotDoOnEveryRank) {

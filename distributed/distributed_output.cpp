@@ -1,0 +1,243 @@
+/// @file
+/// @brief The ranks of a distributed run writing its snapshots and checkpoints together
+/// (distributed/distributed_output.hpp).
+#include "distributed/distributed_output.hpp"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include "distributed/agreement.hpp"
+#include "distributed/store_records.hpp"
+#include "io/atomic_file.hpp"
+#include "io/checkpoint_content.hpp"
+#include "io/snapshot_content.hpp"
+
+namespace fs = std::filesystem;
+
+namespace sph {
+namespace {
+
+using namespace distributed_detail;
+using namespace io_detail;
+
+int rankIn(MPI_Comm comm) {
+    int rank = 0;
+    MPI_Comm_rank(comm, &rank);
+    return rank;
+}
+
+std::string broadcast(MPI_Comm comm, std::string text) {
+    int size = static_cast<int>(text.size());
+    MPI_Bcast(&size, 1, MPI_INT, 0, comm);
+    text.resize(static_cast<std::size_t>(size));
+    MPI_Bcast(text.data(), size, MPI_CHAR, 0, comm);
+    return text;
+}
+
+// The property lists of a file the ranks write together: MPI-IO access, collective transfers.
+struct Together {
+    PlistHandle access, transfer;
+    Together(MPI_Comm comm, const fs::path& shownAs) {
+        const std::string what = "cannot set up the parallel (MPI-IO) access";
+        access = PlistHandle(checkId(H5Pcreate(H5P_FILE_ACCESS), shownAs, what));
+        checkOk(H5Pset_fapl_mpio(access.get(), comm, MPI_INFO_NULL), shownAs, what);
+        transfer = PlistHandle(checkId(H5Pcreate(H5P_DATASET_XFER), shownAs, what));
+        checkOk(H5Pset_dxpl_mpio(transfer.get(), H5FD_MPIO_COLLECTIVE), shownAs, what);
+    }
+};
+
+// writeAtomically (io/atomic_file.hpp) by the ranks of comm together: rank 0 chooses the temporary beside `target`
+// (rank 0's target; the others' is not read), every rank calls write(temporary, target) to create and fill it
+// together, then rank 0 flushes it, renames it over the target and flushes the directory. A failure anywhere throws on
+// every rank; the temporary is removed and the target unchanged.
+void writeTogether(const fs::path& target, MPI_Comm comm, bool durable,
+                   const std::function<void(const fs::path& temporary, const fs::path& target)>& write) {
+    const bool root = rankIn(comm) == 0;
+    collectively(comm, [&] {
+        if (!root) return;
+        std::error_code ec;
+        if (const fs::path dir = target.parent_path(); !dir.empty()) {
+            fs::create_directories(dir, ec);
+            if (ec)
+                throw Error("'" + target.string() + "': cannot create directory '" + dir.string() +
+                            "': " + ec.message());
+        }
+        if (fs::is_directory(target, ec))
+            throw Error("'" + target.string() + "' is a directory: cannot create a file of that name");
+    });
+    const fs::path to = broadcast(comm, root ? target.string() : std::string());
+    const fs::path tmp = broadcast(comm, root ? temporaryPath(target).string() : std::string());
+    try {
+        collectively(comm, [&] { write(tmp, to); });
+        collectively(comm, [&] {
+            if (!root) return;
+            if (durable) syncPath(tmp);
+            std::error_code ec;
+            fs::rename(tmp, to, ec);
+            if (ec)
+                throw Error("'" + to.string() + "': cannot rename the temporary '" + tmp.string() +
+                            "' over it: " + ec.message());
+        });
+    } catch (...) {
+        std::error_code ec;
+        if (root) fs::remove(tmp, ec);
+        throw;
+    }
+    if (durable)
+        collectively(comm, [&] {
+            if (root) syncPath(to.parent_path().empty() ? fs::path(".") : to.parent_path()); // the rename itself
+        });
+}
+
+// The attributes of a checkpoint are written collectively, with one value on every rank: rank 0's carried state.
+CarriedState rootsState(MPI_Comm comm, CarriedState s) {
+    double reals[6] = {s.time, s.suggestedDt, s.firstDt, s.initialNeighbours, s.lastDt, 0};
+    std::int64_t counts[6] = {s.steps,        s.evaluations,       s.wallCrossings,
+                              s.ratesCurrent, s.integratorStarted, s.rejectedSteps};
+    MPI_Bcast(reals, 6, MPI_DOUBLE, 0, comm);
+    MPI_Bcast(counts, 6, MPI_INT64_T, 0, comm);
+    s.time = reals[0], s.suggestedDt = reals[1], s.firstDt = reals[2], s.initialNeighbours = reals[3];
+    s.lastDt = reals[4];
+    s.steps = counts[0], s.evaluations = counts[1], s.wallCrossings = counts[2], s.ratesCurrent = counts[3] != 0;
+    s.integratorStarted = counts[4] != 0, s.rejectedSteps = counts[5];
+    s.searchOrder.clear(); // a distributed run carries none (DistributedSimulation::carriedState)
+    return s;
+}
+
+template <int Dim>
+RowBlock blockOf(const IdShare<Dim>& share, hid_t transfer) {
+    return {share.first, share.rows.size(), share.total, transfer};
+}
+
+} // namespace
+
+template <int Dim>
+IdShare<Dim> shareById(const DistributedSimulation<Dim>& sim) {
+    const MPI_Comm comm = sim.communicator();
+    const int ranks = sim.ranks();
+    const Particles<Dim>& p = sim.domain().particles();
+    const auto halo = sim.domain().haloMarks();
+    auto owned = [&](std::size_t i) { return halo.empty() || !halo[i]; };
+    std::int64_t range[2] = {std::numeric_limits<std::int64_t>::max(), std::numeric_limits<std::int64_t>::min()};
+    std::uint64_t count = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (owned(i)) range[0] = std::min(range[0], p.ids()[i]), range[1] = std::max(range[1], p.ids()[i]), ++count;
+    range[1] = -range[1]; // one reduction: the smallest id and the largest
+    MPI_Allreduce(MPI_IN_PLACE, range, 2, MPI_INT64_T, MPI_MIN, comm);
+    range[1] = -range[1];
+    IdShare<Dim> share;
+    MPI_Allreduce(&count, &share.total, 1, MPI_UINT64_T, MPI_SUM, comm);
+    // Shares of width w cover lo .. hi: (hi - lo) / w < P. Unsigned: hi - lo may exceed the int64 range.
+    const std::uint64_t lo = static_cast<std::uint64_t>(range[0]);
+    const std::uint64_t width =
+        share.total == 0 ? 1 : (static_cast<std::uint64_t>(range[1]) - lo) / static_cast<std::uint64_t>(ranks) + 1;
+
+    Particles<Dim>& store = const_cast<Particles<Dim>&>(p); // Columns reads through non-const pointers
+    const Columns<Dim> from(store);
+    const std::size_t recordWidth = from.data.size();
+    std::vector<std::vector<double>> records(static_cast<std::size_t>(ranks));
+    std::vector<std::vector<std::int64_t>> ids(records.size());
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (owned(i)) {
+            const std::size_t q = (static_cast<std::uint64_t>(p.ids()[i]) - lo) / width;
+            from.pack(i, records[q]);
+            ids[q].push_back(p.ids()[i]);
+        }
+    std::vector<int> counts;
+    const std::vector<std::int64_t> gotIds = allToAll(comm, ids, counts);
+    const std::vector<double> got = allToAll(comm, records, counts);
+
+    std::vector<std::size_t> order(gotIds.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return gotIds[a] < gotIds[b]; });
+    share.rows = sameFields(p, order.size());
+    const Columns<Dim> to(share.rows);
+    for (std::size_t k = 0; k < order.size(); ++k) {
+        to.unpack(k, got.data() + order[k] * recordWidth);
+        share.rows.ids()[k] = gotIds[order[k]];
+    }
+    const std::uint64_t mine = order.size();
+    MPI_Exscan(&mine, &share.first, 1, MPI_UINT64_T, MPI_SUM, comm);
+    if (sim.rank() == 0) share.first = 0; // MPI_Exscan leaves rank 0's undefined
+    return share;
+}
+
+template <int Dim>
+DistributedSnapshotWriter<Dim>::DistributedSnapshotWriter(fs::path h5file, RunInfo info, MPI_Comm comm, bool atomic)
+    : comm_(comm), rank_(rankIn(comm)), durable_(atomic), h5_(std::move(h5file)) {
+    collectively(comm_, [&] {
+        if (rank_ == 0) writer_ = std::make_unique<SnapshotWriter<Dim, double>>(h5_, std::move(info), atomic);
+    });
+}
+
+template <int Dim>
+DistributedSnapshotWriter<Dim>::~DistributedSnapshotWriter() = default;
+
+template <int Dim>
+void DistributedSnapshotWriter<Dim>::write(const DistributedSimulation<Dim>& sim, std::span<const std::string> fields) {
+    const IdShare<Dim> share = shareById(sim);
+    silenceHdf5();
+    // Every rank has every field (a share of no rows too): the same record, or the same refusal, on every rank.
+    const SnapshotRecord rec = collectively(
+        comm_, [&] { return snapshotRecord(share.rows, count_, share.total, sim.time(), sim.stepCount(), fields); });
+    const bool root = rank_ == 0;
+    int newCount = root && !writer_->hasConnectivity(share.total) ? 1 : 0;
+    MPI_Bcast(&newCount, 1, MPI_INT, 0, comm_);
+    if (newCount)
+        writeTogether(root ? writer_->connectivityFile(share.total) : fs::path(), comm_, durable_,
+                      [&](const fs::path& tmp, const fs::path& target) {
+                          const Together lists(comm_, target);
+                          FileHandle file = createRunFile(tmp, target, lists.access.get());
+                          writeConnectivityContent(file.get(), blockOf(share, lists.transfer.get()), target);
+                          if (file.close() < 0) fail(target, "cannot close the file after writing it (disk full?)");
+                      });
+    writeTogether(root ? writer_->snapshotFile(count_) : fs::path(), comm_, durable_,
+                  [&](const fs::path& tmp, const fs::path& target) {
+                      const Together lists(comm_, target);
+                      FileHandle file = createRunFile(tmp, target, lists.access.get());
+                      writeSnapshotContent(file.get(), share.rows, rec, blockOf(share, lists.transfer.get()), target);
+                      if (file.close() < 0) fail(target, "cannot close the file after writing it (disk full?)");
+                  });
+    collectively(comm_, [&] {
+        if (root) writer_->appendWritten(rec);
+    });
+    ++count_;
+}
+
+template <int Dim>
+void DistributedSnapshotWriter<Dim>::writeSnapshotAttribute(std::string_view name, std::int64_t value) {
+    collectively(comm_, [&] {
+        if (rank_ == 0) writer_->writeSnapshotAttribute(name, value);
+    });
+}
+
+template <int Dim>
+void writeCheckpoint(const fs::path& file, const DistributedSimulation<Dim>& sim, const CheckpointInfo& info) {
+    const IdShare<Dim> share = shareById(sim);
+    const CarriedState state = rootsState(sim.communicator(), sim.carriedState());
+    silenceHdf5();
+    writeTogether(file, sim.communicator(), true, [&](const fs::path& tmp, const fs::path& target) {
+        const Together lists(sim.communicator(), target);
+        FileHandle f = createCheckpointFile(tmp, target, lists.access.get());
+        writeCheckpointContent(f.get(), share.rows, state, info, blockOf(share, lists.transfer.get()), target);
+        if (f.close() < 0) throw Error("checkpoint '" + target.string() + "': cannot close the file (disk full?)");
+    });
+}
+
+#define SPH_DISTRIBUTED_OUTPUT(D)                                                                                      \
+    template IdShare<D> shareById<D>(const DistributedSimulation<D>&);                                                 \
+    template class DistributedSnapshotWriter<D>;                                                                       \
+    template void writeCheckpoint<D>(const fs::path&, const DistributedSimulation<D>&, const CheckpointInfo&);
+SPH_DISTRIBUTED_OUTPUT(1)
+SPH_DISTRIBUTED_OUTPUT(2)
+SPH_DISTRIBUTED_OUTPUT(3)
+#undef SPH_DISTRIBUTED_OUTPUT
+
+} // namespace sph
