@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <system_error>
 #include <utility>
@@ -111,63 +112,95 @@ CarriedState rootsState(MPI_Comm comm, CarriedState s) {
     return s;
 }
 
-template <int Dim>
-RowBlock blockOf(const IdShare<Dim>& share, hid_t transfer) {
-    return {share.first, share.rows.size(), share.total, transfer};
-}
-
 } // namespace
 
 template <int Dim>
 IdShare<Dim> shareById(const DistributedSimulation<Dim>& sim) {
     const MPI_Comm comm = sim.communicator();
-    const int ranks = sim.ranks();
+    const std::size_t ranks = static_cast<std::size_t>(sim.ranks());
     const Particles<Dim>& p = sim.domain().particles();
     const auto halo = sim.domain().haloMarks();
-    auto owned = [&](std::size_t i) { return halo.empty() || !halo[i]; };
-    std::int64_t range[2] = {std::numeric_limits<std::int64_t>::max(), std::numeric_limits<std::int64_t>::min()};
-    std::uint64_t count = 0;
+    const auto id = p.ids();
+    std::vector<std::size_t> owned; // store indices, by id (a domain's store is in id order already)
+    owned.reserve(p.size());
     for (std::size_t i = 0; i < p.size(); ++i)
-        if (owned(i)) range[0] = std::min(range[0], p.ids()[i]), range[1] = std::max(range[1], p.ids()[i]), ++count;
-    range[1] = -range[1]; // one reduction: the smallest id and the largest
-    MPI_Allreduce(MPI_IN_PLACE, range, 2, MPI_INT64_T, MPI_MIN, comm);
+        if (halo.empty() || !halo[i]) owned.push_back(i);
+    auto byId = [&](std::size_t a, std::size_t b) { return id[a] < id[b]; };
+    if (!std::is_sorted(owned.begin(), owned.end(), byId)) std::sort(owned.begin(), owned.end(), byId);
+    std::int64_t range[2] = {std::numeric_limits<std::int64_t>::max(), std::numeric_limits<std::int64_t>::max()};
+    if (!owned.empty()) range[0] = id[owned.front()], range[1] = -id[owned.back()];
+    MPI_Allreduce(MPI_IN_PLACE, range, 2, MPI_INT64_T, MPI_MIN, comm); // the smallest id and the largest
     range[1] = -range[1];
     IdShare<Dim> share;
-    MPI_Allreduce(&count, &share.total, 1, MPI_UINT64_T, MPI_SUM, comm);
+    const std::uint64_t mine = owned.size();
+    MPI_Allreduce(&mine, &share.total, 1, MPI_UINT64_T, MPI_SUM, comm);
     // Shares of width w cover lo .. hi: (hi - lo) / w < P. Unsigned: hi - lo may exceed the int64 range.
     const std::uint64_t lo = static_cast<std::uint64_t>(range[0]);
     const std::uint64_t width =
         share.total == 0 ? 1 : (static_cast<std::uint64_t>(range[1]) - lo) / static_cast<std::uint64_t>(ranks) + 1;
 
+    // The owned records in id order, so each rank's are one run of them (MPI counts: int).
     Particles<Dim>& store = const_cast<Particles<Dim>&>(p); // Columns reads through non-const pointers
     const Columns<Dim> from(store);
     const std::size_t recordWidth = from.data.size();
-    std::vector<std::vector<double>> records(static_cast<std::size_t>(ranks));
-    std::vector<std::vector<std::int64_t>> ids(records.size());
-    for (std::size_t i = 0; i < p.size(); ++i)
-        if (owned(i)) {
-            const std::size_t q = (static_cast<std::uint64_t>(p.ids()[i]) - lo) / width;
-            from.pack(i, records[q]);
-            ids[q].push_back(p.ids()[i]);
-        }
-    std::vector<int> counts;
-    const std::vector<std::int64_t> gotIds = allToAll(comm, ids, counts);
-    const std::vector<double> got = allToAll(comm, records, counts);
+    const int w = static_cast<int>(recordWidth);
+    std::vector<int> sendCounts(ranks, 0), recvCounts(ranks, 0), sendAt(ranks, 0), recvAt(ranks, 0);
+    std::vector<std::int64_t> sendIds(owned.size());
+    std::unique_ptr<double[]> send(new double[owned.size() * recordWidth]); // uninitialised: every value is set
+    for (std::size_t k = 0; k < owned.size(); ++k) {
+        sendIds[k] = id[owned[k]];
+        from.pack(owned[k], send.get() + k * recordWidth);
+        ++sendCounts[(static_cast<std::uint64_t>(sendIds[k]) - lo) / width];
+    }
+    MPI_Alltoall(sendCounts.data(), 1, MPI_INT, recvCounts.data(), 1, MPI_INT, comm);
+    std::size_t received = 0;
+    for (std::size_t q = 0; q < ranks; ++q) {
+        sendAt[q] = q ? sendAt[q - 1] + sendCounts[q - 1] : 0;
+        recvAt[q] = static_cast<int>(received);
+        received += static_cast<std::size_t>(recvCounts[q]);
+    }
+    std::vector<std::int64_t> gotIds(received);
+    MPI_Alltoallv(sendIds.data(), sendCounts.data(), sendAt.data(), MPI_INT64_T, gotIds.data(), recvCounts.data(),
+                  recvAt.data(), MPI_INT64_T, comm);
+    for (std::size_t q = 0; q < ranks; ++q) // the same exchange, in records of w values
+        sendCounts[q] *= w, sendAt[q] *= w, recvCounts[q] *= w, recvAt[q] *= w;
+    std::unique_ptr<double[]> got(new double[received * recordWidth]);
+    MPI_Alltoallv(send.get(), sendCounts.data(), sendAt.data(), MPI_DOUBLE, got.get(), recvCounts.data(), recvAt.data(),
+                  MPI_DOUBLE, comm);
+    send.reset();
 
-    std::vector<std::size_t> order(gotIds.size());
+    // Each sender's records arrive in id order; the senders' interleave: sorted by id.
+    std::vector<std::size_t> order(received);
     std::iota(order.begin(), order.end(), std::size_t{0});
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return gotIds[a] < gotIds[b]; });
-    share.rows = sameFields(p, order.size());
+    share.rows = sameFields(p, received);
     const Columns<Dim> to(share.rows);
-    for (std::size_t k = 0; k < order.size(); ++k) {
-        to.unpack(k, got.data() + order[k] * recordWidth);
+    for (std::size_t k = 0; k < received; ++k) {
+        to.unpack(k, got.get() + order[k] * recordWidth);
         share.rows.ids()[k] = gotIds[order[k]];
     }
-    const std::uint64_t mine = order.size();
-    MPI_Exscan(&mine, &share.first, 1, MPI_UINT64_T, MPI_SUM, comm);
+    const std::uint64_t count = received;
+    MPI_Exscan(&count, &share.first, 1, MPI_UINT64_T, MPI_SUM, comm);
     if (sim.rank() == 0) share.first = 0; // MPI_Exscan leaves rank 0's undefined
     return share;
 }
+
+namespace {
+
+// f(rows, block's first, total): the rows this rank writes. One rank whose store is in id order writes the store
+// itself; otherwise its share (shareById).
+template <int Dim, class F>
+void withShare(const DistributedSimulation<Dim>& sim, F&& f) {
+    const Particles<Dim>& p = sim.domain().particles();
+    const auto id = p.ids();
+    if (sim.ranks() == 1 && sim.domain().haloMarks().empty() &&
+        std::adjacent_find(id.begin(), id.end(), std::greater_equal<>()) == id.end())
+        return f(p, std::uint64_t{0}, std::uint64_t{p.size()});
+    const IdShare<Dim> share = shareById(sim);
+    f(share.rows, share.first, share.total);
+}
+
+} // namespace
 
 template <int Dim>
 DistributedSnapshotWriter<Dim>::DistributedSnapshotWriter(fs::path h5file, RunInfo info, MPI_Comm comm, bool atomic)
@@ -182,31 +215,33 @@ DistributedSnapshotWriter<Dim>::~DistributedSnapshotWriter() = default;
 
 template <int Dim>
 void DistributedSnapshotWriter<Dim>::write(const DistributedSimulation<Dim>& sim, std::span<const std::string> fields) {
-    const IdShare<Dim> share = shareById(sim);
     silenceHdf5();
-    // Every rank has every field (a share of no rows too): the same record, or the same refusal, on every rank.
-    const SnapshotRecord rec = collectively(
-        comm_, [&] { return snapshotRecord(share.rows, count_, share.total, sim.time(), sim.stepCount(), fields); });
-    const bool root = rank_ == 0;
-    int newCount = root && !writer_->hasConnectivity(share.total) ? 1 : 0;
-    MPI_Bcast(&newCount, 1, MPI_INT, 0, comm_);
-    if (newCount)
-        writeTogether(root ? writer_->connectivityFile(share.total) : fs::path(), comm_, durable_,
+    withShare(sim, [&](const Particles<Dim>& rows, std::uint64_t first, std::uint64_t total) {
+        // Every rank has every field (a share of no rows too): the same record, or the same refusal, on every rank.
+        const SnapshotRecord rec = collectively(
+            comm_, [&] { return snapshotRecord(rows, count_, total, sim.time(), sim.stepCount(), fields); });
+        const bool root = rank_ == 0;
+        int newCount = root && !writer_->hasConnectivity(total) ? 1 : 0;
+        MPI_Bcast(&newCount, 1, MPI_INT, 0, comm_);
+        auto block = [&](hid_t transfer) { return RowBlock{first, rows.size(), total, transfer}; };
+        if (newCount)
+            writeTogether(root ? writer_->connectivityFile(total) : fs::path(), comm_, durable_,
+                          [&](const fs::path& tmp, const fs::path& target) {
+                              const Together lists(comm_, target);
+                              FileHandle file = createRunFile(tmp, target, lists.access.get());
+                              writeConnectivityContent(file.get(), block(lists.transfer.get()), target);
+                              if (file.close() < 0) fail(target, "cannot close the file after writing it (disk full?)");
+                          });
+        writeTogether(root ? writer_->snapshotFile(count_) : fs::path(), comm_, durable_,
                       [&](const fs::path& tmp, const fs::path& target) {
                           const Together lists(comm_, target);
                           FileHandle file = createRunFile(tmp, target, lists.access.get());
-                          writeConnectivityContent(file.get(), blockOf(share, lists.transfer.get()), target);
+                          writeSnapshotContent(file.get(), rows, rec, block(lists.transfer.get()), target);
                           if (file.close() < 0) fail(target, "cannot close the file after writing it (disk full?)");
                       });
-    writeTogether(root ? writer_->snapshotFile(count_) : fs::path(), comm_, durable_,
-                  [&](const fs::path& tmp, const fs::path& target) {
-                      const Together lists(comm_, target);
-                      FileHandle file = createRunFile(tmp, target, lists.access.get());
-                      writeSnapshotContent(file.get(), share.rows, rec, blockOf(share, lists.transfer.get()), target);
-                      if (file.close() < 0) fail(target, "cannot close the file after writing it (disk full?)");
-                  });
-    collectively(comm_, [&] {
-        if (root) writer_->appendWritten(rec);
+        collectively(comm_, [&] {
+            if (root) writer_->appendWritten(rec);
+        });
     });
     ++count_;
 }
@@ -220,14 +255,16 @@ void DistributedSnapshotWriter<Dim>::writeSnapshotAttribute(std::string_view nam
 
 template <int Dim>
 void writeCheckpoint(const fs::path& file, const DistributedSimulation<Dim>& sim, const CheckpointInfo& info) {
-    const IdShare<Dim> share = shareById(sim);
     const CarriedState state = rootsState(sim.communicator(), sim.carriedState());
     silenceHdf5();
-    writeTogether(file, sim.communicator(), true, [&](const fs::path& tmp, const fs::path& target) {
-        const Together lists(sim.communicator(), target);
-        FileHandle f = createCheckpointFile(tmp, target, lists.access.get());
-        writeCheckpointContent(f.get(), share.rows, state, info, blockOf(share, lists.transfer.get()), target);
-        if (f.close() < 0) throw Error("checkpoint '" + target.string() + "': cannot close the file (disk full?)");
+    withShare(sim, [&](const Particles<Dim>& rows, std::uint64_t first, std::uint64_t total) {
+        writeTogether(file, sim.communicator(), true, [&](const fs::path& tmp, const fs::path& target) {
+            const Together lists(sim.communicator(), target);
+            FileHandle f = createCheckpointFile(tmp, target, lists.access.get());
+            writeCheckpointContent(f.get(), rows, state, info,
+                                   RowBlock{first, rows.size(), total, lists.transfer.get()}, target);
+            if (f.close() < 0) throw Error("checkpoint '" + target.string() + "': cannot close the file (disk full?)");
+        });
     });
 }
 

@@ -25,6 +25,10 @@ struct Columns {
         for (const double* c : data)
             out.push_back(c[i]);
     }
+    void pack(std::size_t i, double* record) const {
+        for (std::size_t k = 0; k < data.size(); ++k)
+            record[k] = data[k][i];
+    }
     void unpack(std::size_t i, const double* record) const {
         for (std::size_t k = 0; k < data.size(); ++k)
             data[k][i] = record[k];
