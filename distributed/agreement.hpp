@@ -18,8 +18,13 @@ namespace sph {
 /// @brief Runs f on every rank of comm; if it threw on any, every rank throws the lowest failing rank's error, its
 /// kind kept (HealthCheckFailed with its cause, InvalidArgument, else InvalidState) and its message prefixed "rank r
 /// of P: " when there are several ranks. Collective: every rank must call it at the same point.
+///
+/// Inside f, failedElsewhere(comm, agreed) may mark the collective calls f makes (the halo exchanges of an
+/// evaluation): a rank that failed before one of them is in this function's agreement while the others are at that
+/// call; failedElsewhere takes part in the same agreement, records the failing rank in `agreed` and throws, and this
+/// function, given &agreed, then takes the failing rank from it instead of agreeing a second time.
 template <class F>
-auto collectively(MPI_Comm comm, F&& f) -> decltype(f()) {
+auto collectively(MPI_Comm comm, F&& f, int* agreed = nullptr) -> decltype(f()) {
     int rank = 0, ranks = 1;
     MPI_Comm_rank(comm, &rank);
     MPI_Comm_size(comm, &ranks);
@@ -41,7 +46,10 @@ auto collectively(MPI_Comm comm, F&& f) -> decltype(f()) {
     }
     const int mine = kind == None ? ranks : rank;
     int first = ranks;
-    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
+    if (agreed != nullptr && *agreed >= 0)
+        first = std::exchange(*agreed, -1); // failedElsewhere agreed already
+    else
+        MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
     if (first == ranks) {
         if constexpr (std::is_void_v<decltype(f())>)
             return;
@@ -57,6 +65,19 @@ auto collectively(MPI_Comm comm, F&& f) -> decltype(f()) {
     if (head[0] == Health) throw HealthCheckFailed(static_cast<HealthCheckFailed::Cause>(head[1]), message);
     if (head[0] == Argument) throw InvalidArgument(message);
     throw InvalidState(message);
+}
+
+/// @brief An agreement point inside collectively(comm, f, &agreed) (see there): returns when no rank failed before
+/// it; otherwise records the lowest failing rank in `agreed` and throws (collectively then throws that rank's error).
+inline void failedElsewhere(MPI_Comm comm, int& agreed) {
+    int ranks = 1;
+    MPI_Comm_size(comm, &ranks);
+    const int none = ranks;
+    int first = ranks;
+    MPI_Allreduce(&none, &first, 1, MPI_INT, MPI_MIN, comm);
+    if (first == ranks) return;
+    agreed = first;
+    throw InvalidState("rank " + std::to_string(first) + " failed");
 }
 
 } // namespace sph

@@ -43,7 +43,7 @@ struct DistributedSimulation<Dim>::Links {
 template <int Dim>
 template <class F>
 auto DistributedSimulation<Dim>::collectively(F&& f) -> decltype(f()) {
-    return sph::collectively(comm_, std::forward<F>(f));
+    return sph::collectively(comm_, std::forward<F>(f), &agreedFailure_);
 }
 
 template <int Dim>
@@ -263,25 +263,11 @@ void DistributedSimulation<Dim>::synchronise() {
 template <int Dim>
 SearchFrame<Dim, double> DistributedSimulation<Dim>::frame(const PointSet<Dim, double>& points) const {
     // First, whether every rank's points can be searched: a rank whose search would refuse a position (a particle
-    // out of the box, a non-finite value) would leave the others waiting at the evaluation's next exchange. So every
-    // rank throws here, the lowest failing rank's message; the step then agrees on the failure as after any other.
-    std::string refused;
+    // out of the box, a non-finite value) stops here, before the frame's reductions, and the others stop at them
+    // (failedElsewhere); the step then throws the failing rank's error on every rank.
     if (ranks_ > 1) { // (one rank: its own search refuses the position, and no rank waits)
-        try {
-            validatePoints(points, box_);
-        } catch (const InvalidState& e) {
-            refused = e.what();
-        }
-    }
-    const int mine = refused.empty() ? ranks_ : rank_;
-    int first = ranks_;
-    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm_);
-    if (first < ranks_) {
-        int length = static_cast<int>(refused.size());
-        MPI_Bcast(&length, 1, MPI_INT, first, comm_);
-        refused.resize(static_cast<std::size_t>(length));
-        MPI_Bcast(refused.data(), length, MPI_CHAR, first, comm_);
-        throw InvalidState("rank " + std::to_string(first) + ": " + refused);
+        validatePoints(points, box_);
+        failedElsewhere(comm_, agreedFailure_);
     }
     const auto halo = sim_->haloMarks();
     SearchFrame<Dim, double> f;
@@ -320,6 +306,8 @@ SearchFrame<Dim, double> DistributedSimulation<Dim>::frame(const PointSet<Dim, d
 // The k-th exchange of the halo plan: every owner sends the fields it names of its particles in other domains' halos.
 template <int Dim>
 void DistributedSimulation<Dim>::exchange(std::size_t k, Particles<Dim>& p) {
+    // A rank whose pass threw since the last collective call is in the step's agreement (collectively): stop too.
+    if (ranks_ > 1) failedElsewhere(comm_, agreedFailure_);
     const HaloExchange& e = sim_->haloPlan().exchanges[k];
     const std::size_t firstFixed = p.size() - sim_->setup().boundaryCount;
     std::vector<std::pair<double*, bool>> columns; // (values, fixed particles only)

@@ -124,6 +124,7 @@ private:
     std::array<std::vector<double>, Dim> builtAt_; // the store's positions at the last build of the domains
     std::vector<double> builtH_;                   // ... and smoothing lengths
     double slack_ = 0;                             // haloMargin s kappa h_min then
+    mutable int agreedFailure_ = -1; // a rank that failed, found by failedElsewhere inside collectively (agreement.hpp)
 };
 
 } // namespace sph

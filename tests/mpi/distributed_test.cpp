@@ -332,6 +332,35 @@ TEST(Distributed, APositionOneRankCannotSearchStopsEveryRank) {
     EXPECT_NE(message.find("outside"), std::string::npos) << "rank " << rank() << ": " << message;
 }
 
+TEST(Distributed, APassThatFailsOnOneRankStopsEveryRank) {
+    // On rank 0 only, the leftmost gas particle of the Sod tube (far from every other domain, so in no halo) gets a
+    // non-finite mass: the grad-h density's Newton-Raphson cannot converge for it, and the pass throws inside the
+    // evaluation, on rank 0 alone, while the others go on to the next exchange. Every rank must stop with rank 0's
+    // error (the step names the non-finite mass as the likely cause). Without the agreement at the exchanges
+    // (failedElsewhere) the other ranks wait there: a hang, ended by ctest's time-out.
+    const Scene scene = loadScene(sceneFile("sod_gradh"), std::vector<std::string>{"search.type=\"sorted_cells\""});
+    DistributedSimulation<1> sim(buildSetup<1>(scene), MPI_COMM_WORLD);
+    sim.step();
+    if (rank() == 0) {
+        auto& p = const_cast<Simulation<1>&>(sim.domain()).particles();
+        const auto halo = sim.domain().haloMarks();
+        std::size_t i = 0;
+        while (!halo.empty() && halo[i])
+            ++i;
+        p.component(field::mass, 0)[i] = std::numeric_limits<double>::quiet_NaN();
+    }
+    std::string message;
+    try {
+        sim.step();
+    } catch (const HealthCheckFailed& e) {
+        message = e.what();
+    }
+    EXPECT_NE(message.find("non-finite mass"), std::string::npos) << "rank " << rank() << ": " << message;
+    if (ranks() > 1) {
+        EXPECT_NE(message.find("rank 0 of"), std::string::npos) << "rank " << rank() << ": " << message;
+    }
+}
+
 TEST(Distributed, MoreRanksThanParticlesIsRefusedOnEveryRank) {
     // Two particles of a 1-D gas: on one or two ranks a run; on more, some rank's domain is empty.
     SimulationSetup<1> setup;
