@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <limits>
 #include <optional>
@@ -31,6 +32,19 @@ bool launchedByMpi() {
 }
 
 namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void onRankStopSignal(int) {
+    g_stop = 1;
+}
+
+// Whether any rank was asked to stop (mpirun passes SIGINT and SIGTERM on to every rank, but not at one instant):
+// every rank stops after the same step. Collective.
+bool stopRequested() {
+    int stop = g_stop != 0 ? 1 : 0;
+    MPI_Allreduce(MPI_IN_PLACE, &stop, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    return stop != 0;
+}
 
 template <int Dim>
 int runScene(const Scene& scene, const RunOptions& opt) {
@@ -75,6 +89,13 @@ int runScene(const Scene& scene, const RunOptions& opt) {
         h5.replace_filename(h5.stem().string() + "_from_step_" + std::to_string(sim->stepCount()) +
                             h5.extension().string());
     const fs::path checkpointFile = opt.out / "checkpoint.h5";
+    // SIGINT or SIGTERM (mpirun passes either on to the ranks as SIGTERM): as in one process, finish the step under
+    // way, write the state reached (interrupted = 1) and a checkpoint, and exit 130. mpirun kills the ranks
+    // odls_base_sigkill_timeout seconds after passing the signal on (OpenMPI's default: 1 s), so a run that must
+    // write a large state needs a longer one: OMPI_MCA_odls_base_sigkill_timeout=60 mpirun ... (docs/distributed.md).
+    g_stop = 0;
+    std::signal(SIGINT, onRankStopSignal);
+    std::signal(SIGTERM, onRankStopSignal);
     auto checkpoint = [&] { // collective: every rank writes its share of the rows
         writeCheckpoint(checkpointFile, *sim,
                         CheckpointInfo{scene.name, identity, std::string(integratorName(setup.integrator))});
@@ -128,8 +149,9 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     const auto start = std::chrono::steady_clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
     double lastTime = sim->time();
+    bool interrupted = stopRequested(); // asked while the first snapshot was written: stop at the first step
     try {
-        while (!reachedEnd(sim->time(), end) && (maxSteps <= 0 || sim->stepCount() < maxSteps)) {
+        while (!interrupted && !reachedEnd(sim->time(), end) && (maxSteps <= 0 || sim->stepCount() < maxSteps)) {
             const double t = sim->time();
             const double toEnd = std::isfinite(end) ? end - t : std::numeric_limits<double>::infinity();
             sim->step(std::min(toEnd, nextOutput() - t));
@@ -148,6 +170,8 @@ int runScene(const Scene& scene, const RunOptions& opt) {
             progress.update(fraction, sim->stepCount(), sim->time(), sim->time() - lastTime,
                             wall > 0 ? double(n) * double(sim->stepCount() - steps0) / wall : 0);
             lastTime = sim->time();
+            interrupted =
+                stopRequested() && !reachedEnd(sim->time(), end) && (maxSteps <= 0 || sim->stepCount() < maxSteps);
         }
     } catch (const HealthCheckFailed& e) { // thrown on every rank alike (DistributedSimulation::step)
         progress.clear();
@@ -158,7 +182,11 @@ int runScene(const Scene& scene, const RunOptions& opt) {
         return kExitUnstable;
     }
     if (lastSnapshotStep != sim->stepCount()) snapshot(true, false);
-    if (scene.output.checkpointEvery > 0) checkpoint(); // one to extend the run from
+    if (interrupted) writer->writeSnapshotAttribute("interrupted", 1);
+    // Interrupted: always a checkpoint to continue from; at the end of a checkpointing run, one to extend it from.
+    if (interrupted || scene.output.checkpointEvery > 0) checkpoint();
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
     progress.clear();
     const double wall = elapsed();
     const Totals last = sim->totals();
@@ -179,6 +207,15 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     progress.summary(fmt("  mass     %.10g -> %.10g", initial.mass, last.mass));
     progress.summary(fmt("  energy   %.10g -> %.10g (kinetic %.6g + internal %.6g + potential %.6g)", initial.energy(),
                          last.energy(), last.kinetic, last.internal, last.potential));
+    if (interrupted) {
+        if (root)
+            std::fprintf(stderr,
+                         "sph: interrupted at step %lld (t = %.9g); the state reached is the last snapshot of %s "
+                         "(attribute interrupted = 1) and the checkpoint %s (continue with --restart %s)\n",
+                         static_cast<long long>(sim->stepCount()), sim->time(), h5.string().c_str(),
+                         checkpointFile.string().c_str(), checkpointFile.string().c_str());
+        return kExitInterrupted;
+    }
     return 0;
 }
 

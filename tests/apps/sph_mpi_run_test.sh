@@ -2,8 +2,9 @@
 # End to end: `sph run` under mpirun (a build with SPH_MPI=ON). The 2-D dam break on 3 ranks writes the same snapshots
 # as on one process, every dataset of every snapshot to the bit; a checkpoint written by 2 ranks continues on 3 ranks
 # and on one process to the same final snapshot; a Verlet list runs as sorted cells, said once; what a distributed run
-# refuses (a k-d tree, a missing checkpoint, one missing on some ranks only, another scene's) ends every rank with exit code 2 and one message; a rank
-# killed part-way ends the launch with a non-zero exit code, never a hang.
+# refuses (a k-d tree, a missing checkpoint, one missing on some ranks only, another scene's) ends every rank with exit
+# code 2 and one message; a rank killed part-way ends the launch with a non-zero exit code, never a hang; SIGTERM to
+# mpirun writes the state reached and a checkpoint that continues the run.
 # Usage: sph_mpi_run_test.sh SPH_EXECUTABLE MPIEXEC WORK_DIR
 set -u
 sph=$1 mpiexec=$2 work=$3
@@ -80,6 +81,33 @@ rc=$?
   || fail "the unreadable checkpoint is not named once, with its rank: $(cat "$work/one_rank.err")"
 "${mpi[@]}" "$sph" run hydrostatic_tank_2d --out "$work/other" --restart "$work/ck/checkpoint.h5" 2>"$work/other.err"
 [ $? -eq 2 ] || fail "another scene's checkpoint should be refused with exit 2: $(cat "$work/other.err")"
+# SIGTERM to mpirun part-way: OpenMPI passes it on to the ranks odls_base_sigkill_timeout seconds later (5 here; its
+# default, 1 s, would do for this scene but not on a loaded machine) and kills them as long after that. The ranks
+# finish the step under way, agree, write the state reached (interrupted = 1) and a checkpoint, and exit 130; the
+# checkpoint continues the run.
+OMPI_MCA_odls_base_sigkill_timeout=5 "${mpi[@]}" "$sph" run dam_break_2d --out "$work/term" --set scene.end_time=5 \
+  --quiet 2>"$work/term.err" &
+launcher=$!
+for _ in $(seq 1 600); do [ -s "$work/term/run.h5" ] && break; sleep 0.05; done
+sleep 0.5
+kill -TERM $launcher
+for _ in $(seq 1 300); do kill -0 $launcher 2>/dev/null || break; sleep 0.1; done
+if kill -0 $launcher 2>/dev/null; then kill -9 $launcher; fail "mpirun did not end within 30 s of SIGTERM"; fi
+wait $launcher
+[ $? -ne 0 ] || fail "an interrupted launch exited 0"
+[ "$(grep -c "sph: interrupted at step" "$work/term.err")" -eq 1 ] || fail "the interruption is not said once: $(cat "$work/term.err")"
+[ -s "$work/term/checkpoint.h5" ] || fail "no checkpoint after SIGTERM: $(cat "$work/term.err")"
+/usr/bin/python3 - "$work/term/run.h5" <<'PY' || fail "the last snapshot is not flagged interrupted = 1"
+import sys, h5py
+with h5py.File(sys.argv[1]) as f:
+    last = sorted(f["snapshots"])[-1]
+    sys.exit(0 if f["snapshots"][last].attrs.get("interrupted") == 1 else 1)
+PY
+step=$(/usr/bin/python3 -c 'import sys, h5py; print(int(h5py.File(sys.argv[1]).attrs["step"]))' "$work/term/checkpoint.h5")
+"${mpi2[@]}" "$sph" run dam_break_2d --out "$work/term" --set scene.end_time=5 --set scene.max_steps=$((step + 10)) \
+  --restart "$work/term/checkpoint.h5" --quiet 2>"$work/term2.err" \
+  || fail "the interrupted run does not continue from its checkpoint: $(cat "$work/term2.err")"
+
 # A rank killed part-way: the launch ends (every rank, with a non-zero exit code) within a minute, never a hang.
 "${mpi[@]}" "$sph" run dam_break_2d --out "$work/killed" --set scene.end_time=5 --quiet 2>"$work/killed.err" &
 launcher=$!
