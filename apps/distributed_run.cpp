@@ -62,6 +62,7 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     std::optional<DistributedSimulation<Dim>> sim;
     try {
         SimulationSetup<Dim> whole = buildSetup<Dim>(scene);
+        const DistributedSettings settings{scene.distributed.rebalanceImbalance, scene.distributed.haloMargin};
         if (restarted) {
             // Every rank reads the checkpoint, whichever number of ranks (or one process) wrote it; a rank that
             // cannot read it (another file system, a damaged copy) stops every rank with its message.
@@ -75,9 +76,9 @@ int runScene(const Scene& scene, const RunOptions& opt) {
                 throw BadInput("cannot restart: " + opt.restart.string() + " is a checkpoint of scene '" +
                                c.info.scene + "' with other physics than '" + scene.name + "'");
             whole.particles = std::move(c.particles);
-            sim.emplace(std::move(whole), c.state, MPI_COMM_WORLD);
+            sim.emplace(std::move(whole), c.state, MPI_COMM_WORLD, settings);
         } else {
-            sim.emplace(std::move(whole), MPI_COMM_WORLD);
+            sim.emplace(std::move(whole), MPI_COMM_WORLD, settings);
         }
     } catch (const InvalidArgument& e) {
         throw BadInput("scene '" + scene.name + "': " + e.what());
@@ -112,6 +113,7 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     }
 
     double ioSeconds = 0;
+    DistributedEvents logged = sim->events(); // what the log has said of the domains' moves
     std::int64_t lastSnapshotStep = -1;
     // Collective: every rank writes its share of the rows.
     auto snapshot = [&](bool synchronise, bool failed) {
@@ -119,8 +121,17 @@ int runScene(const Scene& scene, const RunOptions& opt) {
         if (synchronise) sim->synchronise();
         writer->write(*sim, scene.output.fields);
         if (failed) writer->writeSnapshotAttribute("failed", 1);
-        progress.line(fmt("snapshot %zu: step %lld t=%.6g%s", writer->snapshotCount() - 1,
-                          static_cast<long long>(sim->stepCount()), sim->time(), failed ? " (failed state)" : ""));
+        // With the domains' moves since the last snapshot (every rank has the counts).
+        const DistributedEvents now = sim->events();
+        const std::string moved = ranks > 1
+                                      ? fmt("; since the last: %lld rebuilds of the domains, %lld particles migrated",
+                                            static_cast<long long>(now.rebuilds - logged.rebuilds),
+                                            static_cast<long long>(now.migrated - logged.migrated))
+                                      : std::string();
+        logged = now;
+        progress.line(fmt("snapshot %zu: step %lld t=%.6g%s%s", writer->snapshotCount() - 1,
+                          static_cast<long long>(sim->stepCount()), sim->time(), failed ? " (failed state)" : "",
+                          writer->snapshotCount() > 1 ? moved.c_str() : ""));
         lastSnapshotStep = sim->stepCount();
         ioSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     };
@@ -154,7 +165,13 @@ int runScene(const Scene& scene, const RunOptions& opt) {
         while (!interrupted && !reachedEnd(sim->time(), end) && (maxSteps <= 0 || sim->stepCount() < maxSteps)) {
             const double t = sim->time();
             const double toEnd = std::isfinite(end) ? end - t : std::numeric_limits<double>::infinity();
+            const std::int64_t cuts = sim->events().rebalances;
             sim->step(std::min(toEnd, nextOutput() - t));
+            if (sim->events().rebalances > cuts)
+                progress.line(fmt("repartition at step %lld (t=%.6g): the largest domain's work was %.4g times the "
+                                  "mean (distributed.rebalance_imbalance = %.6g); the partition is cut again by it",
+                                  static_cast<long long>(sim->stepCount()), sim->time(), sim->events().imbalance,
+                                  scene.distributed.rebalanceImbalance));
             bool write = false;
             while (interval > 0 && sim->time() >= nextOutput() - tolOut) {
                 write = true;

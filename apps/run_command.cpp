@@ -32,6 +32,7 @@ namespace sph::app {
 std::string sceneIdentity(const Scene& scene) {
     toml::table t = scene.table;
     t.erase("output");
+    t.erase("distributed"); // changes no result
     if (auto* header = t["scene"].as_table())
         for (const char* key : {"end_time", "max_steps", "description"})
             header->erase(key);

@@ -351,6 +351,7 @@ void DistributedSimulation<Dim>::redistribute(Rebuild when) {
         work[1] = work[0];
         MPI_Allreduce(MPI_IN_PLACE, &work[0], 1, MPI_DOUBLE, MPI_MAX, comm_);
         MPI_Allreduce(MPI_IN_PLACE, &work[1], 1, MPI_DOUBLE, MPI_SUM, comm_);
+        imbalance_ = work[1] > 0 ? work[0] * ranks_ / work[1] : 1;
         if (when == Rebuild::Weigh || work[0] > settings_.rebalanceImbalance * work[1] / ranks_) {
             std::vector<std::vector<double>> x(Dim);
             for (std::size_t i = 0; i < n; ++i)

@@ -47,6 +47,14 @@ struct DistributedTraffic {
     std::int64_t rebuilds = 0;      ///< times the domains and halos were rebuilt between steps (migration included)
 };
 
+/// @brief What the domains did between steps so far: the same on every rank, read without communication.
+struct DistributedEvents {
+    std::int64_t migrated = 0;   ///< particles that changed domain
+    std::int64_t rebalances = 0; ///< times the partition was cut again because the work drifted apart
+    std::int64_t rebuilds = 0;   ///< times the domains and halos were rebuilt (migration included)
+    double imbalance = 1;        ///< at the last rebuild: the largest domain's work over the mean, before any new cut
+};
+
 template <int Dim>
 class DistributedSimulation {
 public:
@@ -91,6 +99,8 @@ public:
     const std::vector<std::string>& notes() const { return notes_; }
     /// @brief Collective.
     DistributedTraffic traffic() const;
+    /// @brief Not collective (every rank holds the same counts).
+    DistributedEvents events() const { return {migrated_, rebalances_, rebuilds_, imbalance_}; }
     /// @brief Bytes held by every rank's store (owned and halo particles), neighbour list, search and halo lists,
     /// added over the ranks (Simulation::memoryBytes). Collective.
     std::size_t memoryBytes() const;
@@ -121,6 +131,7 @@ private:
     std::unique_ptr<Partition<Dim>> partition_;
     std::unique_ptr<Links> links_;
     std::int64_t migrated_ = 0, rebalances_ = 0, rebuilds_ = 0;
+    double imbalance_ = 1;                         // events().imbalance
     std::array<std::vector<double>, Dim> builtAt_; // the store's positions at the last build of the domains
     std::vector<double> builtH_;                   // ... and smoothing lengths
     double slack_ = 0;                             // haloMargin s kappa h_min then

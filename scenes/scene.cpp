@@ -70,6 +70,7 @@ Scene finishScene(toml::table table, std::string_view defaultName, std::span<con
     scene.endTime = spec.header.endTime;
     scene.maxSteps = spec.header.maxSteps;
     scene.output = spec.header.output;
+    scene.distributed = spec.header.distributed;
     scene.verification = spec.header.verification;
     return scene;
 }

@@ -31,6 +31,14 @@ struct OutputSettings {
     bool atomic = true; ///< fsync every output file before renaming it into place (false: not, see SnapshotWriter)
 };
 
+/// @brief The [distributed] table: how a run on several MPI ranks (`mpirun -np P sph run`, SPH_MPI=ON) cuts and
+/// refreshes its domains. It changes no result (a distributed run gives the same bits for any setting), only when
+/// the ranks move particles; one process ignores it.
+struct DistributedRunSettings {
+    double rebalanceImbalance = 1.2; ///< cut again when the largest domain's work exceeds the mean by this factor (> 1)
+    double haloMargin = 0.5;         ///< the halo's reach beyond the search radius, as a share of it (>= 0)
+};
+
 /// @brief An exact Riemann solution to write beside each snapshot ([verification].riemann): left state for
 /// x < x0, right state for x > x0, ideal gas of index gamma.
 struct RiemannVerification {
@@ -54,6 +62,7 @@ struct Scene {
     double endTime = 0;        ///< [scene].end_time; +inf when only max_steps is given
     std::int64_t maxSteps = 0; ///< 0 = unlimited
     OutputSettings output;
+    DistributedRunSettings distributed;
     VerificationSettings verification;
     toml::table table;
 };

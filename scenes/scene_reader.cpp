@@ -19,8 +19,8 @@ std::string_view stringAt(const toml::table& t, std::string_view key, std::strin
 std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
     switch (kind) {
     case Kind::Root:
-        return {"scene",      "kernel", "search", "domain",    "integrator", "time_step",
-                "relaxation", "health", "output", "particles", "passes",     "verification"};
+        return {"scene",  "kernel", "search",    "domain", "integrator",   "time_step",  "relaxation",
+                "health", "output", "particles", "passes", "verification", "distributed"};
     case Kind::Scene:
         return {"name", "description", "dimension", "end_time", "max_steps"};
     case Kind::Kernel:
@@ -35,6 +35,8 @@ std::vector<std::string_view> allowedKeys(Kind kind, const toml::table& t) {
         return {"mode", "dt", "cfl", "force", "viscous", "dt_min", "dt_max"};
     case Kind::Output:
         return {"every", "interval", "fields", "file", "checkpoint_every", "atomic"};
+    case Kind::Distributed:
+        return {"rebalance_imbalance", "halo_margin"};
     case Kind::Particles: {
         std::vector<std::string_view> keys{"generator", "lo", "hi"};
         const std::string_view generator = stringAt(t, "generator", "lattice");
@@ -101,6 +103,7 @@ std::optional<Kind> childKind(Kind parent, std::string_view key, bool* array) {
         if (key == "integrator") return Kind::Integrator;
         if (key == "time_step") return Kind::TimeStep;
         if (key == "output") return Kind::Output;
+        if (key == "distributed") return Kind::Distributed;
         if (key == "verification") return Kind::Verification;
         if (key == "health") return Kind::Health;
         if (key == "relaxation") return Kind::Relaxation;

@@ -30,6 +30,7 @@ enum class Kind {
     Integrator,
     TimeStep,
     Output,
+    Distributed,
     Particles,
     VelocityPerturbation,
     VelocityField,

@@ -145,6 +145,7 @@ void parseTimeStep(const toml::table& root, Spec& s);
 void parseHealth(const toml::table& root, Spec& s);
 void parseRelaxation(const toml::table& root, Spec& s);
 void parseOutput(const toml::table& root, Spec& s);
+void parseDistributed(const toml::table& root, Spec& s);
 void parsePasses(const toml::table& root, Spec& s); // pass_parsing.cpp
 void parseBlocks(const toml::table& root, Spec& s); // particle_blocks.cpp
 void completePasses(Spec& s);                       // pass_parsing.cpp

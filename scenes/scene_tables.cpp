@@ -220,6 +220,21 @@ void parseOutput(const toml::table& root, Spec& s) {
     o.atomic = r.optBoolean("atomic").value_or(true);
 }
 
+void parseDistributed(const toml::table& root, Spec& s) {
+    const toml::node* n = root.get("distributed");
+    if (!n) return;
+    if (!n->as_table())
+        throw InvalidArgument("distributed = " + formatNode(*n) + ": expected a table, got " + typeName(*n));
+    Reader r(*n->as_table(), "distributed", Kind::Distributed);
+    DistributedRunSettings& d = s.header.distributed;
+    d.rebalanceImbalance = r.number("rebalance_imbalance", d.rebalanceImbalance);
+    r.check("rebalance_imbalance", d.rebalanceImbalance > 1,
+            "must be > 1 (the largest domain's work over the mean that cuts the partition again; 1.2 by default)");
+    d.haloMargin = r.number("halo_margin", d.haloMargin);
+    r.check("halo_margin", d.haloMargin >= 0,
+            "must be >= 0 (the halo's reach beyond the search radius, as a share of it; 0.5 by default)");
+}
+
 void parseVerification(const toml::table& root, Spec& s) {
     const toml::node* n = root.get("verification");
     if (!n) return;
@@ -268,6 +283,7 @@ Spec parseSpec(const toml::table& root, std::string_view defaultName) {
     parseHealth(root, s);
     parseRelaxation(root, s);
     parseOutput(root, s);
+    parseDistributed(root, s);
     parsePasses(root, s); // before the particles: a pressure is converted with the ideal-gas gamma
     parseBlocks(root, s);
     completePasses(s);

@@ -4,7 +4,8 @@
 # and on one process to the same final snapshot; a Verlet list runs as sorted cells, said once; what a distributed run
 # refuses (a k-d tree, a missing checkpoint, one missing on some ranks only, another scene's) ends every rank with exit
 # code 2 and one message; a rank killed part-way ends the launch with a non-zero exit code, never a hang; SIGTERM to
-# mpirun writes the state reached and a checkpoint that continues the run.
+# mpirun writes the state reached and a checkpoint that continues the run; [distributed]'s repartitions and rebuilds are
+# logged.
 # Usage: sph_mpi_run_test.sh SPH_EXECUTABLE MPIEXEC WORK_DIR
 set -u
 sph=$1 mpiexec=$2 work=$3
@@ -81,6 +82,15 @@ rc=$?
   || fail "the unreadable checkpoint is not named once, with its rank: $(cat "$work/one_rank.err")"
 "${mpi[@]}" "$sph" run hydrostatic_tank_2d --out "$work/other" --restart "$work/ck/checkpoint.h5" 2>"$work/other.err"
 [ $? -eq 2 ] || fail "another scene's checkpoint should be refused with exit 2: $(cat "$work/other.err")"
+# [distributed]: a bound the work always exceeds cuts the partition again at every rebuild, a thin halo margin rebuilds
+# often; sph run logs each repartition and, with each snapshot, the rebuilds and migrations since the last.
+"${mpi2[@]}" "$sph" run dam_break_2d --out "$work/cuts" --set scene.end_time=0.01 \
+  --set distributed.rebalance_imbalance=1.0001 --set distributed.halo_margin=0.02 2>"$work/cuts.err" \
+  || fail "the run with [distributed] settings exited $?: $(cat "$work/cuts.err")"
+grep -q "repartition at step .*rebalance_imbalance = 1.0001" "$work/cuts.err" || fail "no repartition logged: $(cat "$work/cuts.err")"
+grep -q "snapshot 1: .*since the last: [1-9][0-9]* rebuilds of the domains, [0-9]* particles migrated" "$work/cuts.err" \
+  || fail "the rebuilds and migrations are not logged with the snapshot: $(cat "$work/cuts.err")"
+
 # SIGTERM to mpirun part-way: OpenMPI passes it on to the ranks odls_base_sigkill_timeout seconds later (5 here; its
 # default, 1 s, would do for this scene but not on a loaded machine) and kills them as long after that. The ranks
 # finish the step under way, agree, write the state reached (interrupted = 1) and a checkpoint, and exit 130; the

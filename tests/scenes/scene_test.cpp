@@ -198,6 +198,8 @@ TEST(Scene, DefaultsAndGeneratedValues) {
     EXPECT_EQ(s.output.file, "run.h5");
     EXPECT_TRUE(s.output.fields.empty());
     EXPECT_FALSE(s.verification.riemann.has_value());
+    EXPECT_EQ(s.distributed.rebalanceImbalance, 1.2) << "[distributed], read by a run on several ranks";
+    EXPECT_EQ(s.distributed.haloMargin, 0.5);
     const auto setup = sph::buildSetup<1>(s);
     const auto& p = setup.particles;
     ASSERT_EQ(p.size(), 10u);
@@ -280,9 +282,12 @@ TEST(Scene, OverridesChangeValues) {
                                         "output.fields=[\"density\", \"pressure\"]",
                                         "passes.2.body_force=[-9.81]",
                                         "particles.0.velocity=[0.0]",
-                                        "particles.0.velocity.0=3"}; // an array element
+                                        "particles.0.velocity.0=3",      // an array element
+                                        "distributed.halo_margin=0.25"}; // creates the [distributed] table
     const Scene s = minimal(o);
     EXPECT_EQ(s.name, "renamed");
+    EXPECT_EQ(s.distributed.haloMargin, 0.25);
+    EXPECT_EQ(s.distributed.rebalanceImbalance, 1.2);
     EXPECT_EQ(s.output.fields, (std::vector<std::string>{"density", "pressure"}));
     const auto setup = sph::buildSetup<1>(s);
     EXPECT_EQ(setup.timestep.dt, 0.001);
