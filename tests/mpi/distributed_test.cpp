@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,7 +20,9 @@
 #include "distributed/distributed_simulation.hpp"
 #include "io/checkpoint.hpp"
 #include "io/snapshot_writer.hpp"
+#include "kernels/kernel.hpp"
 #include "physics/common/density.hpp"
+#include "physics/pass.hpp"
 #include "scenes/scene.hpp"
 #include "tests/support/scene_files.hpp"
 
@@ -242,6 +245,106 @@ TEST(Distributed, ARestartOnAnotherRankCountContinuesBitForBit) {
     EXPECT_EQ(shared(differ[1]), 0u);
     for (MPI_Comm* c : {&first, &single})
         if (*c != MPI_COMM_NULL) MPI_Comm_free(c);
+}
+
+// Halo correctness against brute force, as the issue asks: at each check, every rank's owned particles, their
+// domain's ids (owned and halo) and the rows' lengths of the last search are gathered on rank 0, with the whole
+// store. Every particle of the whole store within reach (s kappa max(h_i, h_j), the minimum image on a periodic axis)
+// of an owned particle must be in that rank's domain (brute force over every pair), and the length of every owned
+// row must be the one-process row's (the same search, stepped alike).
+template <int Dim>
+void expectTheHaloHoldsEveryNeighbour(const char* sceneName, std::vector<std::string> sets, int checks, int stride,
+                                      DistributedSettings settings = {}) {
+    const Scene scene = loadScene(sceneFile(sceneName), sets);
+    SimulationSetup<Dim> setup = buildSetup<Dim>(scene);
+    setup.reorderEvery = 0;
+    const double reach =
+        visitKernel<Dim>(setup.kernel, [](auto k) { return decltype(k)::kappa; }) * searchScaleOf(setup.passes);
+    DistributedSimulation<Dim> sim(setup, MPI_COMM_WORLD, settings);
+    std::optional<Simulation<Dim>> whole;
+    if (rank() == 0) whole.emplace(setup);
+    std::size_t missing = 0, lengths = 0, rows = 0, pairs = 0;
+    for (int check = 0; check < checks; ++check) {
+        for (int k = 0; k < stride; ++k) {
+            sim.step();
+            if (whole) whole->step();
+        }
+        // This rank's domain: every id, the owned ones marked, the owned rows' lengths.
+        const Particles<Dim>& p = sim.domain().particles();
+        const auto halo = sim.domain().haloMarks();
+        std::vector<std::int64_t> mine; // (id, owned, row length) triples
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const bool owned = halo.empty() || !halo[i];
+            mine.insert(mine.end(), {p.ids()[i], owned ? 1 : 0,
+                                     owned ? static_cast<std::int64_t>(sim.domain().neighbourCount(i)) : 0});
+        }
+        const int count = static_cast<int>(mine.size());
+        std::vector<int> counts(static_cast<std::size_t>(ranks())), at(counts.size());
+        MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+        std::vector<std::int64_t> all;
+        if (rank() == 0) {
+            std::partial_sum(counts.begin(), counts.end() - 1, at.begin() + 1);
+            all.resize(static_cast<std::size_t>(at.back() + counts.back()));
+        }
+        MPI_Gatherv(mine.data(), count, MPI_INT64_T, all.data(), counts.data(), at.data(), MPI_INT64_T, 0,
+                    MPI_COMM_WORLD);
+        const Particles<Dim> state = sim.gather(0); // the owners' values: the current positions and h, in id order
+        if (rank() != 0) continue;
+        const Particles<Dim> serial = byId(whole->particles());
+        std::vector<std::size_t> serialRow(serial.size()); // the one-process row length, by place in id order
+        {
+            std::vector<std::size_t> place(whole->particles().size());
+            std::iota(place.begin(), place.end(), std::size_t{0});
+            std::sort(place.begin(), place.end(), [&](std::size_t a, std::size_t b) {
+                return whole->particles().ids()[a] < whole->particles().ids()[b];
+            });
+            for (std::size_t k = 0; k < place.size(); ++k)
+                serialRow[k] = whole->neighbourCount(place[k]);
+        }
+        const auto x = state.positions();
+        const double* h = state.data(field::smoothing_length);
+        auto indexOf = [&](std::int64_t id) { // ids are 0 .. N-1 in these scenes: the place in id order
+            return static_cast<std::size_t>(id);
+        };
+        for (int q = 0; q < ranks(); ++q) {
+            const std::int64_t* t = all.data() + at[static_cast<std::size_t>(q)];
+            const std::size_t n = static_cast<std::size_t>(counts[static_cast<std::size_t>(q)]) / 3;
+            std::vector<char> inDomain(state.size(), 0);
+            for (std::size_t k = 0; k < n; ++k)
+                inDomain[indexOf(t[3 * k])] = 1;
+            for (std::size_t k = 0; k < n; ++k) {
+                if (!t[3 * k + 1]) continue;
+                const std::size_t i = indexOf(t[3 * k]);
+                ++rows;
+                lengths += static_cast<std::size_t>(t[3 * k + 2]) != serialRow[i];
+                for (std::size_t j = 0; j < state.size(); ++j) {
+                    double r2 = 0;
+                    for (int d = 0; d < Dim; ++d) {
+                        const double dx = setup.box.minimumImage(x[d][i] - x[d][j], d);
+                        r2 += dx * dx;
+                    }
+                    const double r = reach * std::max(h[i], h[j]);
+                    if (r2 >= r * r) continue;
+                    ++pairs;
+                    missing += !inDomain[j];
+                }
+            }
+        }
+    }
+    if (rank() == 0)
+        std::printf("[ halo     ] %s on %d rank(s), %d checks: %zu owned rows, %zu neighbour pairs within reach, %zu "
+                    "outside the domain, %zu row lengths differ from one process's\n",
+                    sceneName, ranks(), checks, rows, pairs, missing, lengths);
+    EXPECT_EQ(shared(missing), 0u) << sceneName;
+    EXPECT_EQ(shared(lengths), 0u) << sceneName;
+    EXPECT_GT(shared(pairs), shared(rows)) << sceneName << ": the brute force found no pairs";
+}
+
+TEST(Distributed, TheHaloHoldsEveryNeighbourOfEveryOwnedParticle) {
+    // Walls and a free surface, rebuilt often (a thin margin); periodic axes; 1-D slabs with h varying (grad-h).
+    expectTheHaloHoldsEveryNeighbour<2>("dam_break_2d", {}, 4, 15, DistributedSettings{1.2, 0.02});
+    expectTheHaloHoldsEveryNeighbour<2>("taylor_green", {}, 3, 5);
+    expectTheHaloHoldsEveryNeighbour<1>("sod_gradh", {"search.type=\"sorted_cells\""}, 4, 10);
 }
 
 // The ranks write together the files one process writes: the snapshots and the checkpoint of the gathered store, every
