@@ -167,6 +167,18 @@ TEST(Distributed, SedovAsShippedAsOneProcess) { // the multilevel cells: levels 
     EXPECT_EQ(o.differ, 0u);
 }
 
+TEST(Distributed, AFlowThatSweepsEveryParticleThroughTheDomainsAsOneProcess) {
+    // The periodic gas cube advected diagonally (1.5, 1.1, 0.7) for 100 steps (t = 0.59: 0.9, 0.65 and 0.41 of the box
+    // per axis), so every particle crosses the cuts of every axis: migration at every rebuild, across periodic faces
+    // too. The state must be one process's to the bit, and the particles must have migrated more than once each.
+    const Outcome o = runBoth<3>({"gas_lattice_3d", {"particles.0.velocity=[1.5, 1.1, 0.7]"}, 100});
+    EXPECT_EQ(o.differ, 0u);
+    if (ranks() > 1) {
+        EXPECT_GT(o.traffic.migrated, static_cast<std::int64_t>(o.particles))
+            << "fewer migrations than particles: the flow did not sweep them through the domains";
+    }
+}
+
 TEST(Distributed, RepartitionKeepsTheResultAndTheTotals) {
     DistributedSettings eager;
     eager.rebalanceImbalance = 1.0001; // cut again at every rebuild the counts differ at all,
