@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <optional>
@@ -23,6 +24,25 @@ using namespace distributed_detail;
 
 // (The domain's store is read through std::as_const: Simulation::particles() without it marks the health scan stale,
 // and the next step would scan twice.)
+
+// Adds the wall time between its start (construction, start()) and its stop (destruction, stop()) to `total`.
+class Stopwatch {
+public:
+    explicit Stopwatch(double& total) : total_(total) { start(); }
+    ~Stopwatch() { stop(); }
+    Stopwatch(const Stopwatch&) = delete;
+    Stopwatch& operator=(const Stopwatch&) = delete;
+    void start() { from_ = std::chrono::steady_clock::now(), running_ = true; }
+    void stop() {
+        if (running_) total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - from_).count();
+        running_ = false;
+    }
+
+private:
+    double& total_;
+    std::chrono::steady_clock::time_point from_;
+    bool running_ = false;
+};
 
 bool searchKeepsIdOrder(SearchType t) {
     // The cell searches list a cell's particles in store order and all_pairs the whole store in it (the multilevel
@@ -177,6 +197,7 @@ void DistributedSimulation<Dim>::start(SimulationSetup<Dim> setup, const Carried
             std::as_const(*sim_).particles(); // (restore keeps the halo marks and the domain's boundary count)
         sim_->restore(std::move(domain), state);
     });
+    times_ = {}; // times() counts the steps, not the start
 }
 
 template <int Dim>
@@ -210,10 +231,14 @@ std::size_t DistributedSimulation<Dim>::ownedCount() const {
 
 template <int Dim>
 double DistributedSimulation<Dim>::step(double maxDt) {
+    const Stopwatch whole(times_.steps);
+    Stopwatch reduce(times_.reductions);
     double dt = collectively([&] { return sim_->proposedDt(); });
     MPI_Allreduce(MPI_IN_PLACE, &dt, 1, MPI_DOUBLE, MPI_MIN, comm_); // exact: every rank takes the same step
     const std::array<double, 2> before = lastEnergy_[1] >= 0 ? lastEnergy_ : energyAndScale(); // the last step's end
+    reduce.stop();
     const double taken = collectively([&] { return sim_->step(std::min(dt, maxDt)); });
+    reduce.start();
     const std::array<double, 2> after = lastEnergy_ = energyAndScale();
     const double jump = std::abs(after[0] - before[0]) / before[1];
     if (energyJump_ > 0 && before[1] > 0 && jump > energyJump_)
@@ -225,6 +250,7 @@ double DistributedSimulation<Dim>::step(double maxDt) {
                                     " (bound health.energy_jump = " + formatNumber(energyJump_) +
                                     "); the time step dt = " + formatNumber(taken) +
                                     " may be too long (lower time_step.dt or use time_step.mode = \"adaptive\")");
+    reduce.stop();
     collectively([&] { redistribute(Rebuild::IfDue); });
     return taken;
 }
@@ -262,6 +288,7 @@ void DistributedSimulation<Dim>::synchronise() {
 // The whole store's frame from the owned particles of every rank (halo particles are someone's owned ones).
 template <int Dim>
 SearchFrame<Dim, double> DistributedSimulation<Dim>::frame(const PointSet<Dim, double>& points) const {
+    const Stopwatch watch(times_.frames);
     // First, whether every rank's points can be searched: a rank whose search would refuse a position (a particle
     // out of the box, a non-finite value) stops here, before the frame's reductions, and the others stop at them
     // (failedElsewhere); the step then throws the failing rank's error on every rank.
@@ -306,6 +333,7 @@ SearchFrame<Dim, double> DistributedSimulation<Dim>::frame(const PointSet<Dim, d
 // The k-th exchange of the halo plan: every owner sends the fields it names of its particles in other domains' halos.
 template <int Dim>
 void DistributedSimulation<Dim>::exchange(std::size_t k, Particles<Dim>& p) {
+    const Stopwatch watch(times_.exchanges);
     // A rank whose pass threw since the last collective call is in the step's agreement (collectively): stop too.
     if (ranks_ > 1) failedElsewhere(comm_, agreedFailure_);
     const HaloExchange& e = sim_->haloPlan().exchanges[k];
@@ -333,6 +361,7 @@ void DistributedSimulation<Dim>::exchange(std::size_t k, Particles<Dim>& p) {
 template <int Dim>
 void DistributedSimulation<Dim>::redistribute(Rebuild when) {
     if (ranks_ == 1 && when == Rebuild::IfDue) return; // one domain: nothing leaves it, and it has no halo
+    const Stopwatch watch(times_.rebuilds);
     const Particles<Dim>& p = std::as_const(*sim_).particles();
     const auto halo = sim_->haloMarks();
     auto owned = [&](std::size_t i) { return halo.empty() || !halo[i]; };

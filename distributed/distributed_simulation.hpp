@@ -55,6 +55,16 @@ struct DistributedEvents {
     double imbalance = 1;        ///< at the last rebuild: the largest domain's work over the mean, before any new cut
 };
 
+/// @brief Where this rank's steps went, in seconds of wall time, summed over the steps since construction (the start's
+/// partition and first evaluation not counted; rank-local, not collective).
+struct DistributedTimes {
+    double steps = 0;      ///< inside step(): all of the below and the rest (the search, the walks, the integrator)
+    double exchanges = 0;  ///< the halo exchanges of the evaluations (waiting for the other ranks included)
+    double frames = 0;     ///< the search frame's reductions and the agreements before each search
+    double rebuilds = 0;   ///< between steps: the migration, the new halos and the repartitions
+    double reductions = 0; ///< the step's time-step and energy reductions and its agreements
+};
+
 template <int Dim>
 class DistributedSimulation {
 public:
@@ -101,6 +111,8 @@ public:
     DistributedTraffic traffic() const;
     /// @brief Not collective (every rank holds the same counts).
     DistributedEvents events() const { return {migrated_, rebalances_, rebuilds_, imbalance_}; }
+    /// @brief Not collective: this rank's.
+    const DistributedTimes& times() const { return times_; }
     /// @brief Bytes held by every rank's store (owned and halo particles), neighbour list, search and halo lists,
     /// added over the ranks (Simulation::memoryBytes). Collective.
     std::size_t memoryBytes() const;
@@ -131,7 +143,8 @@ private:
     std::unique_ptr<Partition<Dim>> partition_;
     std::unique_ptr<Links> links_;
     std::int64_t migrated_ = 0, rebalances_ = 0, rebuilds_ = 0;
-    double imbalance_ = 1;                         // events().imbalance
+    double imbalance_ = 1; // events().imbalance
+    mutable DistributedTimes times_;
     std::array<std::vector<double>, Dim> builtAt_; // the store's positions at the last build of the domains
     std::vector<double> builtH_;                   // ... and smoothing lengths
     double slack_ = 0;                             // haloMargin s kappa h_min then

@@ -104,6 +104,21 @@ std::vector<double> rounds(const sph::Scene& scene, int steps, bool shared, cons
             std::printf("halo particles (all ranks) %lld, migrated %lld, repartitions %lld, %.0f bytes per particle\n",
                         static_cast<long long>(t.haloParticles), static_cast<long long>(t.migrated),
                         static_cast<long long>(t.rebalances), bytes / n);
+        // The parts of a step (DistributedTimes), per step over every round (the warm-up's too), rank by rank.
+        const sph::DistributedTimes& parts = sim.times();
+        const double mine[5] = {parts.steps, parts.exchanges, parts.frames, parts.rebuilds, parts.reductions};
+        std::vector<double> all(5 * static_cast<std::size_t>(sim.ranks()));
+        MPI_Gather(mine, 5, MPI_DOUBLE, all.data(), 5, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+        const double per = 1e3 / (4.0 * steps);
+        for (int q = 0; rank == 0 && q < sim.ranks(); ++q) {
+            const double* v = all.data() + 5 * q;
+            std::printf(
+                "rank %d, ms per step: %.4g in step(): exchanges %.4g, search frames %.4g, rebuilds (migration, "
+                "halos, cuts) %.4g, time-step and energy reductions %.4g, the rest (search, walks, "
+                "integrator, waiting at the step's agreement) %.4g\n",
+                q, v[0] * per, v[1] * per, v[2] * per, v[3] * per, v[4] * per,
+                (v[0] - v[1] - v[2] - v[3] - v[4]) * per);
+        }
         if (!output.empty()) timeOutput(sim, output);
     }
     return ms;
