@@ -44,6 +44,16 @@ private:
     bool running_ = false;
 };
 
+// `sorted` (in id order) and `other` (any order: sorted here) merged into `out` in id order. The same order as sorting
+// the two together (the ids are distinct), in linear time but for the smaller part's sort.
+void mergeById(const std::vector<std::pair<std::int64_t, std::int64_t>>& sorted,
+               std::vector<std::pair<std::int64_t, std::int64_t>>& other,
+               std::vector<std::pair<std::int64_t, std::int64_t>>& out) {
+    std::sort(other.begin(), other.end());
+    out.resize(sorted.size() + other.size());
+    std::merge(sorted.begin(), sorted.end(), other.begin(), other.end(), out.begin());
+}
+
 bool searchKeepsIdOrder(SearchType t) {
     // The cell searches list a cell's particles in store order and all_pairs the whole store in it (the multilevel
     // cells with their levels from the whole store's radii: SearchFrame::reduce); a k-d tree does not.
@@ -149,7 +159,8 @@ void DistributedSimulation<Dim>::start(SimulationSetup<Dim> setup, const Carried
                 at[static_cast<std::size_t>(d)] = box_.bounded(d) && box_.periodic[d]
                                                       ? box_.wrap(all.component(field::position, d)[i], d)
                                                       : all.component(field::position, d)[i];
-            if (partition_->owner(at) == rank_) mine.push_back(static_cast<std::uint32_t>(i));
+            if (partition_->insideOwnDomain(at, at) || partition_->owner(at) == rank_)
+                mine.push_back(static_cast<std::uint32_t>(i));
         }
         std::uint64_t least = mine.size();
         MPI_Allreduce(MPI_IN_PLACE, &least, 1, MPI_UINT64_T, MPI_MIN, comm_);
@@ -165,11 +176,8 @@ void DistributedSimulation<Dim>::start(SimulationSetup<Dim> setup, const Carried
         {
             Columns<Dim> to(own);
             Columns<Dim> from(all);
-            std::vector<double> record;
             for (std::size_t k = 0; k < mine.size(); ++k) {
-                record.clear();
-                from.pack(mine[k], record);
-                to.unpack(k, record.data());
+                to.copyRow(k, from, mine[k]);
                 own.ids()[k] = all.ids()[mine[k]];
             }
         }
@@ -383,10 +391,11 @@ void DistributedSimulation<Dim>::redistribute(Rebuild when) {
         imbalance_ = work[1] > 0 ? work[0] * ranks_ / work[1] : 1;
         if (when == Rebuild::Weigh || work[0] > settings_.rebalanceImbalance * work[1] / ranks_) {
             std::vector<std::vector<double>> x(Dim);
+            const auto at = p.positions();
             for (std::size_t i = 0; i < n; ++i)
                 if (owned(i))
                     for (int d = 0; d < Dim; ++d)
-                        x[static_cast<std::size_t>(d)].push_back(p.component(field::position, d)[i]);
+                        x[static_cast<std::size_t>(d)].push_back(at[d][i]);
             std::array<std::span<const double>, Dim> xs;
             for (int d = 0; d < Dim; ++d)
                 xs[static_cast<std::size_t>(d)] = x[static_cast<std::size_t>(d)];
@@ -397,10 +406,11 @@ void DistributedSimulation<Dim>::redistribute(Rebuild when) {
     Particles<Dim>& store = const_cast<Particles<Dim>&>(p); // read only: Columns wants mutable pointers
     const Columns<Dim> from(store);
     const std::size_t width = from.data.size();
+    const auto xp = p.positions(); // (by name once: a lookup per particle would cost more than the loop)
     auto positionOf = [&](std::size_t i) {
         std::array<double, Dim> x{};
         for (int d = 0; d < Dim; ++d)
-            x[static_cast<std::size_t>(d)] = p.component(field::position, d)[i];
+            x[static_cast<std::size_t>(d)] = xp[d][i];
         return x;
     };
 
@@ -411,7 +421,8 @@ void DistributedSimulation<Dim>::redistribute(Rebuild when) {
     std::int64_t left = 0;
     for (std::size_t i = 0; i < n; ++i) {
         if (!owned(i)) continue;
-        const int q = partition_->owner(positionOf(i));
+        const std::array<double, Dim> at = positionOf(i);
+        const int q = partition_->insideOwnDomain(at, at) ? rank_ : partition_->owner(at);
         if (q == rank_) {
             kept.push_back(static_cast<std::uint32_t>(i));
             continue;
@@ -431,22 +442,21 @@ void DistributedSimulation<Dim>::redistribute(Rebuild when) {
     Particles<Dim> own = sameFields(p, ownCount);
     {
         const Columns<Dim> to(own);
-        std::vector<std::pair<std::int64_t, std::int64_t>> order; // (id, source: >= 0 kept index, < 0 arrived)
+        // (id, source: >= 0 kept index, < 0 arrived). The kept particles are in id order already (the store is):
+        // the arrivals, sorted, are merged in.
+        std::vector<std::pair<std::int64_t, std::int64_t>> keptOrder, arrivals, order;
+        keptOrder.reserve(kept.size());
         for (std::uint32_t i : kept)
-            order.emplace_back(p.ids()[i], static_cast<std::int64_t>(i));
+            keptOrder.emplace_back(p.ids()[i], static_cast<std::int64_t>(i));
         for (std::size_t k = 0; k < arrivedIds.size(); ++k)
-            order.emplace_back(arrivedIds[k], -1 - static_cast<std::int64_t>(k));
-        std::sort(order.begin(), order.end());
-        std::vector<double> record;
+            arrivals.emplace_back(arrivedIds[k], -1 - static_cast<std::int64_t>(k));
+        mergeById(keptOrder, arrivals, order);
         for (std::size_t k = 0; k < order.size(); ++k) {
             const auto [id, source] = order[k];
-            if (source >= 0) {
-                record.clear();
-                from.pack(static_cast<std::size_t>(source), record);
-                to.unpack(k, record.data());
-            } else {
+            if (source >= 0)
+                to.copyRow(k, from, static_cast<std::size_t>(source));
+            else
                 to.unpack(k, arrived.data() + static_cast<std::size_t>(-1 - source) * width);
-            }
             own.ids()[k] = id;
         }
     }
@@ -457,6 +467,7 @@ void DistributedSimulation<Dim>::redistribute(Rebuild when) {
     // and the growth of h within a step. Both tests are made for every periodic image of j (shifted by +-L on every
     // periodic axis its reach crosses).
     const auto h = own.component(field::smoothing_length);
+    const auto xo = own.positions();
     const double grow = searchScale_ * (1 + settings_.haloMargin);
     std::vector<double> extents(static_cast<std::size_t>(2 * Dim * ranks_));
     {
@@ -465,7 +476,7 @@ void DistributedSimulation<Dim>::redistribute(Rebuild when) {
             mine[d] = std::numeric_limits<double>::infinity(), mine[Dim + d] = -std::numeric_limits<double>::infinity();
         for (std::size_t i = 0; i < ownCount; ++i)
             for (int d = 0; d < Dim; ++d) {
-                const double x = own.component(field::position, d)[i], r = grow * h[i];
+                const double x = xo[d][i], r = grow * h[i];
                 mine[d] = std::min(mine[d], x - r), mine[Dim + d] = std::max(mine[Dim + d], x + r);
             }
         MPI_Allgather(mine, 2 * Dim, MPI_DOUBLE, extents.data(), 2 * Dim, MPI_DOUBLE, comm_);
@@ -483,32 +494,32 @@ void DistributedSimulation<Dim>::redistribute(Rebuild when) {
         r.clear();
     std::vector<std::vector<std::uint32_t>> sendTo(static_cast<std::size_t>(ranks_));
     std::vector<int> meet;
-    int images = 1;
+    int images = 1; // the shifts -1, 0, +1 period on every periodic axis (one image without any)
     for (int d = 0; d < Dim; ++d)
-        images *= 3;
+        if (box_.bounded(d) && box_.periodic[d]) images *= 3;
     for (std::size_t i = 0; i < ownCount; ++i) {
         const double reach = grow * h[i];
         std::array<double, Dim> x{};
         for (int d = 0; d < Dim; ++d)
-            x[static_cast<std::size_t>(d)] = own.component(field::position, d)[i];
+            x[static_cast<std::size_t>(d)] = xo[d][i];
         meet.clear();
         for (int m = 0; m < images; ++m) {
             std::array<double, Dim> at = x;
-            bool periodic = true, crosses = true; // an image across periodic faces; j's reach crosses them
-            for (int d = 0, code = m; d < Dim && periodic; ++d, code /= 3) {
-                const int shift = code % 3 - 1; // -1, 0, +1 periods
+            bool crosses = true; // an image across periodic faces; j's reach crosses them
+            for (int d = 0, code = m; d < Dim; ++d) {
+                if (!(box_.bounded(d) && box_.periodic[d])) continue; // (a digit of m per periodic axis)
+                const int shift = code % 3 - 1;                       // -1, 0, +1 periods
+                code /= 3;
                 if (shift == 0) continue;
-                periodic = box_.bounded(d) && box_.periodic[d];
                 crosses = crosses && (shift > 0 ? x[static_cast<std::size_t>(d)] - reach < box_.lo[d]
                                                 : x[static_cast<std::size_t>(d)] + reach > box_.hi[d]);
                 at[static_cast<std::size_t>(d)] += shift * (box_.hi[d] - box_.lo[d]);
             }
-            if (!periodic) continue;
             if (crosses) { // j's own reach (outside the box, an image's reach would meet the outer domains falsely)
                 std::array<double, Dim> lo = at, hi = at;
                 for (int d = 0; d < Dim; ++d)
                     lo[static_cast<std::size_t>(d)] -= reach, hi[static_cast<std::size_t>(d)] += reach;
-                partition_->ranksMeeting(lo, hi, meet);
+                if (!partition_->insideOwnDomain(lo, hi)) partition_->ranksMeeting(lo, hi, meet);
             }
             for (int q = 0; q < ranks_; ++q) // the others' reach
                 if (q != rank_ && inExtent(q, at) && std::find(meet.begin(), meet.end(), q) == meet.end())
@@ -526,26 +537,24 @@ void DistributedSimulation<Dim>::redistribute(Rebuild when) {
 
     // 3. The domain's store: owned and halo merged in id order (the fixed particles, the largest ids, last).
     const std::size_t total = ownCount + haloIds.size();
-    std::vector<std::pair<std::int64_t, std::int64_t>> order; // (id, >= 0 owned index, < 0 halo record)
-    order.reserve(total);
-    for (std::size_t i = 0; i < ownCount; ++i)
-        order.emplace_back(own.ids()[i], static_cast<std::int64_t>(i));
+    std::vector<std::pair<std::int64_t, std::int64_t>> ownOrder, haloOrder, order; // (id, >= 0 owned, < 0 halo)
+    ownOrder.reserve(ownCount);
+    for (std::size_t i = 0; i < ownCount; ++i) // in id order
+        ownOrder.emplace_back(own.ids()[i], static_cast<std::int64_t>(i));
+    haloOrder.reserve(haloIds.size());
     for (std::size_t k = 0; k < haloIds.size(); ++k)
-        order.emplace_back(haloIds[k], -1 - static_cast<std::int64_t>(k));
-    std::sort(order.begin(), order.end());
+        haloOrder.emplace_back(haloIds[k], -1 - static_cast<std::int64_t>(k));
+    mergeById(ownOrder, haloOrder, order);
     Particles<Dim> domain = sameFields(p, total);
     std::vector<std::uint8_t> marks(total, 0);
     std::vector<std::uint32_t> ownedAt(ownCount), haloAt(haloIds.size());
     std::size_t fixed = 0;
     {
         const Columns<Dim> to(domain);
-        std::vector<double> record;
         for (std::size_t k = 0; k < total; ++k) {
             const auto [id, source] = order[k];
             if (source >= 0) {
-                record.clear();
-                ownColumns.pack(static_cast<std::size_t>(source), record);
-                to.unpack(k, record.data());
+                to.copyRow(k, ownColumns, static_cast<std::size_t>(source));
                 ownedAt[static_cast<std::size_t>(source)] = static_cast<std::uint32_t>(k);
             } else {
                 const auto r = static_cast<std::size_t>(-1 - source);
@@ -593,13 +602,13 @@ bool DistributedSimulation<Dim>::rebuildDue() const {
     const Particles<Dim>& p = std::as_const(*sim_).particles();
     const auto halo = sim_->haloMarks();
     const auto h = p.component(field::smoothing_length);
+    const auto x = p.positions();
     double moved2 = 0, grown = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
         if (!halo.empty() && halo[i]) continue;
         double r2 = 0;
         for (int d = 0; d < Dim; ++d) {
-            const double dx =
-                box_.minimumImage(p.component(field::position, d)[i] - builtAt_[static_cast<std::size_t>(d)][i], d);
+            const double dx = box_.minimumImage(x[d][i] - builtAt_[static_cast<std::size_t>(d)][i], d);
             r2 += dx * dx;
         }
         moved2 = std::max(moved2, r2);

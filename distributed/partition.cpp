@@ -3,6 +3,7 @@
 #include <zoltan.h>
 
 #include <algorithm>
+#include <limits>
 #include <string>
 
 #include "core/error.hpp"
@@ -96,6 +97,15 @@ Partition<Dim>::Partition(MPI_Comm comm, const std::array<std::span<const double
     MPI_Comm_size(comm, &ranks);
     procs_.resize(static_cast<std::size_t>(ranks));
     parts_.resize(static_cast<std::size_t>(ranks));
+    // This rank's domain: its part (one per rank, numbered as the ranks). Unknown, it is empty and nothing inside.
+    int rank = 0, ndim = 0;
+    MPI_Comm_rank(comm, &rank);
+    double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    const bool known = Zoltan_RCB_Box(zz_, rank, &ndim, &lo[0], &lo[1], &lo[2], &hi[0], &hi[1], &hi[2]) == ZOLTAN_OK;
+    for (int d = 0; d < Dim; ++d) {
+        ownLo_[static_cast<std::size_t>(d)] = known ? lo[d] : std::numeric_limits<double>::infinity();
+        ownHi_[static_cast<std::size_t>(d)] = known ? hi[d] : -std::numeric_limits<double>::infinity();
+    }
 }
 
 template <int Dim>

@@ -30,10 +30,18 @@ public:
     /// @brief Appends to `out` the ranks whose domains meet the box [lo, hi] (unsorted, no repeats).
     void ranksMeeting(const std::array<double, Dim>& lo, const std::array<double, Dim>& hi,
                       std::vector<int>& out) const;
+    /// @brief Whether the box [lo, hi] lies strictly inside this rank's domain (Zoltan_RCB_Box): then no other domain
+    /// meets it and its points are this rank's, which spares owner() and ranksMeeting() for most particles.
+    bool insideOwnDomain(const std::array<double, Dim>& lo, const std::array<double, Dim>& hi) const {
+        for (std::size_t d = 0; d < static_cast<std::size_t>(Dim); ++d)
+            if (!(lo[d] > ownLo_[d] && hi[d] < ownHi_[d])) return false;
+        return true;
+    }
 
 private:
     Zoltan_Struct* zz_ = nullptr;
-    mutable std::vector<int> procs_, parts_; // scratch of ranksMeeting
+    mutable std::vector<int> procs_, parts_;    // scratch of ranksMeeting
+    std::array<double, Dim> ownLo_{}, ownHi_{}; // this rank's domain (empty when Zoltan cannot say)
 };
 
 } // namespace sph

@@ -29,6 +29,11 @@ struct Columns {
         for (std::size_t k = 0; k < data.size(); ++k)
             record[k] = data[k][i];
     }
+    // Row k of this store from row i of `from`, a store with the same fields.
+    void copyRow(std::size_t k, const Columns& from, std::size_t i) const {
+        for (std::size_t c = 0; c < data.size(); ++c)
+            data[c][k] = from.data[c][i];
+    }
     void unpack(std::size_t i, const double* record) const {
         for (std::size_t k = 0; k < data.size(); ++k)
             data[k][i] = record[k];

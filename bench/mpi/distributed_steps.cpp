@@ -101,9 +101,11 @@ std::vector<double> rounds(const sph::Scene& scene, int steps, bool shared, cons
         int rank = 0;
         MPI_Comm_rank(MPI_COMM_WORLD, &rank);
         if (rank == 0)
-            std::printf("halo particles (all ranks) %lld, migrated %lld, repartitions %lld, %.0f bytes per particle\n",
-                        static_cast<long long>(t.haloParticles), static_cast<long long>(t.migrated),
-                        static_cast<long long>(t.rebalances), bytes / n);
+            std::printf(
+                "halo particles (all ranks) %lld, rebuilds %lld, migrated %lld, repartitions %lld, %.0f bytes per "
+                "particle\n",
+                static_cast<long long>(t.haloParticles), static_cast<long long>(t.rebuilds),
+                static_cast<long long>(t.migrated), static_cast<long long>(t.rebalances), bytes / n);
         // The parts of a step (DistributedTimes), per step over every round (the warm-up's too), rank by rank.
         const sph::DistributedTimes& parts = sim.times();
         const double mine[5] = {parts.steps, parts.exchanges, parts.frames, parts.rebuilds, parts.reductions};
