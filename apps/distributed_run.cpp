@@ -33,15 +33,10 @@ bool launchedByMpi() {
 
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
-extern "C" void onRankStopSignal(int) {
-    g_stop = 1;
-}
-
 // Whether any rank was asked to stop (mpirun passes SIGINT and SIGTERM on to every rank, but not at one instant):
 // every rank stops after the same step. Collective.
 bool stopRequested() {
-    int stop = g_stop != 0 ? 1 : 0;
+    int stop = stopAsked() ? 1 : 0;
     MPI_Allreduce(MPI_IN_PLACE, &stop, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
     return stop != 0;
 }
@@ -94,9 +89,7 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     // way, write the state reached (interrupted = 1) and a checkpoint, and exit 130. mpirun kills the ranks
     // odls_base_sigkill_timeout seconds after passing the signal on (OpenMPI's default: 1 s), so a run that must
     // write a large state needs a longer one: OMPI_MCA_odls_base_sigkill_timeout=60 mpirun ... (docs/distributed.md).
-    g_stop = 0;
-    std::signal(SIGINT, onRankStopSignal);
-    std::signal(SIGTERM, onRankStopSignal);
+    catchStopSignals(true);
     auto checkpoint = [&] { // collective: every rank writes its share of the rows
         writeCheckpoint(checkpointFile, *sim,
                         CheckpointInfo{scene.name, identity, std::string(integratorName(setup.integrator))});
@@ -202,8 +195,7 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     if (interrupted) writer->writeSnapshotAttribute("interrupted", 1);
     // Interrupted: always a checkpoint to continue from; at the end of a checkpointing run, one to extend it from.
     if (interrupted || scene.output.checkpointEvery > 0) checkpoint();
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
+    catchStopSignals(false);
     progress.clear();
     const double wall = elapsed();
     const Totals last = sim->totals();
@@ -225,12 +217,7 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     progress.summary(fmt("  energy   %.10g -> %.10g (kinetic %.6g + internal %.6g + potential %.6g)", initial.energy(),
                          last.energy(), last.kinetic, last.internal, last.potential));
     if (interrupted) {
-        if (root)
-            std::fprintf(stderr,
-                         "sph: interrupted at step %lld (t = %.9g); the state reached is the last snapshot of %s "
-                         "(attribute interrupted = 1) and the checkpoint %s (continue with --restart %s)\n",
-                         static_cast<long long>(sim->stepCount()), sim->time(), h5.string().c_str(),
-                         checkpointFile.string().c_str(), checkpointFile.string().c_str());
+        if (root) reportInterrupted(sim->stepCount(), sim->time(), h5, checkpointFile);
         return kExitInterrupted;
     }
     return 0;

@@ -65,6 +65,28 @@ extern "C" void onStopSignal(int) {
     g_stop = 1;
 }
 
+} // namespace
+
+void catchStopSignals(bool on) {
+    g_stop = 0;
+    std::signal(SIGINT, on ? onStopSignal : SIG_DFL);
+    std::signal(SIGTERM, on ? onStopSignal : SIG_DFL);
+}
+
+bool stopAsked() {
+    return g_stop != 0;
+}
+
+void reportInterrupted(std::int64_t step, double time, const fs::path& h5, const fs::path& checkpoint) {
+    std::fprintf(stderr,
+                 "sph: interrupted at step %lld (t = %.9g); the state reached is the last snapshot of %s (attribute "
+                 "interrupted = 1) and the checkpoint %s (continue with --restart %s)\n",
+                 static_cast<long long>(step), time, h5.string().c_str(), checkpoint.string().c_str(),
+                 checkpoint.string().c_str());
+}
+
+namespace {
+
 std::vector<std::pair<std::string, std::vector<double>>> exactProfile(const RiemannVerification& r, double xmin,
                                                                       double xmax, double t) {
     constexpr std::size_t n = 2000;
@@ -145,9 +167,7 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     // Ctrl-C (SIGINT) or SIGTERM: finish the step under way, write the state reached (attribute interrupted = 1),
     // print the summary and exit 130, so nothing computed is lost. Installed before the output file is created, so
     // that a signal while it or the initial snapshot is written is not fatal either (the run then stops at step 0).
-    g_stop = 0;
-    std::signal(SIGINT, onStopSignal);
-    std::signal(SIGTERM, onStopSignal);
+    catchStopSignals(true);
     std::optional<SnapshotWriter<Dim, double>> writer;
     try {
         writer.emplace(h5, runInfo(scene, opt, setup.kernel, setup.integrator, setup.search, setup.hsym),
@@ -278,7 +298,7 @@ int runScene(const Scene& scene, const RunOptions& opt) {
     };
     double lastTime = sim->time();
     // A stop requested before the first step (while the initial snapshot was written) is honoured too.
-    bool interrupted = g_stop != 0;
+    bool interrupted = stopAsked();
     const std::int64_t steps0 = sim->stepCount();
     double dt = 0;
     bool announced = false;
@@ -305,7 +325,7 @@ int runScene(const Scene& scene, const RunOptions& opt) {
             announceLongRun(progress, scene.name, opt.estimate, s.stepCount(),
                             (wall - ioSeconds) / static_cast<double>(s.stepCount() - steps0));
         }
-        return g_stop == 0;
+        return !stopAsked();
     };
     const std::int64_t stepsLeft = maxSteps > 0 ? maxSteps - sim->stepCount() : 0;
     if (!interrupted && (maxSteps <= 0 || stepsLeft > 0)) {
@@ -318,14 +338,13 @@ int runScene(const Scene& scene, const RunOptions& opt) {
             progress.clear();
             return reportFailed(e);
         }
-        interrupted = g_stop != 0 && !reachedEnd(sim->time(), end) && (maxSteps <= 0 || sim->stepCount() < maxSteps);
+        interrupted = stopAsked() && !reachedEnd(sim->time(), end) && (maxSteps <= 0 || sim->stepCount() < maxSteps);
     }
     if (lastSnapshotStep != sim->stepCount()) snapshot(false);
     if (interrupted) writer->writeSnapshotAttribute("interrupted", 1);
     // Interrupted: always a checkpoint to continue from; at the end of a checkpointing run, one to extend it from.
     if (interrupted || scene.output.checkpointEvery > 0) checkpoint();
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
+    catchStopSignals(false);
     const double wall = elapsed();
     const double steps = static_cast<double>(sim->stepCount());
     progress.update(fraction(), sim->stepCount(), sim->time(), dt, wall > 0 ? double(n) * steps / wall : 0, true);
@@ -398,11 +417,7 @@ int runScene(const Scene& scene, const RunOptions& opt) {
                          static_cast<long long>(opt.estimate.snapshots),
                          opt.estimate.outputBytes ? disk / double(opt.estimate.outputBytes) : 0));
     if (interrupted) {
-        std::fprintf(stderr,
-                     "sph: interrupted at step %lld (t = %.9g); the state reached is the last snapshot of %s "
-                     "(attribute interrupted = 1) and the checkpoint %s (continue with --restart %s)\n",
-                     static_cast<long long>(sim->stepCount()), sim->time(), h5.string().c_str(),
-                     checkpointFile.string().c_str(), checkpointFile.string().c_str());
+        reportInterrupted(sim->stepCount(), sim->time(), h5, checkpointFile);
         return kExitInterrupted;
     }
     return 0;

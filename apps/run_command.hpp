@@ -36,4 +36,13 @@ RunInfo runInfo(const Scene& scene, const RunOptions& opt, KernelType kernel, In
 /// @throws BadInput for a scene that cannot be built, a refused restart or an output that cannot be created
 int runCommand(const Scene& scene, const RunOptions& opt);
 
+/// @brief SIGINT and SIGTERM ask the run to stop after the step under way (on: from now, the request cleared; off:
+/// the default actions again). Shared by the run in one process and on MPI ranks.
+void catchStopSignals(bool on);
+/// @brief Whether SIGINT or SIGTERM arrived since catchStopSignals(true).
+bool stopAsked();
+/// @brief The last line of an interrupted run: where its state reached is, and how to continue it.
+void reportInterrupted(std::int64_t step, double time, const std::filesystem::path& h5,
+                       const std::filesystem::path& checkpoint);
+
 } // namespace sph::app
