@@ -187,8 +187,11 @@ void DistributedSimulation<Dim>::start(SimulationSetup<Dim> setup, const Carried
         domainSetup.deferFirstEvaluation = true; // evaluated below, with the halo
         sim_ = std::make_unique<Simulation<Dim>>(std::move(domainSetup));
     });
-    sim_->setHaloExchanger([this](std::size_t k, Particles<Dim>& p) { exchange(k, p); });
-    sim_->setSearchFramer([this](const PointSet<Dim, double>& points) { return frame(points); });
+    // One rank has no halo to bring up to date, and its own store is the whole run's frame: it runs as one process.
+    if (ranks_ > 1) {
+        sim_->setHaloExchanger([this](std::size_t k, Particles<Dim>& p) { exchange(k, p); });
+        sim_->setSearchFramer([this](const PointSet<Dim, double>& points) { return frame(points); });
+    }
     collectively([&] {
         redistribute(Rebuild::First);
         if (!restored) {
