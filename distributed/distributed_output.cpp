@@ -215,6 +215,12 @@ DistributedSnapshotWriter<Dim>::~DistributedSnapshotWriter() = default;
 
 template <int Dim>
 void DistributedSnapshotWriter<Dim>::write(const DistributedSimulation<Dim>& sim, std::span<const std::string> fields) {
+    int same = MPI_UNEQUAL;
+    MPI_Comm_compare(sim.communicator(), comm_, &same);
+    if (same != MPI_IDENT && same != MPI_CONGRUENT)
+        throw InvalidArgument(
+            "DistributedSnapshotWriter::write: the simulation runs on another communicator than the "
+            "writer's (create the writer with the simulation's, DistributedSimulation::communicator())");
     silenceHdf5();
     withShare(sim, [&](const Particles<Dim>& rows, std::uint64_t first, std::uint64_t total) {
         // Every rank has every field (a share of no rows too): the same record, or the same refusal, on every rank.

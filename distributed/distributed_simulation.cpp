@@ -435,6 +435,7 @@ void DistributedSimulation<Dim>::redistribute(Rebuild when) {
         ++left;
     }
     std::vector<int> counts;
+    failedElsewhere(comm_, agreedFailure_); // a rank that failed since the last collective call (out of memory, ...)
     const std::vector<double> arrived = allToAll(comm_, records, counts);
     const std::vector<std::int64_t> arrivedIds = allToAll(comm_, ids, counts);
     MPI_Allreduce(MPI_IN_PLACE, &left, 1, MPI_INT64_T, MPI_SUM, comm_);
@@ -482,6 +483,7 @@ void DistributedSimulation<Dim>::redistribute(Rebuild when) {
                 const double x = xo[d][i], r = grow * h[i];
                 mine[d] = std::min(mine[d], x - r), mine[Dim + d] = std::max(mine[Dim + d], x + r);
             }
+        failedElsewhere(comm_, agreedFailure_);
         MPI_Allgather(mine, 2 * Dim, MPI_DOUBLE, extents.data(), 2 * Dim, MPI_DOUBLE, comm_);
     }
     auto inExtent = [&](int q, const std::array<double, Dim>& x) {

@@ -4,8 +4,8 @@
 # and on one process to the same final snapshot; a Verlet list runs as sorted cells, said once; what a distributed run
 # refuses (a k-d tree, a missing checkpoint, one missing on some ranks only, another scene's) ends every rank with exit
 # code 2 and one message; a rank killed part-way ends the launch with a non-zero exit code, never a hang; SIGTERM to
-# mpirun writes the state reached and a checkpoint that continues the run; [distributed]'s repartitions and rebuilds are
-# logged.
+# mpirun writes the state reached and a checkpoint that continues the run; an unstable run exits 3 with its state
+# flagged; [distributed]'s repartitions and rebuilds are logged.
 # Usage: sph_mpi_run_test.sh SPH_EXECUTABLE MPIEXEC WORK_DIR
 set -u
 sph=$1 mpiexec=$2 work=$3
@@ -82,6 +82,19 @@ rc=$?
   || fail "the unreadable checkpoint is not named once, with its rank: $(cat "$work/one_rank.err")"
 "${mpi[@]}" "$sph" run hydrostatic_tank_2d --out "$work/other" --restart "$work/ck/checkpoint.h5" 2>"$work/other.err"
 [ $? -eq 2 ] || fail "another scene's checkpoint should be refused with exit 2: $(cat "$work/other.err")"
+# An unstable run (the lecture's tube at 6x its stable step) on 3 ranks: exit 3, one message, and the state reached
+# appended by the ranks together, flagged failed = 1 by rank 0.
+"${mpi[@]}" "$sph" run shock_tube_liu --out "$work/unstable" --set time_step.dt=0.03 2>"$work/unstable.err"
+rc=$?
+[ $rc -eq 3 ] || fail "an unstable run should exit 3, got $rc: $(cat "$work/unstable.err")"
+[ "$(grep -c "sph: unstable:" "$work/unstable.err")" -eq 1 ] || fail "the instability is not said once: $(cat "$work/unstable.err")"
+/usr/bin/python3 - "$work/unstable/run.h5" <<'PY' || fail "the unstable run's last snapshot is not flagged failed = 1"
+import sys, h5py
+with h5py.File(sys.argv[1]) as f:
+    last = f["snapshots"][sorted(f["snapshots"])[-1]]
+    sys.exit(0 if last.attrs.get("failed") == 1 and last["density"].shape[0] == 422 else 1)
+PY
+
 # [distributed]: a bound the work always exceeds cuts the partition again at every rebuild, a thin halo margin rebuilds
 # often; sph run logs each repartition and, with each snapshot, the rebuilds and migrations since the last.
 "${mpi2[@]}" "$sph" run dam_break_2d --out "$work/cuts" --set scene.end_time=0.01 \
