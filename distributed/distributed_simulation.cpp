@@ -106,9 +106,6 @@ void DistributedSimulation<Dim>::start(SimulationSetup<Dim> setup, const Carried
         throw InvalidArgument("distributed run: search.type = \"" + std::string(searchName(setup.search)) +
                               "\" is not supported on several ranks (its rows are not in the store's order, so they "
                               "would differ between domains); use \"sorted_cells\" or \"multilevel_cells\"");
-    if (!setup.mirror.empty())
-        throw InvalidArgument("distributed run: mirror walls are not supported on several ranks yet; use dummy walls "
-                              "(boundary = \"dummy\")");
     if (setup.integrator == IntegratorType::AdaptiveRK)
         throw InvalidArgument("distributed run: integrator = \"adaptive_rk\" is not supported on several ranks (its "
                               "error norm is a sum over the particles); use leap_frog, velocity_verlet or rk4");
@@ -128,6 +125,10 @@ void DistributedSimulation<Dim>::start(SimulationSetup<Dim> setup, const Carried
         firstFixedId_ = setup.boundaryCount > 0 ? minFixed : maxMoving + 1;
     }
     multilevel_ = setup.search == SearchType::MultilevelCells;
+    if (multilevel_ && !setup.mirror.empty())
+        throw InvalidArgument("distributed run: mirror walls with search.type = \"multilevel_cells\" are not "
+                              "supported on several ranks (the levels' statistics do not count the ghosts yet); use "
+                              "\"sorted_cells\"");
     if (multilevel_)
         for (std::size_t i = 0; i < n; ++i)
             if (all.ids()[i] != static_cast<std::int64_t>(i))
@@ -191,6 +192,12 @@ void DistributedSimulation<Dim>::start(SimulationSetup<Dim> setup, const Carried
     if (ranks_ > 1) {
         sim_->setHaloExchanger([this](std::size_t k, Particles<Dim>& p) { exchange(k, p); });
         sim_->setSearchFramer([this](const PointSet<Dim, double>& points) { return frame(points); });
+        // Mirror walls: every domain chooses its ghosts by the whole run's reach (one process's ghosts of its owned
+        // particles, so the frame counts them alike). A domain makes them from its own store, halo included.
+        sim_->setMirrorReach([this](double reach) {
+            MPI_Allreduce(MPI_IN_PLACE, &reach, 1, MPI_DOUBLE, MPI_MAX, comm_);
+            return reach;
+        });
     }
     collectively([&] {
         redistribute(Rebuild::First);
@@ -308,13 +315,21 @@ SearchFrame<Dim, double> DistributedSimulation<Dim>::frame(const PointSet<Dim, d
         failedElsewhere(comm_, agreedFailure_);
     }
     const auto halo = sim_->haloMarks();
+    // Past the store's particles the points are the mirror ghosts (inside an evaluation): a ghost counts as its
+    // parent does, owned or halo.
+    const std::size_t real = halo.empty() ? points.n : halo.size();
+    const auto parents = sim_->mirrorParents();
+    auto ownedPoint = [&](std::size_t i) {
+        if (halo.empty()) return true;
+        return i < real ? !halo[i] : !halo[parents[i - real]];
+    };
     SearchFrame<Dim, double> f;
     double lo[Dim + 1], hi[Dim + 1]; // hi[Dim]: the largest radius
     for (int d = 0; d <= Dim; ++d)
         lo[d] = std::numeric_limits<double>::infinity(), hi[d] = -std::numeric_limits<double>::infinity();
     std::uint64_t n = 0;
     for (std::size_t i = 0; i < points.n; ++i) {
-        if (!halo.empty() && halo[i]) continue;
+        if (!ownedPoint(i)) continue;
         ++n;
         for (int d = 0; d < Dim; ++d)
             lo[d] = std::min(lo[d], points.x[static_cast<std::size_t>(d)][i]),

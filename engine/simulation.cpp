@@ -302,6 +302,16 @@ void Simulation<Dim, Real>::setSearchFramer(SearchFramer framer) {
 }
 
 template <int Dim, class Real>
+void Simulation<Dim, Real>::setMirrorReach(MirrorReach reach) {
+    impl_->mirrorReach = std::move(reach);
+}
+
+template <int Dim, class Real>
+std::span<const std::uint32_t> Simulation<Dim, Real>::mirrorParents() const {
+    return impl_->ghosts.parents();
+}
+
+template <int Dim, class Real>
 std::span<const std::uint8_t> Simulation<Dim, Real>::haloMarks() const {
     return impl_->haloMarks;
 }
@@ -430,7 +440,9 @@ template <int Dim, class Real>
 void Simulation<Dim, Real>::prepareMirror() {
     if (setup_.mirror.empty()) return;
     const std::size_t real = particles_.size(), fluid = real - setup_.boundaryCount;
-    impl_->ghosts.select(setup_.mirror, particles_, fluid, mirrorReach(particles_, fluid, impl_->kappa));
+    Real reach = mirrorReach(particles_, fluid, impl_->kappa);
+    if (impl_->mirrorReach) reach = impl_->mirrorReach(reach); // a domain's: the whole run's
+    impl_->ghosts.select(setup_.mirror, particles_, fluid, reach);
     particles_.resize(real + impl_->ghosts.count());
     particles_.resize(real);
 }

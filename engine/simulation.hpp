@@ -244,6 +244,14 @@ public:
     /// so every domain has the whole store's cells and rows. An empty function (the default) lays them by the store.
     using SearchFramer = std::function<SearchFrame<Dim, Real>(const PointSet<Dim, Real>& points)>;
     void setSearchFramer(SearchFramer framer);
+    /// @brief A distributed run's reach of the mirror ghosts: called with this store's (its fluid's largest search
+    /// radius, plus 10 % for the motion within a step) whenever the ghosts are chosen, it returns the whole run's (the
+    /// largest over the domains), so that every domain chooses the ghosts one process would. Unset: the store's own.
+    using MirrorReach = std::function<Real(Real reach)>;
+    void setMirrorReach(MirrorReach reach);
+    /// @brief The store index of each mirror ghost's parent, in the ghosts' order: inside an evaluation ghost k is
+    /// particle (and search point) size() + k of the store. Empty without mirror walls.
+    std::span<const std::uint32_t> mirrorParents() const;
     /// @brief The halo marks of replaceDomain (empty when the store is the whole run's).
     std::span<const std::uint8_t> haloMarks() const;
     /// @brief Moving particles stopped at a wall face so far (SimulationSetup::walls); 0 in a healthy run.

@@ -31,6 +31,7 @@ struct Simulation<Dim, Real>::Impl {
     std::vector<std::uint8_t> haloMarks{};  // a distributed run's halo marks (replaceDomain); empty: none
     SearchFramer framer{};                  // a distributed run's search frame (setSearchFramer); empty: none
     SearchFrame<Dim, Real> frame{};         // ... the frame of the last build
+    MirrorReach mirrorReach{};              // a distributed run's reach of the mirror ghosts (setMirrorReach)
 };
 
 } // namespace sph

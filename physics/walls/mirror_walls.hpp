@@ -26,6 +26,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/box.hpp"
@@ -64,6 +65,8 @@ public:
     /// non-empty combination of the walls near it (at most one per axis: the nearer), in particle order.
     void select(const MirrorWalls& walls, const Particles<Dim, Real>& p, std::size_t fluid, Real reach);
     std::size_t count() const { return parent_.size(); }
+    /// @brief The store index of each ghost's parent, in the ghosts' order.
+    std::span<const std::uint32_t> parents() const { return parent_; }
 
     /// @brief Resizes the store to first + count() and writes the ghosts at [first, first + count()) from their
     /// parents: positions mirrored, velocities by the walls' slip, other vectors and tensors reflected, scalars copied.

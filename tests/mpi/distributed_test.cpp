@@ -148,6 +148,15 @@ TEST(Distributed, TaylorGreenPeriodicAsOneProcess) { // periodic on both axes: h
     EXPECT_EQ(o.differ, 0u);
 }
 
+TEST(Distributed, MirrorWallsAsOneProcess) { // Liu's type II ghosts, made by each domain from its own store
+    // A thin halo margin rebuilds the domains as the water settles: the ghosts are chosen again from the new stores.
+    const Outcome o = runBoth<2>({"hydrostatic_tank_2d_mirror", {}, 200, DistributedSettings{1.2, 0.001}});
+    EXPECT_EQ(o.differ, 0u);
+    if (ranks() > 1) {
+        EXPECT_GT(o.traffic.rebuilds, 0);
+    }
+}
+
 TEST(Distributed, SodTubeAsOneProcess) { // 1-D slabs, grad-h (h varies), the viscosity switch
     const Outcome o = runBoth<1>({"sod_gradh", {"search.type=\"sorted_cells\""}, 40});
     EXPECT_EQ(o.differ, 0u);
