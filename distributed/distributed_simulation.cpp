@@ -106,9 +106,6 @@ void DistributedSimulation<Dim>::start(SimulationSetup<Dim> setup, const Carried
         throw InvalidArgument("distributed run: search.type = \"" + std::string(searchName(setup.search)) +
                               "\" is not supported on several ranks (its rows are not in the store's order, so they "
                               "would differ between domains); use \"sorted_cells\" or \"multilevel_cells\"");
-    if (setup.integrator == IntegratorType::AdaptiveRK)
-        throw InvalidArgument("distributed run: integrator = \"adaptive_rk\" is not supported on several ranks (its "
-                              "error norm is a sum over the particles); use leap_frog, velocity_verlet or rk4");
     if (!(settings_.rebalanceImbalance > 1) || !(settings_.haloMargin >= 0))
         throw InvalidArgument("distributed run: rebalance imbalance must be > 1 and the halo margin >= 0");
     Particles<Dim>& all = setup.particles;
@@ -194,6 +191,11 @@ void DistributedSimulation<Dim>::start(SimulationSetup<Dim> setup, const Carried
         sim_->setSearchFramer([this](const PointSet<Dim, double>& points) { return frame(points); });
         // Mirror walls: every domain chooses its ghosts by the whole run's reach (one process's ghosts of its owned
         // particles, so the frame counts them alike). A domain makes them from its own store, halo included.
+        // adaptive_rk: its error estimate is the largest over every value, so over the ranks an exact maximum.
+        sim_->setStepErrorReducer([this](double error) {
+            MPI_Allreduce(MPI_IN_PLACE, &error, 1, MPI_DOUBLE, MPI_MAX, comm_);
+            return error;
+        });
         sim_->setMirrorReach([this](double reach) {
             MPI_Allreduce(MPI_IN_PLACE, &reach, 1, MPI_DOUBLE, MPI_MAX, comm_);
             return reach;

@@ -302,6 +302,11 @@ void Simulation<Dim, Real>::setSearchFramer(SearchFramer framer) {
 }
 
 template <int Dim, class Real>
+void Simulation<Dim, Real>::setStepErrorReducer(std::function<double(double)> reduce) {
+    impl_->integrator.setErrorReducer(std::move(reduce));
+}
+
+template <int Dim, class Real>
 void Simulation<Dim, Real>::setMirrorReach(MirrorReach reach) {
     impl_->mirrorReach = std::move(reach);
 }
@@ -350,6 +355,7 @@ template <int Dim, class Real>
 Integrand<Real> Simulation<Dim, Real>::integrand() {
     Integrand<Real> y;
     y.n = particles_.size() - setup_.boundaryCount; // boundary particles sit at the end and are never advanced
+    if (!impl_->haloMarks.empty()) y.skip = impl_->haloMarks.data();
     auto& p = particles_;
     const IntegratedFields& f = impl_->integrated;
     for (int d = 0; d < Dim && f.positions; ++d)

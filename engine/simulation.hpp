@@ -244,6 +244,9 @@ public:
     /// so every domain has the whole store's cells and rows. An empty function (the default) lays them by the store.
     using SearchFramer = std::function<SearchFrame<Dim, Real>(const PointSet<Dim, Real>& points)>;
     void setSearchFramer(SearchFramer framer);
+    /// @brief A distributed run's adaptive_rk error estimate (Integrator::setErrorReducer): given this domain's, the
+    /// whole run's. The halo rows are left out of a domain's estimate.
+    void setStepErrorReducer(std::function<double(double)> reduce);
     /// @brief A distributed run's reach of the mirror ghosts: called with this store's (its fluid's largest search
     /// radius, plus 10 % for the motion within a step) whenever the ghosts are chosen, it returns the whole run's (the
     /// largest over the domains), so that every domain chooses the ghosts one process would. Unset: the store's own.

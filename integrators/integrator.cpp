@@ -251,6 +251,7 @@ double Integrator<Real>::explicitRungeKutta(const Integrand<Real>& y, double dtI
             const Real* y1 = arrays[a].value;
 #pragma omp parallel for reduction(max : err) schedule(static)
             for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+                if (y.skip && y.skip[i]) continue;
                 double e = 0;
                 for (int k = 0; k < T.stages; ++k)
                     e += T.bErr[k] * double(scratch_[1 + static_cast<std::size_t>(k)][a][i]);
@@ -259,6 +260,7 @@ double Integrator<Real>::explicitRungeKutta(const Integrand<Real>& y, double dtI
                 err = std::max(err, std::abs(dt * e) / scale);
             }
         }
+        if (reduce_) err = reduce_(err);
         const double factor = err > 0 ? 0.9 * std::pow(err, -1.0 / T.order) : 5.0;
         if (err <= 1) {
             // FSAL: the last stage was evaluated at exactly these values (a[3][k] == b[k], same operations), so the

@@ -13,6 +13,7 @@
 /// - adaptive_rk: Bogacki-Shampine 3(2) embedded pair (1989) with error control (FSAL: three new
 ///   evaluations per accepted step); the step adapts to rtol/atol.
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <string_view>
@@ -54,6 +55,9 @@ struct IntegratedArray {
 template <class Real>
 struct Integrand {
     std::size_t n = 0;
+    /// Rows adaptive_rk's error estimate leaves out (not null: skip[i] != 0), a distributed run's halo: its values are
+    /// its owners' to advance, and are replaced by theirs.
+    const std::uint8_t* skip = nullptr;
     std::vector<IntegratedArray<Real>> positions;
     std::vector<IntegratedArray<Real>> others;
 };
@@ -81,6 +85,11 @@ public:
     bool ratesCurrentAfterStep() const;
     /// @brief Steps adaptive_rk rejected so far.
     std::size_t rejectedSteps() const { return rejected_; }
+    /// @brief A distributed run's error estimate for adaptive_rk: called with this store's (the largest error over its
+    /// rows), it returns the whole run's (the largest over the ranks, an exact reduction), so that every rank accepts
+    /// or rejects the step and proposes the next alike. Unset: the store's own.
+    using ErrorReducer = std::function<double(double)>;
+    void setErrorReducer(ErrorReducer reduce) { reduce_ = std::move(reduce); }
     /// @brief Leap-frog keeps values at half steps: forget that history (after the caller changes the state).
     void reset() { started_ = false; }
     /// @brief Whether leap-frog has taken its first step (its values are then at half steps).
@@ -102,6 +111,7 @@ private:
     bool started_ = false;
     double suggested_ = 0;
     std::size_t rejected_ = 0;
+    ErrorReducer reduce_;
     // scratch_[c][a]: copy c of array a (saved values, stage rates)
     std::vector<std::vector<Buffer>> scratch_;
 };

@@ -157,6 +157,16 @@ TEST(Distributed, MirrorWallsAsOneProcess) { // Liu's type II ghosts, made by ea
     }
 }
 
+TEST(Distributed, AdaptiveRungeKuttaAsOneProcess) {
+    // adaptive_rk: every rank accepts, rejects and proposes the next step by the whole run's error estimate (the
+    // largest over every owned value, reduced exactly), the halo rows left out of it.
+    const Outcome dam = runBoth<2>({"dam_break_2d", {"integrator.type=\"adaptive_rk\""}, 60});
+    EXPECT_EQ(dam.differ, 0u);
+    const Outcome tube =
+        runBoth<1>({"sod_gradh", {"integrator.type=\"adaptive_rk\"", "search.type=\"sorted_cells\""}, 40});
+    EXPECT_EQ(tube.differ, 0u);
+}
+
 TEST(Distributed, SodTubeAsOneProcess) { // 1-D slabs, grad-h (h varies), the viscosity switch
     const Outcome o = runBoth<1>({"sod_gradh", {"search.type=\"sorted_cells\""}, 40});
     EXPECT_EQ(o.differ, 0u);
