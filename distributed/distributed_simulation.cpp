@@ -95,17 +95,17 @@ void DistributedSimulation<Dim>::start(SimulationSetup<Dim> setup, const Carried
     MPI_Comm_rank(comm_, &rank_);
     MPI_Comm_size(comm_, &ranks_);
     // What the setup alone decides: the same on every rank, so every rank refuses alike.
-    if (setup.search == SearchType::VerletList) {
-        // A Verlet list is the sorted cells' list kept between rebuilds, in its last rebuild's order, which the
-        // domains cannot share: the sorted cells find the same pairs, rows summed in the current cell order.
+    if (!searchKeepsIdOrder(setup.search)) {
+        // A Verlet list is the sorted cells' list kept between rebuilds, in its last rebuild's order, and a k-d tree
+        // lists a row in its tree's order: neither order can be shared by the domains. The sorted cells find the
+        // same pairs (every search compares distances at the support radius alike), rows summed in cell order.
+        const std::string asked(searchName(setup.search));
         setup.search = SearchType::SortedCells;
-        notes_.push_back("search.type = \"verlet_list\" runs as \"sorted_cells\" on several ranks (the same pairs; "
-                         "the rows summed in another order than one process's Verlet list: round-off differences)");
+        notes_.push_back("search.type = \"" + asked +
+                         "\" runs as \"sorted_cells\" on several ranks (the same pairs; "
+                         "the rows summed in another order than one process's " +
+                         asked + ": round-off differences)");
     }
-    if (!searchKeepsIdOrder(setup.search))
-        throw InvalidArgument("distributed run: search.type = \"" + std::string(searchName(setup.search)) +
-                              "\" is not supported on several ranks (its rows are not in the store's order, so they "
-                              "would differ between domains); use \"sorted_cells\" or \"multilevel_cells\"");
     if (!(settings_.rebalanceImbalance > 1) || !(settings_.haloMargin >= 0))
         throw InvalidArgument("distributed run: rebalance imbalance must be > 1 and the halo margin >= 0");
     Particles<Dim>& all = setup.particles;

@@ -70,9 +70,9 @@ class DistributedSimulation {
 public:
     /// @brief Every rank of `comm` passes the same setup (the whole scene, e.g. each read the scene file); each keeps
     /// the particles of its domain. Collective.
-    /// A Verlet list runs as sorted cells (notes() says so).
-    /// @throws InvalidArgument (on every rank alike) for what a distributed run cannot do yet: the k-d tree; mirror
-    /// walls with multilevel cells; boundary particles whose ids are not the largest; multilevel cells with ids that
+    /// A Verlet list and a k-d tree run as sorted cells (notes() says so).
+    /// @throws InvalidArgument (on every rank alike) for what a distributed run cannot do yet: mirror walls with
+    /// multilevel cells; boundary particles whose ids are not the largest; multilevel cells with ids that
     /// are not the places 0 .. N-1; a rank left without particles
     DistributedSimulation(SimulationSetup<Dim> setup, MPI_Comm comm, DistributedSettings settings = {});
     /// @brief Continues a run (a checkpoint: io/checkpoint.hpp) on the ranks of `comm`, however many ranks wrote it:

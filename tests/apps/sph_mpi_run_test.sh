@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # End to end: `sph run` under mpirun (a build with SPH_MPI=ON). The 2-D dam break on 3 ranks writes the same snapshots
 # as on one process, every dataset of every snapshot to the bit; a checkpoint written by 2 ranks continues on 3 ranks
-# and on one process to the same final snapshot; a Verlet list runs as sorted cells, said once; what a distributed run
-# refuses (a k-d tree, a missing checkpoint, one missing on some ranks only, another scene's) ends every rank with exit
-# code 2 and one message; a rank killed part-way ends the launch with a non-zero exit code, never a hang; SIGTERM to
-# mpirun writes the state reached and a checkpoint that continues the run; an unstable run exits 3 with its state
-# flagged; [distributed]'s repartitions and rebuilds are logged.
+# and on one process to the same final snapshot; a Verlet list and a k-d tree run as sorted cells, said once; what a
+# distributed run refuses (mirror walls with multilevel cells, a missing checkpoint, one missing on some ranks only,
+# another scene's) ends every rank with exit code 2 and one message; a rank killed part-way ends the launch with a
+# non-zero exit code, never a hang; SIGTERM to mpirun writes the state reached and a checkpoint that continues the run;
+# an unstable run exits 3 with its state flagged; [distributed]'s repartitions and rebuilds are logged.
 # Usage: sph_mpi_run_test.sh SPH_EXECUTABLE MPIEXEC WORK_DIR
 set -u
 sph=$1 mpiexec=$2 work=$3
@@ -62,10 +62,14 @@ mpi2=("$mpiexec" --oversubscribe --allow-run-as-root -np 2)
 same "$work/one/run.snapshots" "$(ls -d "$work"/ck/run_from_step_*.snapshots)" last || fail "the restart on 3 ranks differs"
 same "$work/one/run.snapshots" "$(ls -d "$work"/ck1/run_from_step_*.snapshots)" last || fail "the restart in one process differs"
 
-"${mpi[@]}" "$sph" run sod_gradh --out "$work/kd" --set 'search.type="kd_tree"' >"$work/kd.out" 2>"$work/kd.err"
+"${mpi[@]}" "$sph" run hydrostatic_tank_2d_mirror --out "$work/refused" --set 'search.type="multilevel_cells"' \
+  >"$work/refused.out" 2>"$work/refused.err"
 rc=$?
-[ $rc -eq 2 ] || fail "a k-d tree scene should exit 2, got $rc: $(cat "$work/kd.err")"
-[ "$(grep -c "kd_tree" "$work/kd.err")" -eq 1 ] || fail "the refusal is not said once: $(cat "$work/kd.err")"
+[ $rc -eq 2 ] || fail "mirror walls with multilevel cells should exit 2, got $rc: $(cat "$work/refused.err")"
+[ "$(grep -c "multilevel_cells" "$work/refused.err")" -eq 1 ] || fail "the refusal is not said once: $(cat "$work/refused.err")"
+"${mpi[@]}" "$sph" run sod_gradh --out "$work/kd" --set 'search.type="kd_tree"' --set scene.end_time=0.01 \
+  2>"$work/kd.err" || fail "sod_gradh on a k-d tree exited $?: $(cat "$work/kd.err")"
+[ "$(grep -c '"kd_tree" runs as "sorted_cells"' "$work/kd.err")" -eq 1 ] || fail "the k-d tree's substitute is not said once"
 "${mpi[@]}" "$sph" run sod_gradh --out "$work/verlet" --set scene.end_time=0.01 2>"$work/verlet.err" \
   || fail "sod_gradh as shipped (a Verlet list) exited $?: $(cat "$work/verlet.err")"
 [ "$(grep -c 'runs as "sorted_cells"' "$work/verlet.err")" -eq 1 ] || fail "the Verlet list's substitute is not said once"

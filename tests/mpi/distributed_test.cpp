@@ -430,9 +430,18 @@ TEST(Distributed, TheRanksWriteTheFilesOneProcessWrites) {
     EXPECT_EQ(shared(misplaced), 0u);
 }
 
-TEST(Distributed, RefusesWhatItCannotDoOnEveryRank) {
+TEST(Distributed, RefusesWhatItCannotDoOnEveryRank) { // mirror walls with multilevel cells
+    const Scene scene = loadScene(sceneFile("hydrostatic_tank_2d_mirror"),
+                                  std::vector<std::string>{"search.type=\"multilevel_cells\""});
+    EXPECT_THROW((DistributedSimulation<2>(buildSetup<2>(scene), MPI_COMM_WORLD)), InvalidArgument);
+}
+
+TEST(Distributed, AKdTreeRunsAsSortedCellsAndSaysSo) {
     const Scene scene = loadScene(sceneFile("sod_gradh"), std::vector<std::string>{"search.type=\"kd_tree\""});
-    EXPECT_THROW((DistributedSimulation<1>(buildSetup<1>(scene), MPI_COMM_WORLD)), InvalidArgument);
+    DistributedSimulation<1> sim(buildSetup<1>(scene), MPI_COMM_WORLD);
+    ASSERT_EQ(sim.notes().size(), 1u);
+    EXPECT_NE(sim.notes()[0].find("\"kd_tree\" runs as \"sorted_cells\""), std::string::npos) << sim.notes()[0];
+    EXPECT_EQ(sim.domain().setup().search, SearchType::SortedCells);
 }
 
 TEST(Distributed, AVerletListRunsAsSortedCellsAndSaysSo) { // sod_gradh as shipped: a Verlet list
