@@ -161,12 +161,12 @@ std::size_t evaluateDomain(const Domain<Dim>& d, double tolerance, const Dropped
 struct Case {
     const char* scene;
     std::vector<std::string> sets;
-    int steps = 50;                    // run before the evaluation compared: a state in motion
-    int axis = 0;                      // the plane between the domains is normal to it,
-    double quantile = 0.5;             // ... at this quantile of the moving particles' coordinate
-    std::vector<std::string> unneeded; // fields the plan sends that no owned particle reads here (said why below)
-    double tolerance = 0;              // 0: the same bits
-    bool checkNeeded = true;           // drop each exchanged field in turn and count the owned values it changes
+    int steps = 50;                      // run before the evaluation compared: a state in motion
+    int axis = 0;                        // the plane between the domains is normal to it,
+    double quantile = 0.5;               // ... at this quantile of the moving particles' coordinate
+    std::vector<std::string> unneeded{}; // fields the plan sends that no owned particle reads here (said why below)
+    double tolerance = 0;                // 0: the same bits
+    bool checkNeeded = true;             // drop each exchanged field in turn and count the owned values it changes
 };
 
 // Every owned value equals the whole store's (to the bit unless a tolerance is given); and every field the plan
