@@ -189,13 +189,13 @@ void DistributedSimulation<Dim>::start(SimulationSetup<Dim> setup, const Carried
     if (ranks_ > 1) {
         sim_->setHaloExchanger([this](std::size_t k, Particles<Dim>& p) { exchange(k, p); });
         sim_->setSearchFramer([this](const PointSet<Dim, double>& points) { return frame(points); });
-        // Mirror walls: every domain chooses its ghosts by the whole run's reach (one process's ghosts of its owned
-        // particles, so the frame counts them alike). A domain makes them from its own store, halo included.
         // adaptive_rk: its error estimate is the largest over every value, so over the ranks an exact maximum.
         sim_->setStepErrorReducer([this](double error) {
             MPI_Allreduce(MPI_IN_PLACE, &error, 1, MPI_DOUBLE, MPI_MAX, comm_);
             return error;
         });
+        // Mirror walls: every domain chooses its ghosts by the whole run's reach (one process's ghosts of its owned
+        // particles, so the frame counts them alike). A domain makes them from its own store, halo included.
         sim_->setMirrorReach([this](double reach) {
             MPI_Allreduce(MPI_IN_PLACE, &reach, 1, MPI_DOUBLE, MPI_MAX, comm_);
             return reach;

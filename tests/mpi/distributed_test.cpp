@@ -14,6 +14,7 @@
 #include <numeric>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "distributed/distributed_output.hpp"
@@ -436,20 +437,38 @@ TEST(Distributed, RefusesWhatItCannotDoOnEveryRank) { // mirror walls with multi
     EXPECT_THROW((DistributedSimulation<2>(buildSetup<2>(scene), MPI_COMM_WORLD)), InvalidArgument);
 }
 
-TEST(Distributed, AKdTreeRunsAsSortedCellsAndSaysSo) {
-    const Scene scene = loadScene(sceneFile("sod_gradh"), std::vector<std::string>{"search.type=\"kd_tree\""});
-    DistributedSimulation<1> sim(buildSetup<1>(scene), MPI_COMM_WORLD);
-    ASSERT_EQ(sim.notes().size(), 1u);
-    EXPECT_NE(sim.notes()[0].find("\"kd_tree\" runs as \"sorted_cells\""), std::string::npos) << sim.notes()[0];
-    EXPECT_EQ(sim.domain().setup().search, SearchType::SortedCells);
+TEST(Distributed, AVerletListAndAKdTreeRunAsSortedCellsAndSaySo) { // sod_gradh as shipped: a Verlet list
+    for (const char* type : {"verlet_list", "kd_tree"}) {
+        const Scene scene =
+            loadScene(sceneFile("sod_gradh"), std::vector<std::string>{"search.type=\"" + std::string(type) + "\""});
+        DistributedSimulation<1> sim(buildSetup<1>(scene), MPI_COMM_WORLD);
+        ASSERT_EQ(sim.notes().size(), 1u) << type;
+        EXPECT_NE(sim.notes()[0].find("\"" + std::string(type) + "\" runs as \"sorted_cells\""), std::string::npos)
+            << sim.notes()[0];
+        EXPECT_EQ(sim.domain().setup().search, SearchType::SortedCells) << type;
+    }
 }
 
-TEST(Distributed, AVerletListRunsAsSortedCellsAndSaysSo) { // sod_gradh as shipped: a Verlet list
-    const Scene scene = loadScene(sceneFile("sod_gradh"));
-    DistributedSimulation<1> sim(buildSetup<1>(scene), MPI_COMM_WORLD);
-    ASSERT_EQ(sim.notes().size(), 1u);
-    EXPECT_NE(sim.notes()[0].find("runs as \"sorted_cells\""), std::string::npos) << sim.notes()[0];
-    EXPECT_EQ(sim.domain().setup().search, SearchType::SortedCells);
+// Rank 0's first owned particle in its domain's store, writable: where a test plants a fault on that rank alone.
+template <int Dim>
+std::pair<Particles<Dim>*, std::size_t> firstOwned(const DistributedSimulation<Dim>& sim) {
+    auto& p = const_cast<Simulation<Dim>&>(sim.domain()).particles();
+    const auto halo = sim.domain().haloMarks();
+    std::size_t i = 0;
+    while (!halo.empty() && halo[i])
+        ++i;
+    return {&p, i};
+}
+
+// The message of the HealthCheckFailed the next step throws ("" if it does not).
+template <int Dim>
+std::string nextStepFailure(DistributedSimulation<Dim>& sim) {
+    try {
+        sim.step();
+    } catch (const HealthCheckFailed& e) {
+        return e.what();
+    }
+    return {};
 }
 
 TEST(Distributed, APositionOneRankCannotSearchStopsEveryRank) {
@@ -459,19 +478,10 @@ TEST(Distributed, APositionOneRankCannotSearchStopsEveryRank) {
     DistributedSimulation<2> sim(buildSetup<2>(loadScene(sceneFile("dam_break_2d"))), MPI_COMM_WORLD);
     sim.step();
     if (rank() == 0) {
-        auto& p = const_cast<Simulation<2>&>(sim.domain()).particles();
-        const auto halo = sim.domain().haloMarks();
-        std::size_t i = 0;
-        while (!halo.empty() && halo[i])
-            ++i;
-        p.component(field::position, 1)[i] = 1e3;
+        const auto [p, i] = firstOwned(sim);
+        p->component(field::position, 1)[i] = 1e3;
     }
-    std::string message;
-    try {
-        sim.step();
-    } catch (const HealthCheckFailed& e) {
-        message = e.what();
-    }
+    const std::string message = nextStepFailure(sim);
     EXPECT_NE(message.find("outside"), std::string::npos) << "rank " << rank() << ": " << message;
 }
 
@@ -485,19 +495,10 @@ TEST(Distributed, APassThatFailsOnOneRankStopsEveryRank) {
     DistributedSimulation<1> sim(buildSetup<1>(scene), MPI_COMM_WORLD);
     sim.step();
     if (rank() == 0) {
-        auto& p = const_cast<Simulation<1>&>(sim.domain()).particles();
-        const auto halo = sim.domain().haloMarks();
-        std::size_t i = 0;
-        while (!halo.empty() && halo[i])
-            ++i;
-        p.component(field::mass, 0)[i] = std::numeric_limits<double>::quiet_NaN();
+        const auto [p, i] = firstOwned(sim);
+        p->component(field::mass, 0)[i] = std::numeric_limits<double>::quiet_NaN();
     }
-    std::string message;
-    try {
-        sim.step();
-    } catch (const HealthCheckFailed& e) {
-        message = e.what();
-    }
+    const std::string message = nextStepFailure(sim);
     EXPECT_NE(message.find("non-finite mass"), std::string::npos) << "rank " << rank() << ": " << message;
     if (ranks() > 1) {
         EXPECT_NE(message.find("rank 0 of"), std::string::npos) << "rank " << rank() << ": " << message;
